@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pmwatch.detect.base import Population
 from pmwatch.detect.engine import DetectionEngine, Execution
@@ -175,3 +177,16 @@ def test_engine_reports_each_verdict_change_once():
     engine.add_executions(executions[10:])
     later = engine.run()
     assert {c.pmi_idx for c in later} >= {e.row["pmi_idx"] for e in executions[10:]}
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(st.integers(0, 2**32 - 1), st.lists(st.integers(1, 399), max_size=6, unique=True))
+def test_static_window_gives_the_same_intervals_for_any_chunking(seed, cuts):
+    rng = np.random.default_rng(seed)
+    t = np.sort(rng.choice(np.arange(0, 40_000, 10), 400, replace=False)).astype(np.int64)  # gaps included
+    v = 1 + np.cumsum(rng.normal(0, 0.2, 400))
+    whole = StaticWindow(window_ticks=4, threshold=0.15).feed(t, v, {"tick_ms": 10}, 1, "current")
+    sw, state, parts = StaticWindow(window_ticks=4, threshold=0.15), {"tick_ms": 10}, []
+    for lo, hi in zip([0, *sorted(cuts)], [*sorted(cuts), 400]):
+        parts += sw.feed(t[lo:hi], v[lo:hi], state, 1, "current")
+    assert whole and [(i.start_ms, i.end_ms, i.score) for i in parts] == [(i.start_ms, i.end_ms, i.score) for i in whole]

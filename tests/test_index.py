@@ -8,7 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers import T0, device_doc, fig8_records, frames, op_log, op_record, run_once, table
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from reference import motion_sections, operation_records, sensing_samples
+
+from pmwatch.index.join import NEVER, PROFILE_BINS, features
+from pmwatch.parse.sensing import Samples
 
 FIG8 = {"boot_idx": 1, "program_id": 4, "program_idx": 5, "motion_id": 10, "motion_idx": 48, "pm_id": 10, "pm_idx": 13, "pmi_idx": 48}
 
@@ -210,3 +215,48 @@ def test_a_robot_cell_with_several_devices(simulated, tmp_path):
     for i, d in enumerate(doc["devices"], start=1):
         truth = __import__("json").loads((cell / f"robot{i}" / "truth.json").read_text())
         assert d["counts"] == truth["devices"][0]["counts"]
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.lists(st.tuples(st.sampled_from([0, 1, 2, 3, 40, 300]), st.integers(0, 2000), st.sampled_from([1, 6, 31])), min_size=1, max_size=8),
+       st.integers(0, 2**32 - 1))
+def test_features_of_several_executions_at_once_equal_each_computed_alone(shapes, seed):
+    rng = np.random.default_rng(seed)
+    windows = []
+    for n, span, n_channels in shapes:
+        start = int(rng.integers(0, 10_000))
+        t = np.sort(rng.integers(start, start + span + 1, n)).astype(np.int64)
+        val = rng.normal(0, 1, n)
+        if n > 3:
+            val[int(rng.integers(0, n))] = np.nan
+        windows.append((Samples(t, rng.integers(0, n_channels, n).astype(np.int32), val), start, start + span))
+    together = features(windows)
+    for (samples, start, end), got in zip(windows, together):
+        want = _one_execution(samples, start, end)
+        for name in ("channels", "count", "sum", "sumsq", "min", "max", "rough", "profile"):
+            assert np.array_equal(getattr(got, name), want[name], equal_nan=True), name
+        assert got.last_t == (int(samples.t[-1]) if len(samples) else NEVER)
+
+
+def _one_execution(samples: Samples, start: int, end: int) -> dict[str, np.ndarray]:
+    """The features of one execution, channel by channel with plain Python loops (the reference)."""
+    out: dict[str, list] = {k: [] for k in ("channels", "count", "sum", "sumsq", "min", "max", "rough", "profile")}
+    span = max(1, end - start)
+    for c in sorted(set(samples.ch.tolist())):
+        mine = samples.ch == c
+        t, v = samples.t[mine], samples.val[mine]
+        total = squares = 0.0
+        for x in v.tolist():
+            total += x
+            squares += x * x
+        second = [abs(v[i + 2] - 2 * v[i + 1] + v[i]) for i in range(len(v) - 2)]
+        rough = sum(second[1:], second[0]) / len(second) if second else np.nan
+        bins = np.minimum(((t - start) * PROFILE_BINS) // span, PROFILE_BINS - 1)
+        with np.errstate(invalid="ignore"):
+            profile = [sum(v[bins == b].tolist()) / np.count_nonzero(bins == b) if (bins == b).any() else np.nan for b in range(PROFILE_BINS)]
+        for name, value in (("channels", c), ("count", len(v)), ("sum", total), ("sumsq", squares), ("min", np.min(v)), ("max", np.max(v)),
+                            ("rough", rough), ("profile", profile)):
+            out[name].append(value)
+    arrays = {k: np.array(v, dtype=float) if k not in ("channels", "count") else np.array(v, dtype=int) for k, v in out.items()}
+    arrays["profile"] = arrays["profile"].reshape(-1, PROFILE_BINS)
+    return arrays

@@ -27,10 +27,13 @@ class StaticWindow(StreamDetector):
         self.window_ticks = window_ticks
         self.threshold = threshold
         self.floors = dict(floors or {})
+        self._floor: dict[tuple[int, str], float] = {}
 
     def feed(self, t: np.ndarray, v: np.ndarray, state: dict[str, Any], joint: int, parameter: str) -> list[Interval]:
         width = self.window_ticks * PAPER_TICK_MS
-        floor = float(floor_vector(self.floors, [(joint, parameter)])[0])
+        floor = self._floor.get((joint, parameter))
+        if floor is None:
+            floor = self._floor[joint, parameter] = float(floor_vector(self.floors, [(joint, parameter)])[0])
         if len(t) == 0:
             return []
         windows = (t // width).astype(np.int64)
@@ -38,7 +41,8 @@ class StaticWindow(StreamDetector):
         if state.get("w") is not None:
             windows = np.concatenate([[state["w"]] * len(state["values"]), windows])
             v = np.concatenate([np.asarray(state["values"], dtype=float), v])
-        ids, starts = np.unique(windows, return_index=True)
+        starts = np.flatnonzero(np.concatenate([[True], windows[1:] != windows[:-1]]))  # samples come in time order
+        ids = windows[starts]
         ends = np.append(starts[1:], len(windows))
         last = len(ids) - 1  # the newest window may still grow: it stays open in the state
         state["w"], state["values"] = int(ids[last]), v[starts[last] :].tolist()
@@ -52,26 +56,41 @@ class StaticWindow(StreamDetector):
         with np.errstate(invalid="ignore", divide="ignore"):
             score = np.where(adjacent, np.abs(means - prev_m) / np.maximum(np.abs(prev_m), floor), 0.0)
         flagged = score > self.threshold
-        out: list[Interval] = []
-        run = state.get("open")
-        for k in range(len(done)):
-            w = int(done[k])
-            if flagged[k]:
-                if run is not None and run[1] == w * width:
-                    run = [run[0], (w + 1) * width, max(run[2], float(score[k]))]
-                else:
-                    if run is not None:
-                        out.append(Interval(int(run[0]), int(run[1]), joint, parameter, float(run[2])))
-                    run = [w * width, (w + 1) * width, float(score[k])]
-            elif run is not None:
-                out.append(Interval(int(run[0]), int(run[1]), joint, parameter, float(run[2])))
-                run = None
+        out, run = _runs(done, score, flagged, width, state.get("open"), joint, parameter)
         # an interval stays open only while the next window can still continue it
         if run is not None and run[1] != int(ids[last]) * width:
             out.append(Interval(int(run[0]), int(run[1]), joint, parameter, float(run[2])))
             run = None
         state["open"], state["pw"], state["pm"] = run, int(done[-1]), float(means[-1])
         return out
+
+
+def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, run: list | None, joint: int,
+          parameter: str) -> tuple[list[Interval], list | None]:
+    """Consecutive flagged windows of ``done`` as intervals; the run still open after the last
+    window is returned, not emitted. ``run`` is the run left open by the previous call. A
+    flagged window always follows its previous window (the score of one after a gap is 0), so
+    runs are the runs of consecutive flagged positions."""
+    out: list[Interval] = []
+    f = np.flatnonzero(flagged)
+    continues = run is not None and len(f) > 0 and f[0] == 0 and run[1] == int(done[0]) * width
+    if run is not None and not continues:
+        out.append(Interval(int(run[0]), int(run[1]), joint, parameter, float(run[2])))
+        run = None
+    if not len(f):
+        return out, run
+    first = np.flatnonzero(np.concatenate([[True], f[1:] != f[:-1] + 1]))
+    last = np.append(first[1:], len(f)) - 1
+    top = np.maximum.reduceat(score[f], first)
+    lo, hi = done[f[first]] * width, (done[f[last]] + 1) * width
+    found = [[int(a), int(b), float(c)] for a, b, c in zip(lo.tolist(), hi.tolist(), top.tolist())]
+    if continues:
+        found[0] = [run[0], found[0][1], max(run[2], found[0][2])]
+    if f[-1] != len(done) - 1:  # the last run ended before the newest window
+        out.extend(Interval(a, b, joint, parameter, c) for a, b, c in found)
+        return out, None
+    out.extend(Interval(a, b, joint, parameter, c) for a, b, c in found[:-1])
+    return out, found[-1]
 
 
 @hookimpl

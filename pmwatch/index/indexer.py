@@ -396,8 +396,12 @@ class DeviceIndexer:
         if len(released):
             self.out.raw.append(released)
         # Once the sensing log has ended, no sample can still come for a closed execution.
-        while self.awaiting and (not self.has_sensing or sensing_ended or self.join.ready(self.awaiting[0].end_ms)):
-            self._finish(self.awaiting.pop(0))
+        done = 0
+        while done < len(self.awaiting) and (not self.has_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)):
+            done += 1
+        if done:
+            self._finish(self.awaiting[:done])
+            del self.awaiting[:done]
         keep_from = self.boundary_ms
         if self.motion is not None:
             keep_from = min(keep_from, self.motion.start_ms)
@@ -405,10 +409,14 @@ class DeviceIndexer:
             keep_from = min(keep_from, self.awaiting[0].motion.start_ms)
         self.join.discard_before(keep_from)
 
-    def _finish(self, closed: ClosedMotion) -> None:
+    def _finish(self, closed_motions: list[ClosedMotion]) -> None:
+        """Index closed motions whose samples are all released, with their features."""
+        windows = [(self.join.take(c.motion.start_ms, c.end_ms), c.motion.start_ms, c.end_ms) for c in closed_motions]
+        for closed, (samples, _, _), feats in zip(closed_motions, windows, features(windows)):
+            self._finish_one(closed, samples, feats)
+
+    def _finish_one(self, closed: ClosedMotion, samples: Samples, feats: Features) -> None:
         m = closed.motion
-        samples = self.join.take(m.start_ms, closed.end_ms)
-        feats = features(samples, m.start_ms, closed.end_ms)
         end = closed.end_ms
         if closed.truncated:
             end = max(m.start_ms, m.last_op_ms, feats.last_t)

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pmwatch.channels import by_channel
 from pmwatch.parse.sensing import Samples
 
 NEVER = np.iinfo(np.int64).min // 4
@@ -40,39 +41,68 @@ class Features:
     last_t: int  # time of the PMI's last sample, NEVER if it has none
 
 
-def features(samples: Samples, start: int, end: int, bins: int = PROFILE_BINS) -> Features:
-    """The statistics of ``samples`` (in time order, within [start, end)) per channel present."""
-    if len(samples) == 0:
+def features(windows: list[tuple[Samples, int, int]], bins: int = PROFILE_BINS) -> list[Features]:
+    """The statistics of each PMI's ``samples`` (in time order, within [start, end)) per channel
+    present, for several PMIs with one pass of numpy calls over all their samples.
+
+    Samples are keyed by (PMI, channel); every sum adds a key's samples in their time order, so
+    each PMI's numbers are those of computing it alone."""
+    out: list[Features | None] = [None] * len(windows)
+    filled = [i for i, (s, _, _) in enumerate(windows) if len(s)]
+    for i in set(range(len(windows))) - set(filled):
         empty = np.empty(0)
-        return Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins)), NEVER)
-    size = int(samples.ch.max()) + 1
-    count = np.bincount(samples.ch, minlength=size)
-    present = np.flatnonzero(count)
-    total = np.bincount(samples.ch, weights=samples.val, minlength=size)
-    squares = np.bincount(samples.ch, weights=samples.val * samples.val, minlength=size)
-    lo = np.full(size, np.inf)
-    hi = np.full(size, -np.inf)
-    np.minimum.at(lo, samples.ch, samples.val)
-    np.maximum.at(hi, samples.ch, samples.val)
+        out[i] = Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins)), NEVER)
+    if filled:
+        parts = [windows[i] for i in filled]
+        for i, feats in zip(filled, _features_of(parts, bins)):
+            out[i] = feats
+    return out  # type: ignore[return-value]
+
+
+def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Features]:
+    """:func:`features` of PMIs that all have samples."""
+    n = len(windows)
+    lengths = np.array([len(s) for s, _, _ in windows])
+    pmi = np.repeat(np.arange(n), lengths)
+    t = np.concatenate([s.t for s, _, _ in windows])
+    ch = np.concatenate([s.ch for s, _, _ in windows])
+    val = np.concatenate([s.val for s, _, _ in windows])
+    size = int(ch.max()) + 1
+    key = pmi * size + ch
+    count = np.bincount(key, minlength=n * size).reshape(n, size)
+    total = np.bincount(key, weights=val, minlength=n * size).reshape(n, size)
+    squares = np.bincount(key, weights=val * val, minlength=n * size).reshape(n, size)
+    # the samples of each key together, in time order: extremes per key, and roughness
+    order = by_channel(key)
+    k_sorted, v_sorted = key[order], val[order]
+    firsts = np.flatnonzero(np.concatenate([[True], k_sorted[1:] != k_sorted[:-1]]))
+    lo = np.full(n * size, np.inf)
+    hi = np.full(n * size, -np.inf)
+    with np.errstate(invalid="ignore"):  # a NaN is its key's extreme
+        lo[k_sorted[firsts]] = np.minimum.reduceat(v_sorted, firsts)
+        hi[k_sorted[firsts]] = np.maximum.reduceat(v_sorted, firsts)
+    second = v_sorted[2:] - 2 * v_sorted[1:-1] + v_sorted[:-2]
+    same = k_sorted[2:] == k_sorted[:-2]
+    n_rough = np.bincount(k_sorted[2:][same], minlength=n * size)
+    s_rough = np.bincount(k_sorted[2:][same], weights=np.abs(second[same]), minlength=n * size)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan).reshape(n, size)
     # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins
-    span = max(1, end - start)
-    b = np.minimum(((samples.t - start) * bins) // span, bins - 1).astype(np.int64)
-    cell = samples.ch.astype(np.int64) * bins + b
-    n_cell = np.bincount(cell, minlength=size * bins).reshape(size, bins)
-    s_cell = np.bincount(cell, weights=samples.val, minlength=size * bins).reshape(size, bins)
+    start = np.array([w[1] for w in windows], np.int64)
+    span = np.maximum(1, np.array([w[2] for w in windows], np.int64) - start)
+    b = np.minimum(((t - start[pmi]) * bins) // span[pmi], bins - 1).astype(np.int64)
+    cell = key.astype(np.int64) * bins + b
+    n_cell = np.bincount(cell, minlength=n * size * bins).reshape(n, size, bins)
+    s_cell = np.bincount(cell, weights=val, minlength=n * size * bins).reshape(n, size, bins)
     with np.errstate(invalid="ignore", divide="ignore"):
         profile = s_cell / n_cell
-    # roughness: consecutive samples of each channel, in time order
-    order = np.argsort(samples.ch, kind="stable")
-    ch, val = samples.ch[order], samples.val[order]
-    second = val[2:] - 2 * val[1:-1] + val[:-2]
-    same = (ch[2:] == ch[:-2]) if len(ch) > 2 else np.zeros(0, bool)
-    n_rough = np.bincount(ch[2:][same], minlength=size) if len(ch) > 2 else np.zeros(size, np.int64)
-    s_rough = np.bincount(ch[2:][same], weights=np.abs(second[same]), minlength=size) if len(ch) > 2 else np.zeros(size)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
-    return Features(present.astype(np.int32), count[present], total[present], squares[present], lo[present], hi[present],
-                    rough[present], profile[present], int(samples.t[-1]))
+    lo, hi = lo.reshape(n, size), hi.reshape(n, size)
+    out = []
+    for i, (s, _, _) in enumerate(windows):
+        present = np.flatnonzero(count[i])
+        out.append(Features(present.astype(np.int32), count[i, present], total[i, present], squares[i, present], lo[i, present],
+                            hi[i, present], rough[i, present], profile[i, present], int(s.t[-1])))
+    return out
 
 
 @dataclass
@@ -108,8 +138,8 @@ class SampleJoin:
             self.released_upto = max(self.released_upto, limit)
             return Samples.empty()
         pending = Samples.concat(self.pending)
-        order = np.argsort(pending.t, kind="stable")
-        pending = pending.take(order)
+        if (pending.t[1:] < pending.t[:-1]).any():  # usually in order already
+            pending = pending.take(np.argsort(pending.t, kind="stable"))
         cut = int(np.searchsorted(pending.t, limit, side="right"))
         out = pending.take(slice(0, cut))
         rest = pending.take(slice(cut, None))
