@@ -7,6 +7,7 @@ import platform
 import re
 import subprocess
 import sys
+import threading
 import time
 from datetime import UTC, datetime
 from pathlib import Path
@@ -51,18 +52,48 @@ def bare_expat(logdir: Path) -> float:
 
 
 def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[float, float, int]:
-    """Run ``cmd``; return its wall time (s), its peak RSS (MB) and its exit status."""
+    """Run ``cmd``; return its wall time (s), its peak RSS (MB) and its exit status.
+
+    The peak RSS is that of the child and its own children together (pmwatch may read in a second
+    process), sampled every 20 ms, and at least the child's own peak (exact, from the kernel)."""
     started = time.perf_counter()
     child = subprocess.Popen(cmd, stdout=stdout)
+    peak = [0.0]
+    done = threading.Event()
+    sampler = threading.Thread(target=_sample_tree_rss, args=(child.pid, peak, done), daemon=True)
+    sampler.start()
     _, status, usage = os.wait4(child.pid, 0)
     elapsed = time.perf_counter() - started
+    done.set()
+    sampler.join()
     child.returncode = os.waitstatus_to_exitcode(status)
-    return elapsed, usage.ru_maxrss / 1024, child.returncode  # ru_maxrss is in KiB on Linux
+    return elapsed, max(usage.ru_maxrss / 1024, peak[0]), child.returncode  # ru_maxrss is in KiB on Linux
 
 
-def once(logdir: Path, store: Path) -> tuple[float, float]:
+def _sample_tree_rss(pid: int, peak: list[float], done: threading.Event) -> None:
+    while not done.wait(0.02):
+        peak[0] = max(peak[0], tree_rss_mb(pid))
+
+
+def tree_rss_mb(pid: int) -> float:
+    """Resident memory (MB) of a process and all its descendants now."""
+    total, todo = 0, [pid]
+    while todo:
+        p = todo.pop()
+        try:
+            status = Path(f"/proc/{p}/status").read_text()
+            total += next((int(line.split()[1]) for line in status.splitlines() if line.startswith("VmRSS:")), 0)
+            for task in os.listdir(f"/proc/{p}/task"):
+                todo.extend(int(c) for c in Path(f"/proc/{p}/task/{task}/children").read_text().split())
+        except (FileNotFoundError, ProcessLookupError, ValueError):
+            continue
+    return total / 1024
+
+
+def once(logdir: Path, store: Path, config: Path | None = None) -> tuple[float, float]:
     """``pmwatch LOGDIR --once`` from an empty store: wall time (s) and peak RSS (MB)."""
-    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store)])
+    extra = ["--config", str(config)] if config is not None else []
+    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store), *extra])
     if code not in (0, 1, 2):  # 1 and 2: new anomalies (docs/operations.md); 3: could not run
         raise SystemExit(f"pmwatch --once failed with exit status {code}")
     return elapsed, rss

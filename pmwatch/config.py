@@ -54,6 +54,7 @@ RANGES: dict[str, Range] = {
     "ingest.chunk_bytes": Range(4096, 1 << 30),
     "ingest.commit_interval_s": Range(0.05, 3600),
     "ingest.commit_bytes": Range(1 << 20),
+    "ingest.reader_process_bytes": Range(0),
     "ingest.poll_interval_s": Range(0.01, 3600),
     "ingest.close_inactive_s": Range(1),
     "ingest.lock_wait_s": Range(0, 3600),

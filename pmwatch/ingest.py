@@ -9,13 +9,14 @@ indexer must hold while it waits for the slower one.
 from __future__ import annotations
 
 import json
+import os
 import re
+import sys
 import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
-from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -32,10 +33,11 @@ from pmwatch.errors import PmwatchError
 from pmwatch.index.faults import FaultCollector
 from pmwatch.index.indexer import DeviceIndexer, Outbox
 from pmwatch.index.join import PROFILE_BINS, Features
-from pmwatch.parse.bulk import Block, BulkReader, record_count
 from pmwatch.parse.operation import SECTION_IDENTIFIERS, OpEvent, op_event
 from pmwatch.parse.rules import MessageRules
-from pmwatch.parse.sensing import RECORD_TAGS, Samples, SensingDecoder, layout
+from pmwatch.parse.sensing import Samples
+from pmwatch.parse.sensing_reader import Parsed, SensingFile
+from pmwatch.parse.workers import InlineReaders, ProcessReaders, ReaderLost, SensingReaders
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, ProblemLog
 from pmwatch.store import Store
@@ -77,7 +79,7 @@ class DevicePipeline:
         self.streams: list[Stream] = []
         self.tick_ms = 10
         self._readers: dict[str, RecordStream] = {}
-        self._decoders: dict[str, SensingDecoder] = {}
+        self.sensing: SensingReaders = InlineReaders()  # the readers of its sensing files (set by Ingest)
         self.read_bytes = 0
         self.bytes_since_commit = 0
         self.records = 0
@@ -220,8 +222,14 @@ class DevicePipeline:
 
     def _next(self, follower: Follower, kind: str) -> Stream | None:
         """The oldest stream of ``kind`` with bytes to read. A newer one is never read while an
-        older one's state is unknown (renamed since the last scan): that waits for a rescan."""
-        for s in self.ordered(kind):
+        older one's state is unknown (renamed since the last scan): that waits for a rescan.
+        A sensing stream with chunks in flight comes first: at most one has any at a time."""
+        streams = self.ordered(kind)
+        if kind == SENSING:
+            busy = next((s for s in streams if self.sensing.pending(s.key)), None)
+            if busy is not None:
+                return busy
+        for s in streams:
             unread = follower.has_unread(s)
             if unread is None:
                 self.need_scan = True
@@ -230,27 +238,23 @@ class DevicePipeline:
                 return s
         return None
 
-    def _reader(self, s: Stream) -> RecordStream:
+    def _read(self, follower: Follower, s: Stream, chunk: int) -> int:
+        """Read the next chunk of ``s`` and index what it completes; returns the bytes used."""
+        return self._read_operation(follower, s, chunk) if s.kind == OPERATION else self._read_sensing(follower, s, chunk)
+
+    def _read_operation(self, follower: Follower, s: Stream, chunk: int) -> int:
         reader = self._readers.get(s.key)
         if reader is None or s.moved:
             s.moved = False
-            tags = ("DataFrame",) if s.kind == OPERATION else RECORD_TAGS
             header = s.header if s.committed > 0 else None
-            bulk = BulkReader(partial(layout, device=self.device), self.max_record) if s.kind == SENSING else None
-            reader = RecordStream(s.rel, tags, header=header, offset=s.committed, max_record_bytes=self.max_record, damaged=s.damaged, bulk=bulk)
+            reader = RecordStream(s.rel, ("DataFrame",), header=header, offset=s.committed, max_record_bytes=self.max_record, damaged=s.damaged)
             self._readers[s.key] = reader
             s.rewind()
-        return reader
-
-    def _read(self, follower: Follower, s: Stream, chunk: int) -> int:
-        reader = self._reader(s)
         data = follower.read(s, chunk)
         if not data:
             return 0
-        self.read_bytes += len(data)
-        self.bytes_since_commit += len(data)
-        if s.committed == 0 and _UNSUPPORTED_ENCODING.search(s.header):
-            self._refuse(s, "the file is not in an ASCII-compatible encoding (UTF-8 expected)")
+        self._count_read(len(data))
+        if self._refused_encoding(s):
             return len(data)
         try:
             records, skipped = reader.feed(data)
@@ -259,17 +263,80 @@ class DevicePipeline:
             return len(data)
         for k in skipped:
             self.problems.add(Problem("skipped_record", s.rel, k.start, f"{k.reason}; skipped {k.end - k.start} bytes to the next record"))
-        self.records += record_count(records)
-        if s.kind == OPERATION:
-            self._operation(s, records)
-        else:
-            self._sensing(s, records)
+        self.records += len(records)
+        self._operation(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished
+        self._after_read()
+        return len(data)
+
+    def _read_sensing(self, follower: Follower, s: Stream, chunk: int) -> int:
+        """Hand the sensing reader of ``s`` up to its depth of chunks, then use the oldest result.
+        A stream that moved has what is in flight used first, then is read again from its
+        committed offset by a new reader."""
+        readers = self.sensing
+        if not readers.pending(s.key):
+            if s.moved or not readers.is_open(s.key):
+                s.moved = False
+                header = s.header if s.committed > 0 else None
+                start = SensingFile(s.rel, self.device, header, s.committed, s.damaged, self._tick_of(s), self.max_record, tuple(self.channels.keys))
+                readers.open(s.key, self.device, start)
+                s.rewind()
+            if self._refused_encoding(s):
+                data = follower.read(s, chunk)
+                self._count_read(len(data))
+                return len(data)
+        while not s.moved and readers.pending(s.key) < readers.depth:
+            data = follower.read(s, chunk)
+            if not data:
+                break
+            readers.submit(s.key, data)
+        if not readers.pending(s.key):
+            return 0
+        return self._use_sensing(s, readers.take(s.key))
+
+    def _use_sensing(self, s: Stream, parsed: Parsed) -> int:
+        """Index what a chunk of ``s`` gave; returns its bytes."""
+        self._count_read(parsed.size)
+        if s.refused:
+            return parsed.size  # chunks read before the file was refused
+        if parsed.refused:
+            self._refuse(s, parsed.refused)
+            return parsed.size
+        for key in parsed.new_channels:
+            self.channels.id(*key)
+        for p in parsed.problems:
+            self.problems.add(p)
+        self.records += parsed.records
+        self.samples_read += len(parsed.samples)
+        late = self.indexer.add_samples(parsed.samples)
+        if late:
+            self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
+                                      f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)
+        s.committed, s.damaged, s.finished = parsed.committed, parsed.broken, parsed.finished
+        self._after_read()
+        return parsed.size
+
+    def drain(self) -> None:
+        """Use every sensing chunk still in flight (before a commit, or before readers change)."""
+        for s in self.streams:
+            while self.sensing.pending(s.key):
+                self._use_sensing(s, self.sensing.take(s.key))
+
+    def _count_read(self, size: int) -> None:
+        self.read_bytes += size
+        self.bytes_since_commit += size
+
+    def _refused_encoding(self, s: Stream) -> bool:
+        """Refuse a file (before its first record) that is not in an ASCII-compatible encoding."""
+        if s.committed == 0 and not s.refused and _UNSUPPORTED_ENCODING.search(s.header):
+            self._refuse(s, "the file is not in an ASCII-compatible encoding (UTF-8 expected)")
+        return bool(s.refused)
+
+    def _after_read(self) -> None:
         self.indexer.advance(sensing_ended=self.sensing_ended())
         self._hand_on()
         if self._raw_pending > RAW_FLUSH_SAMPLES:
             self._stage_raw()
-        return len(data)
 
     def _new(self, name: str) -> list:
         """Rows of the indexer's outbox not yet handed to detection."""
@@ -402,21 +469,6 @@ class DevicePipeline:
     def _fault_op(self, event: OpEvent, row: dict | None) -> None:
         self.faults.op(event, row["event_idx"] if row else None, row["pmi_idx"] if row else None)
 
-    def _sensing(self, s: Stream, records: list) -> None:
-        decoder = self._decoders.get(s.key)
-        if decoder is None:
-            decoder = self._decoders[s.key] = SensingDecoder(s.rel, self.device, self._tick_of(s), self.channels)
-        samples, problems = decoder.decode(records)
-        self.samples_read += len(samples)
-        for p in problems:
-            self.problems.add(p)
-        late = self.indexer.add_samples(samples)
-        if late:
-            last = records[-1] if records else None
-            offset = 0 if last is None else last.last_start if isinstance(last, Block) else last.start
-            self.problems.add(Problem("late_sample", s.rel, offset,
-                                      f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)
-
     # --- committing --------------------------------------------------------------------------------------
     def _stage_raw(self) -> None:
         out = self.indexer.out
@@ -433,9 +485,12 @@ class DevicePipeline:
     def commit(self, follower: Follower, raw_days: int) -> None:
         """Seal everything indexed since the last commit, then the checkpoint."""
         out = self.indexer.out
+        self.drain()
         self._hand_on()
         if self.engine is not None and self.engine.settle_due:
-            self.judge()  # settled groups leave memory before the checkpoint records them
+            # settled groups leave memory before the checkpoint records them; the rest is
+            # judged by the next judge() (a live round, or the end of a --once run)
+            self.changes.extend(self.engine.run(settle_only=True))
         self._stage_raw()
         self._stage_detection()
         for name in _ROW_TABLES:
@@ -503,11 +558,10 @@ class DevicePipeline:
     def files(self, follower: Follower) -> list[dict[str, Any]]:
         out = []
         for s in sorted(self.streams, key=lambda s: (s.kind, self._order(s))):
-            reader = self._readers.get(s.key)
             out.append({
                 "path": s.rel, "kind": s.kind, "committed_bytes": s.committed, "size": s.size if not s.compressed else None,
                 "compressed": s.compressed, "complete": s.finished, "refused": s.refused or None, "present": s.attached,
-                "pending_bytes": reader.pending_bytes if reader else 0,
+                "pending_bytes": max(0, s.read_pos - s.committed) if not s.refused else 0,
             })
         return out
 
@@ -667,6 +721,8 @@ class Ingest:
         self.raw_days = int(config.get("retention.raw_days"))
         self.settle_after_runs = settle_after_runs
         self.following = False  # follow() runs: verdict changes are read as they come
+        self.sensing: SensingReaders = InlineReaders()  # every device's sensing readers
+        self._starting: ProcessReaders | None = None  # a second process, until it has started
         for name in store.devices():
             self._pipeline(name)
 
@@ -675,6 +731,7 @@ class Ingest:
         if p is None:
             p = self.pipelines[device] = DevicePipeline(device, self.config, self.rules, self.store.device(device), self.detectors,
                                                         self.settle_after_runs)
+            p.sensing = self.sensing
             persisted = p.load()
             self.follower.restore(persisted)
             for d in persisted:
@@ -699,18 +756,54 @@ class Ingest:
         limit = budget if budget is not None else 1 << 62
         while total < limit:
             step = 0
-            for p in list(self.pipelines.values()):
-                step += p.pump(self.follower, self.chunk, min(self.chunk * 4, limit - total))
-                if p.bytes_since_commit >= self.commit_bytes:
-                    p.commit(self.follower, self.raw_days)
-                    if not self.following:
-                        p.changes.clear()  # nobody reads the verdict changes of a --once run
+            self._take_up_reader_process()
+            try:
+                for p in list(self.pipelines.values()):
+                    step += p.pump(self.follower, self.chunk, min(self.chunk * 4, limit - total))
+                    if p.bytes_since_commit >= self.commit_bytes:
+                        p.commit(self.follower, self.raw_days)
+                        if not self.following:
+                            p.changes.clear()  # nobody reads the verdict changes of a --once run
+            except ReaderLost as exc:
+                print(f"pmwatch: {exc}; reading on in this process", file=sys.stderr)
+                self._read_sensing_with(InlineReaders())
+                continue
             total += step
             if on_progress is not None and step:
                 on_progress(step)
             if not step:
                 break
         return total
+
+    def _read_sensing_with(self, readers: SensingReaders) -> None:
+        """Read sensing files with ``readers`` from now on. What the old ones had in flight is
+        dropped unused: each file is read again from its committed offset."""
+        old, self.sensing = self.sensing, readers
+        for p in self.pipelines.values():
+            p.sensing = readers
+        old.close()
+
+    def _take_up_reader_process(self) -> None:
+        """Read with the second process once it has started; until then reading goes on here."""
+        starting = self._starting
+        if starting is None or any(s.damaged for s in self.follower.streams.values() if s.kind == SENSING):
+            return  # a reader resuming inside damage would not report it (as after a restart): wait
+        try:
+            if not starting.ready():
+                return
+        except ReaderLost as exc:
+            print(f"pmwatch: {exc}; reading on in this process", file=sys.stderr)
+            starting.close()
+        else:
+            self._read_sensing_with(starting)
+        self._starting = None
+
+    def _reader_process_pays(self) -> bool:
+        """Is the unread sensing backlog large enough for a second process, and is there a
+        second core to run it on?"""
+        least = int(self.config.get("ingest.reader_process_bytes"))
+        backlog = sum(max(0, s.size - s.read_pos) for s in self.follower.streams.values() if s.kind == SENSING and s.readable)
+        return least > 0 and backlog >= least and len(os.sched_getaffinity(0)) > 1
 
     def commit(self) -> None:
         for p in self.pipelines.values():
@@ -719,7 +812,19 @@ class Ingest:
     def run_once(self, on_progress: Callable[[int], None] | None = None) -> None:
         """Ingest everything present now, judge, then commit."""
         self.scan()
-        self.pump(on_progress=on_progress)
+        if self._reader_process_pays():
+            try:
+                self._starting = ProcessReaders()
+            except OSError as exc:
+                print(f"pmwatch: cannot start a reading process ({exc}); reading in this process", file=sys.stderr)
+        try:
+            self.pump(on_progress=on_progress)
+        finally:
+            if self._starting is not None:
+                self._starting.close()
+                self._starting = None
+            if isinstance(self.sensing, ProcessReaders):
+                self._read_sensing_with(InlineReaders())
         self.judge()
         self.commit()
 
@@ -799,5 +904,6 @@ class Ingest:
                 p.judge()
 
     def close(self) -> None:
+        self.sensing.close()
         self.follower.close_all()
 

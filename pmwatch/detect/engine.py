@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from pmwatch.channels import by_channel
 from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
 from pmwatch.errors import PmwatchError
@@ -178,7 +179,7 @@ class DetectionEngine:
         found: list[tuple[str, Interval]] = []
         if not self.stream_detectors or len(t) == 0:
             return found
-        order = np.argsort(ch, kind="stable")
+        order = by_channel(ch)
         ch_sorted = ch[order]
         edges = np.flatnonzero(np.diff(ch_sorted)) + 1
         for lo, hi in zip(np.concatenate([[0], edges]), np.concatenate([edges, [len(ch_sorted)]])):
@@ -278,8 +279,9 @@ class DetectionEngine:
             group = self._built[g] = self._build(g)
         return group
 
-    def run(self) -> list[Change]:
-        """Judge what changed and settle what is due; return every PMI verdict first made or changed."""
+    def run(self, settle_only: bool = False) -> list[Change]:
+        """Settle what is due and judge what changed (``settle_only``: leave that for the next
+        run); return every PMI verdict first made or changed."""
         changes: list[Change] = []
         while self._to_settle:
             run = self._to_settle.pop(0)
@@ -289,6 +291,8 @@ class DetectionEngine:
                 self._dirty.difference_update(groups)
                 changes += self._judge(set(groups), members)
             self._settle(run, groups)
+        if settle_only:
+            return changes
         dirty = self._dirty & self.groups.keys()
         self._dirty = set()
         if dirty:

@@ -1,0 +1,243 @@
+"""Where sensing files are read: in this process, or in a second one while this one indexes.
+
+Reading a sensing log (records, numbers, samples) is independent of everything after it, and it
+is a third of a backlog's time. :class:`ProcessReaders` runs the :class:`SensingReader` of every
+sensing file in a second process (another core) and keeps ``depth`` chunks of each in flight,
+so the second chunk is read while the first is indexed. :class:`InlineReaders` reads each chunk
+when it is handed over, in this process. Both answer the same chunks with the same
+:class:`Parsed` results in the same order; only when the work is done differs.
+
+Chunks go to the worker over one pipe and results come back over another; a thread in the
+worker takes chunks off the pipe as they come, so neither side ever waits on a full pipe while
+the other waits on it. The worker ends when the pipe closes (this process exited or was killed).
+If it fails, :class:`ReaderLost` is raised before anything of the lost chunks was used: the
+caller reads them again from its committed offsets, in this process.
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import subprocess
+import sys
+import threading
+import traceback
+from collections import defaultdict, deque
+from multiprocessing.connection import Connection
+from pathlib import Path
+from typing import Protocol
+
+from pmwatch.channels import Channels
+from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
+
+
+class ReaderLost(Exception):
+    """The reading process failed; the chunks still in flight are lost (see the module docstring)."""
+
+
+class SensingReaders(Protocol):
+    """Readers of a set of sensing files, keyed by stream; results come back in order per key."""
+
+    depth: int
+
+    def open(self, key: str, device: str, start: SensingFile) -> None: ...
+
+    def is_open(self, key: str) -> bool: ...
+
+    def submit(self, key: str, data: bytes) -> None: ...
+
+    def pending(self, key: str) -> int: ...
+
+    def take(self, key: str) -> Parsed: ...
+
+    def close(self) -> None: ...
+
+
+class _Readers:
+    """The readers themselves and each device's channel numbering (shared by its files)."""
+
+    def __init__(self) -> None:
+        self.readers: dict[str, SensingReader] = {}
+        self.channels: dict[str, Channels] = {}
+
+    def open(self, key: str, device: str, start: SensingFile) -> None:
+        self.readers[key] = SensingReader(start, self.channels.setdefault(device, Channels()))
+
+    def feed(self, key: str, data: bytes) -> Parsed:
+        return self.readers[key].feed(data)
+
+
+class InlineReaders:
+    """Reads each chunk in this process, at once."""
+
+    depth = 1
+
+    def __init__(self) -> None:
+        self._readers = _Readers()
+        self._done: dict[str, deque[Parsed]] = defaultdict(deque)
+
+    def open(self, key: str, device: str, start: SensingFile) -> None:
+        self._readers.open(key, device, start)
+
+    def is_open(self, key: str) -> bool:
+        return key in self._readers.readers
+
+    def submit(self, key: str, data: bytes) -> None:
+        self._done[key].append(self._readers.feed(key, data))
+
+    def pending(self, key: str) -> int:
+        return len(self._done[key])
+
+    def take(self, key: str) -> Parsed:
+        return self._done[key].popleft()
+
+    def close(self) -> None:
+        self._readers = _Readers()
+        self._done.clear()
+
+
+class ProcessReaders:
+    """Reads in a second process, ``depth`` chunks of each file ahead of their use.
+
+    The worker is a fresh interpreter (``python -m pmwatch.parse.workers``), not a fork or a
+    multiprocessing spawn: it imports only what reading needs, whatever the parent's main module
+    is. Raises ``OSError`` if it cannot be started."""
+
+    depth = 2
+
+    def __init__(self) -> None:
+        inbox, requests = os.pipe()
+        results, outbox = os.pipe()
+        try:
+            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox), str(outbox)], pass_fds=(inbox, outbox),
+                                             stdin=subprocess.DEVNULL, env=_same_pmwatch(), start_new_session=True)  # Ctrl-C is the parent's
+        except OSError:
+            for fd in (inbox, requests, results, outbox):
+                os.close(fd)
+            raise
+        os.close(inbox)
+        os.close(outbox)
+        self._requests, self._results = Connection(requests, readable=False), Connection(results, writable=False)
+        self._ready = False  # the worker said it has started
+        self._open: set[str] = set()
+        self._sent: deque[str] = deque()  # keys of the chunks sent, oldest first
+        self._in_flight: dict[str, int] = defaultdict(int)
+        self._done: dict[str, deque[Parsed]] = defaultdict(deque)
+
+    @property
+    def pid(self) -> int:
+        return self._process.pid
+
+    def ready(self) -> bool:
+        """Has the worker started (imported what it needs)? Does not wait."""
+        while not self._ready and self._results.poll():
+            self._receive()
+        return self._ready
+
+    def open(self, key: str, device: str, start: SensingFile) -> None:
+        self._send(("open", key, device, start))
+        self._open.add(key)
+
+    def is_open(self, key: str) -> bool:
+        return key in self._open
+
+    def submit(self, key: str, data: bytes) -> None:
+        self._send(("feed", key))
+        try:
+            self._requests.send_bytes(data)
+        except OSError as exc:
+            raise self._lost("stopped") from exc
+        self._sent.append(key)
+        self._in_flight[key] += 1
+
+    def pending(self, key: str) -> int:
+        return self._in_flight[key] + len(self._done[key])
+
+    def take(self, key: str) -> Parsed:
+        while not self._done[key]:
+            self._receive()
+        return self._done[key].popleft()
+
+    def close(self) -> None:
+        self._requests.close()
+        try:
+            self._process.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            self._process.kill()
+            self._process.wait()
+        self._results.close()
+
+    def _send(self, message: tuple) -> None:
+        try:
+            self._requests.send(message)
+        except OSError as exc:
+            raise self._lost("stopped") from exc
+
+    def _receive(self) -> None:
+        try:
+            status, value = self._results.recv()
+        except (EOFError, OSError):
+            raise self._lost("stopped") from None
+        if status == "ready":
+            self._ready = True
+            return
+        key = self._sent.popleft()
+        self._in_flight[key] -= 1
+        if status != "ok":
+            raise ReaderLost(f"the reading process failed (an internal error, please report it):\n{value}")
+        self._done[key].append(value)
+
+    def _lost(self, what: str) -> ReaderLost:
+        try:
+            code: int | None = self._process.wait(timeout=1)
+        except subprocess.TimeoutExpired:
+            code = None
+        return ReaderLost(f"the reading process {what}" + (f" (exit status {code})" if code is not None else ""))
+
+
+def _same_pmwatch() -> dict[str, str]:
+    """The environment of the worker: it imports this very pmwatch, wherever that came from."""
+    here = str(Path(__file__).resolve().parents[2])
+    paths = [here, *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
+
+
+def serve(inbox: Connection, outbox: Connection) -> None:
+    """The worker: answer every chunk with its :class:`Parsed`, until ``inbox`` closes."""
+    arrived: queue.SimpleQueue = queue.SimpleQueue()
+    threading.Thread(target=_take_requests, args=(inbox, arrived), daemon=True).start()
+    readers = _Readers()
+    outbox.send(("ready", None))
+    while (message := arrived.get()) is not None:
+        try:
+            if message[0] == "open":
+                readers.open(*message[1:])
+                continue
+            result: tuple[str, object] = ("ok", readers.feed(message[1], message[2]))
+        except Exception:  # noqa: BLE001 - the parent raises it as ReaderLost and reads on itself
+            result = ("error", traceback.format_exc())
+        try:
+            outbox.send(result)
+        except OSError:  # the parent has gone
+            return
+    outbox.close()
+
+
+def _main(argv: list[str]) -> None:
+    serve(Connection(int(argv[0]), writable=False), Connection(int(argv[1]), readable=False))
+
+
+def _take_requests(inbox: Connection, arrived: queue.SimpleQueue) -> None:
+    """Move requests (a feed's bytes follow it) from the pipe to the worker's queue."""
+    try:
+        while True:
+            message = inbox.recv()
+            if message[0] == "feed":
+                message = (*message, inbox.recv_bytes())
+            arrived.put(message)
+    except (EOFError, OSError):
+        arrived.put(None)
+
+
+if __name__ == "__main__":
+    _main(sys.argv[1:])

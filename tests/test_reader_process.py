@@ -1,0 +1,142 @@
+"""Sensing logs read in a second process give the store and verdicts of reading them here."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from faultkit import differences, store_content, verdict_view
+from helpers import make_ingest, run_once
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from pmwatch.ingest import Ingest
+from pmwatch.parse.workers import ProcessReaders
+from pmwatch.report import summary
+from pmwatch.sim import SimOptions, simulate
+
+HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n'
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory) -> Path:
+    """Two days of a robot in both sensing shapes' worth of trouble: several sensing files,
+    power losses, faults, a damaged stretch of frames and a file that must be refused."""
+    out = tmp_path_factory.mktemp("logs")
+    simulate(out, SimOptions(seed=29, days=2, boots_per_day=(2, 2), runs_per_boot=(1, 2), iterations=(2, 3),
+                             power_loss_rate=0.5, fault_rate=0.1))
+    sensing = sorted(out.glob("SensingData-*.xml"))
+    assert len(sensing) >= 2
+    data = bytearray(sensing[0].read_bytes())
+    at = data.index(b"<Frame ", len(data) // 3)
+    data[at + 1 : at + 40] = b"#" * 39  # not well-formed: skipped to the next record
+    sensing[0].write_bytes(bytes(data))
+    (out / "SensingData-2020-05-21.xml").write_bytes(HEAD + b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData device="1" tickUnit="10ms">\n'
+                                                      + b'  <Frame tick="159004800000"><Pose x="&a;"/></Frame>\n' * 20)
+    return out
+
+
+@pytest.fixture(scope="module")
+def here(logs, tmp_path_factory) -> tuple[dict, dict]:
+    """Store content and verdicts of reading everything in this process."""
+    store = tmp_path_factory.mktemp("here") / "store"
+    doc = run_once(logs, store, ingest__reader_process_bytes=0)
+    return store_content(store), verdict_view(doc)
+
+
+def _process_run(logs: Path, store: Path, chunk: int, steps: list[tuple[int, str]]) -> Ingest:
+    """An ingest reading sensing in a second process in ``chunk``-byte chunks, pumped and
+    committed as ``steps`` say, then to the end."""
+    ingest = make_ingest(logs, store)
+    ingest.scan()
+    ingest._read_sensing_with(ProcessReaders())
+    ingest.chunk = chunk
+    for budget, then in steps:
+        ingest.pump(budget=budget)
+        if then == "commit":
+            ingest.commit()
+    ingest.pump()
+    ingest.judge()
+    ingest.commit()
+    return ingest
+
+
+def test_once_reads_a_large_backlog_in_a_second_process_with_the_same_result(logs, here, tmp_path, monkeypatch):
+    started = []
+    original = ProcessReaders.__init__
+
+    def spy(self):
+        original(self)
+        started.append(self.pid)
+
+    monkeypatch.setattr(ProcessReaders, "__init__", spy)
+    store = tmp_path / "store"
+    doc = run_once(logs, store, ingest__reader_process_bytes=1)
+    assert len(started) == 1
+    assert differences(store_content(store), here[0]) == []
+    assert verdict_view(doc) == here[1]
+    problems = doc["devices"][0]["problems"]
+    assert problems["skipped_record"] >= 1 and problems["refused_file"] == 1
+
+
+def test_a_small_backlog_is_read_here(logs, tmp_path, monkeypatch):
+    monkeypatch.setattr(ProcessReaders, "__init__", lambda self: pytest.fail("a second process was started"))
+    run_once(logs, tmp_path / "store", ingest__reader_process_bytes=1 << 40)
+
+
+@settings(max_examples=5, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.integers(4096, 400_000), st.lists(st.tuples(st.integers(1, 3_000_000), st.sampled_from(["go", "commit"])), max_size=6))
+def test_chunks_in_flight_across_commits_change_nothing(logs, here, tmp_path_factory, chunk, steps):
+    store = tmp_path_factory.mktemp("chunked") / "store"
+    ingest = _process_run(logs, store, chunk, steps)
+    try:
+        assert differences(store_content(store), here[0]) == []
+        assert verdict_view(summary(ingest)) == here[1]
+    finally:
+        ingest.close()
+
+
+def test_a_killed_reader_process_is_replaced_by_reading_here(logs, here, tmp_path, capfd):
+    store = tmp_path / "store"
+    ingest = make_ingest(logs, store)
+    ingest.scan()
+    readers = ProcessReaders()
+    ingest._read_sensing_with(readers)
+    ingest.chunk = 65536
+    ingest.pump(budget=2_000_000)
+    os.kill(readers.pid, signal.SIGKILL)
+    ingest.pump()
+    ingest.judge()
+    ingest.commit()
+    try:
+        assert "the reading process stopped (exit status -9); reading on in this process" in capfd.readouterr().err
+        assert differences(store_content(store), here[0]) == []
+        assert verdict_view(summary(ingest)) == here[1]
+    finally:
+        ingest.close()
+
+
+def test_the_reader_process_ends_when_its_parent_is_killed():
+    code = "import time; from pmwatch.parse.workers import ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    pid = int(parent.stdout.readline())
+    parent.kill()
+    parent.wait()
+    deadline = time.monotonic() + 20
+    while _alive(pid):
+        assert time.monotonic() < deadline, "the reader process outlived its parent"
+        time.sleep(0.05)
+
+
+def _alive(pid: int) -> bool:
+    """Running (a zombie waiting to be reaped has ended)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+    return state != "Z"
