@@ -625,7 +625,7 @@ def samples_table(name: str, device: str, channels: Channels, samples: Samples, 
 
 def raw_tables(device: str, channels: Channels, samples: Samples) -> list[tuple[str, pa.Table]]:
     """Raw samples as tables of the raw schema, one per UTC day."""
-    day = (samples.t // 86_400_000).astype(np.int64)
+    day = np.floor(samples.t / 86_400_000).astype(np.int64)  # = t // 86_400_000 for |t| < 2**53, faster
     out = []
     edges = np.flatnonzero(np.diff(day)) + 1
     for lo, hi in zip(np.concatenate([[0], edges]), np.concatenate([edges, [len(day)]])):

@@ -90,7 +90,10 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins
     start = np.array([w[1] for w in windows], np.int64)
     span = np.maximum(1, np.array([w[2] for w in windows], np.int64) - start)
-    b = np.minimum(((t - start[pmi]) * bins) // span[pmi], bins - 1).astype(np.int64)
+    # in floats (twice as fast): a quotient of integers below 2**53 that is not a whole number is
+    # at least 1/span below the next one, never rounded up to it, so truncating it gives the bin
+    # of integer division
+    b = np.minimum(((t - start[pmi]) * bins / span[pmi]).astype(np.int64), bins - 1)
     cell = key.astype(np.int64) * bins + b
     n_cell = np.bincount(cell, minlength=n * size * bins).reshape(n, size, bins)
     s_cell = np.bincount(cell, weights=val, minlength=n * size * bins).reshape(n, size, bins)
