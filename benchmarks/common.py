@@ -52,15 +52,17 @@ def bare_expat(logdir: Path) -> float:
 
 
 def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[float, float, int]:
-    """Run ``cmd``; return its wall time (s), its peak RSS (MB) and its exit status.
+    """Run ``cmd``; return its wall time (s), its peak memory (MB) and its exit status.
 
-    The peak RSS is that of the child and its own children together (pmwatch may read in a second
-    process), sampled every 20 ms, and at least the child's own peak (exact, from the kernel)."""
+    The peak memory is the child's peak RSS (exact, from the kernel), or, if larger, the peak of
+    the proportional set size of the child and its own children together, sampled every 20 ms:
+    pmwatch may read in a second process, whose private memory counts, while the library pages
+    the two share count once."""
     started = time.perf_counter()
     child = subprocess.Popen(cmd, stdout=stdout)
     peak = [0.0]
     done = threading.Event()
-    sampler = threading.Thread(target=_sample_tree_rss, args=(child.pid, peak, done), daemon=True)
+    sampler = threading.Thread(target=_sample_tree_pss, args=(child.pid, peak, done), daemon=True)
     sampler.start()
     _, status, usage = os.wait4(child.pid, 0)
     elapsed = time.perf_counter() - started
@@ -70,19 +72,19 @@ def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[fl
     return elapsed, max(usage.ru_maxrss / 1024, peak[0]), child.returncode  # ru_maxrss is in KiB on Linux
 
 
-def _sample_tree_rss(pid: int, peak: list[float], done: threading.Event) -> None:
+def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event) -> None:
     while not done.wait(0.02):
-        peak[0] = max(peak[0], tree_rss_mb(pid))
+        peak[0] = max(peak[0], tree_pss_mb(pid))
 
 
-def tree_rss_mb(pid: int) -> float:
-    """Resident memory (MB) of a process and all its descendants now."""
+def tree_pss_mb(pid: int) -> float:
+    """Proportional set size (MB) of a process and all its descendants now."""
     total, todo = 0, [pid]
     while todo:
         p = todo.pop()
         try:
-            status = Path(f"/proc/{p}/status").read_text()
-            total += next((int(line.split()[1]) for line in status.splitlines() if line.startswith("VmRSS:")), 0)
+            rollup = Path(f"/proc/{p}/smaps_rollup").read_text()
+            total += next((int(line.split()[1]) for line in rollup.splitlines() if line.startswith("Pss:")), 0)
             for task in os.listdir(f"/proc/{p}/task"):
                 todo.extend(int(c) for c in Path(f"/proc/{p}/task/{task}/children").read_text().split())
         except (FileNotFoundError, ProcessLookupError, ValueError):

@@ -278,9 +278,11 @@ def _numbers(chars: bytes, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     strings = pa.StringArray.from_buffers(n, pa.py_buffer(offsets), pa.py_buffer(chars))
     bad = np.zeros(n, bool)
     try:
-        return pc.cast(strings, pa.float64()).to_numpy(), bad
+        values = pc.cast(strings, pa.float64())
     except pa.ArrowInvalid:
         pass
+    else:  # a view of the Arrow buffer: to_numpy() would import pandas (0.3 s and 50 MB)
+        return np.frombuffer(values.buffers()[1], np.float64, n, values.offset * 8), bad
     values = np.zeros(n)
     for i in range(n):  # rare: a malformed number ("1-2", "."); find which
         try:
