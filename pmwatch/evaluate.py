@@ -85,10 +85,11 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
                 spans[detector][None if c is None else int(c)].append((int(group.start_ms[i]), int(group.end_ms[i])))
     pmi_spans = np.array([(r["start_ms"], r["end_ms"]) for r in pmis.values()], dtype=np.int64).reshape(-1, 2)
     pmi_ids = np.array(list(pmis), dtype=np.int64)
-    for detector, interval in engine.intervals:
-        spans[detector][(interval.joint, interval.parameter)].append((interval.start_ms, interval.end_ms))
-        hit = (pmi_spans[:, 0] < interval.end_ms) & (pmi_spans[:, 1] > interval.start_ms) if len(pmi_spans) else np.zeros(0, bool)
-        flagged[detector].update(int(p) for p in pmi_ids[hit])
+    for interval in engine.intervals.rows():
+        start, end = interval["start_ms"], interval["end_ms"]
+        spans[interval["detector"]][(interval["joint"], interval["parameter"])].append((start, end))
+        hit = (pmi_spans[:, 0] < end) & (pmi_spans[:, 1] > start) if len(pmi_spans) else np.zeros(0, bool)
+        flagged[interval["detector"]].update(int(p) for p in pmi_ids[hit])
 
     detectors = [d.name for d in engine.detectors] + [d.name for d in engine.stream_detectors]
     report: dict[str, Any] = {"device": engine.device, "pmis": len(pmis), "faulty_pmis": len(faulty & set(pmis)),

@@ -8,7 +8,6 @@ indexer must hold while it waits for the slower one.
 
 from __future__ import annotations
 
-import json
 import re
 import threading
 import time
@@ -25,7 +24,6 @@ import pyarrow.compute as pc
 
 from pmwatch.channels import Channels
 from pmwatch.config import Config
-from pmwatch.detect.base import Interval
 from pmwatch.detect.configure import DetectorSet
 from pmwatch.detect.engine import Change, DetectionEngine, Execution
 from pmwatch.errors import PmwatchError
@@ -40,7 +38,8 @@ from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, ProblemLog
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
-from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, rows_to_table
+from pmwatch.store.migrate import migrate
+from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import read_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
@@ -92,6 +91,7 @@ class DevicePipeline:
                                           settle_after=settle, on_settle=self._settled, level_runs=int(self.config.get("drift.window")))
         self._runs_waiting: list[dict[str, Any]] = []  # ended runs whose executions are not all released yet
         self._settled_rows: list[dict[str, Any]] = []  # rows of the settled table not yet staged
+        self._settled_tables: dict[str, list[pa.Table]] = {}  # settled anomalies and variances not yet staged
         self._fed: dict[str, int] = {}
         self.changes: list[Change] = []  # verdicts first made or changed, for live output
         self._detected: dict[str, list] = {"intervals": [], "faults": [], "fault_records": [], "fault_samples": []}
@@ -103,6 +103,7 @@ class DevicePipeline:
         self.notes.extend(notes)
         if checkpoint is None:
             return []
+        self.notes.extend(migrate(self.store, checkpoint.get("store_schema", 1)))
         self.channels = Channels([tuple(k) for k in checkpoint["channels"]])
         self.indexer.restore(checkpoint["indexer"], held.get("join", Samples.empty()))
         self.faults.restore(checkpoint.get("faults", {}), held)
@@ -123,49 +124,68 @@ class DevicePipeline:
         engine.set_channels(self.channels.keys)
         read = lambda name: self.store.read(name, SCHEMAS[name]).to_pylist()  # noqa: E731
         engine.add_identities(read("programs"), read("motions"), read("pm_idx"))
-        engine.add_events([_ms_row(e) for e in read("events") if e["level"] >= 2])
+        events = self.store.read("events", SCHEMAS["events"])
+        engine.add_events(table_rows(events.filter(pc.greater_equal(events["level"], 2))))
         settled = set(state.get("settled_runs", [])) if engine.settle_after else set()
-        pmis, features = self.store.read("pmis", SCHEMAS["pmis"]), self.store.read("features", SCHEMAS["features"])
+        pmis = self.store.read("pmis", SCHEMAS["pmis"])
+        history = pmis.schema.empty_table()
         if settled:
             self._restore_settled(settled)
             old = pc.is_in(pmis["program_idx"], value_set=pa.array(sorted(settled), pa.int32()))
             history = _history_tail(pmis.filter(old), engine.history_window)
             pmis = pmis.filter(pc.invert(old))
-            wanted = pc.is_in(features["pmi_idx"], value_set=pa.concat_arrays([pmis["pmi_idx"].combine_chunks(), history["pmi_idx"].combine_chunks()]))
-            features = features.filter(wanted)
-            engine.add_history(executions_from_tables(history, features, self.channels))
-        engine.add_executions(executions_from_tables(pmis, features, self.channels))
+        both = pa.concat_tables([history, pmis])
+        executions = executions_from_tables(both, self._features_of(both["pmi_idx"].to_numpy()), self.channels)
+        engine.add_history(executions[: history.num_rows])
+        engine.add_executions(executions[history.num_rows :])
         runs = read("program_runs")
         engine.add_runs([r for r in runs if r["program_idx"] in settled])
         self._runs_waiting = [_ms_row(r) for r in runs if r["program_idx"] not in settled]  # given on as their executions are released
         self._release_runs(self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms)
-        engine.intervals = [
-            (r["detector"], Interval(r["start_ms"], r["end_ms"], r["joint"], r["parameter"], r["score"]))
-            for r in map(_ms_row, read("intervals")) if r["detector"] in engine.stream_state
-        ]
+        intervals = self.store.read("intervals", SCHEMAS["intervals"])
+        wanted = pc.is_in(intervals["detector"], value_set=pa.array(sorted(engine.stream_state), pa.string()))
+        engine.intervals = RowLog("intervals", self.device, intervals.filter(wanted))
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
                 engine.stream_state[name] = {int(c): st for c, st in per_channel.items()}
 
+    def _features_of(self, pmi_idx: np.ndarray) -> pa.Table:
+        """The features of these executions, read from the segments whose PMI range holds one."""
+        wanted = np.unique(pmi_idx.astype(np.int64))
+
+        def holds(entry: dict[str, Any]) -> bool:
+            if "min_pmi" not in entry:
+                return True
+            at = np.searchsorted(wanted, entry["min_pmi"])
+            return bool(at < len(wanted) and wanted[at] <= entry["max_pmi"])
+
+        features = self.store.read("features", SCHEMAS["features"], holds)
+        return features.filter(pc.is_in(features["pmi_idx"], value_set=pa.array(wanted, pa.int32())))
+
     def _restore_settled(self, runs: set[int]) -> None:
-        """Give the engine what the settled ``runs`` left (the newest entry of each)."""
+        """Give the engine what the settled ``runs`` left (the newest measure and level of each)."""
         engine = self.engine
         assert engine is not None
         engine.settled_runs = set(runs)
-        latest: dict[tuple, dict[str, Any]] = {}
-        for r in self.store.read("settled", SCHEMAS["settled"]).to_pylist():
-            if r["program_idx"] in runs:
-                key = (r["kind"], r["pm_idx"], r["pm_id"], r["program_idx"], r["doc"] if r["kind"] in ("anomaly", "variance") else "")
-                latest[key] = r
-        for r in latest.values():
-            kind = r["kind"]
+        keep = pa.array(sorted(runs), pa.int32())
+        for kind, name in (("anomalies", "settled_anomalies"), ("variance", "settled_variance")):
+            table = self.store.read(name, SCHEMAS[name])
+            engine.settled[kind] = RowLog(name, self.device, table.filter(pc.is_in(table["program_idx"], value_set=keep)))
+        table = self.store.read("settled", SCHEMAS["settled"])
+        table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
+        values = table["values"].combine_chunks()
+        flat, offsets = values.values.to_numpy(zero_copy_only=False), values.offsets.to_numpy()
+        latest: dict[tuple, int] = {}
+        columns = table.select(["kind", "pm_idx", "pm_id", "program_idx"]).to_pydict()
+        for i, key in enumerate(zip(*columns.values())):
+            latest[key] = i
+        times, widths = table["time_ms"].to_numpy(), table["width"].to_numpy()
+        for (kind, pm_idx, pm_id, run), i in latest.items():
+            numbers = np.array(flat[offsets[i] : offsets[i + 1]], dtype=np.float64)
             if kind.startswith("measure:") and kind[8:] in engine.measures:
-                values = np.array(r["values"], dtype=np.float64)
-                engine.measures[kind[8:]][r["pm_idx"]] = values.reshape(-1, r["width"]) if r["width"] >= 0 else values
+                engine.measures[kind[8:]][pm_idx] = numbers.reshape(-1, widths[i]) if widths[i] >= 0 else numbers
             elif kind == "level":
-                engine.levels.setdefault(r["pm_id"], []).append((r["program_idx"], r["time_ms"], np.array(r["values"], dtype=np.float64)))
-            elif kind in ("anomaly", "variance"):
-                engine.settled["anomalies" if kind == "anomaly" else "variance"].append(json.loads(r["doc"]))
+                engine.levels.setdefault(pm_id, []).append((run, int(times[i]), numbers))
         for pm_id, levels in engine.levels.items():
             engine.levels[pm_id] = sorted(levels, key=lambda x: x[0])[-engine.level_runs :]
 
@@ -327,16 +347,18 @@ class DevicePipeline:
 
     def _settled(self, groups: list[int]) -> None:
         """Keep what settling groups leave for reports and for the next start (see the engine)."""
-        from pmwatch.traceback import settled_anomalies, variance_rows
+        from pmwatch.traceback import settled_anomaly_table, variance_rows
 
         engine = self.engine
         assert engine is not None
-        anomalies, variance = settled_anomalies(engine, groups), variance_rows(engine, groups=groups)
-        engine.settled["anomalies"].extend(anomalies)
-        engine.settled["variance"].extend(variance)
+        left = {"anomalies": settled_anomaly_table(engine, groups),
+                "variance": rows_to_table("settled_variance", self.device, variance_rows(engine, groups=groups))}
+        for kind, table in left.items():
+            engine.settled[kind].add_table(table)
+            self._settled_tables.setdefault(f"settled_{kind}", []).append(table)
         for g in groups:
             row = engine.pm_rows[g]
-            base = {"pm_idx": g, "pm_id": row["pm_id"], "program_idx": row["program_idx"], "time_ms": 0, "width": 0, "values": [], "doc": ""}
+            base = {"pm_idx": g, "pm_id": row["pm_id"], "program_idx": row["program_idx"], "time_ms": 0, "width": 0, "values": []}
             for name, measures in engine.measures.items():
                 m = np.asarray(measures[g], dtype=np.float64)
                 self._settled_rows.append(dict(base, kind=f"measure:{name}", width=m.shape[-1] if m.ndim == 2 else -1, values=m.ravel().tolist()))
@@ -344,11 +366,7 @@ class DevicePipeline:
             run, t_ms, level = engine.levels.get(pm_id, [(None, 0, None)])[-1]
             if run == engine.pm_rows[groups[0]]["program_idx"]:
                 self._settled_rows.append({"pm_idx": -1, "pm_id": pm_id, "program_idx": run, "time_ms": t_ms, "width": -1,
-                                           "values": level.tolist(), "doc": "", "kind": "level"})
-        self._settled_rows += [dict(pm_idx=a["row"]["pm_idx"], pm_id=a["row"]["pm_id"], program_idx=a["row"]["program_idx"], time_ms=0,
-                                    width=0, values=[], kind="anomaly", doc=json.dumps(a)) for a in anomalies]
-        self._settled_rows += [dict(pm_idx=v["pm_idx"], pm_id=v["pm_id"], program_idx=v["program_idx"], time_ms=0, width=0, values=[],
-                                    kind="variance", doc=json.dumps(v)) for v in variance]
+                                           "values": level.tolist(), "kind": "level"})
 
     def curve(self, start_ms: int, end_ms: int, channel: int, joint: int) -> tuple[np.ndarray, np.ndarray]:
         """Raw samples of one channel in [start_ms, end_ms), from the store and from memory."""
@@ -443,7 +461,8 @@ class DevicePipeline:
             if rows:
                 self.store.stage(name, rows_to_table(name, self.device, rows))
         if out.features:
-            self.store.stage("features", features_table(self.device, self.channels, out.features))
+            self.store.stage("features", features_table(self.device, self.channels, out.features),
+                             min_pmi=min(pmi for pmi, _ in out.features), max_pmi=max(pmi for pmi, _ in out.features))
         new_problems = self.problems.take_new()
         if new_problems:
             rows = [{"kind": p.kind, "file": p.file, "offset": p.offset, "message": p.message} for p in new_problems]
@@ -487,11 +506,14 @@ class DevicePipeline:
         if self._settled_rows:
             self.store.stage("settled", settled_table(self.device, self._settled_rows))
             self._settled_rows = []
+        for name, tables in self._settled_tables.items():
+            self.store.stage(name, pa.concat_tables(tables).combine_chunks())
+        self._settled_tables = {}
         if self.engine is not None:
-            from pmwatch.traceback import anomaly_rows, variance_rows
+            from pmwatch.traceback import anomaly_table, variance_table
 
-            self.store.stage("anomalies", rows_to_table("anomalies", self.device, anomaly_rows(self.engine)), replace=True)
-            self.store.stage("pm_variance", rows_to_table("pm_variance", self.device, variance_rows(self.engine)), replace=True)
+            self.store.stage("anomalies", anomaly_table(self.engine), replace=True)
+            self.store.stage("pm_variance", variance_table(self.engine), replace=True)
 
     def _retention(self, raw_days: int) -> None:
         days = sorted({e["name"].split("/", 1)[0][5:] for e in self.store.segments("raw")})
@@ -623,26 +645,40 @@ def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
 
 
 def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channels) -> list[Execution]:
-    """Engine executions from the stored ``pmis`` and ``features`` tables."""
+    """Engine executions from the stored ``pmis`` and ``features`` tables (the figures of
+    :func:`execution`, computed for every row at once)."""
     if pmis.num_rows == 0:
         return []
-    f = features.to_pydict()
-    ids = [channels.id(j, str(p)) for j, p in zip(f["joint"], f["parameter"])]
-    by_pmi: dict[int, list[int]] = {}
-    for i, pmi in enumerate(f["pmi_idx"]):
-        by_pmi.setdefault(pmi, []).append(i)
-    count, total, squares = np.array(f["count"], float), np.array(f["sum"]), np.array(f["sumsq"])
-    lo, hi, rough = np.array(f["min"]), np.array(f["max"]), np.array(f["rough"], dtype=float)
-    column = features.column("profile").combine_chunks()
-    bins = int(column.value_lengths()[0].as_py()) if len(column) else PROFILE_BINS
-    profile = column.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(column), bins)
-    ch = np.array(ids, np.int32)
-    out = []
-    for row in pmis.to_pylist():
-        rows = np.array(by_pmi.get(row["pmi_idx"], []), np.int64)
-        feats = Features(ch[rows], count[rows].astype(np.int64), total[rows], squares[rows], lo[rows], hi[rows], rough[rows], profile[rows], 0)
-        out.append(execution(_ms_row(row), feats))
-    return out
+    order = np.argsort(features["pmi_idx"].to_numpy(), kind="stable")  # the rows of each PMI together, in stored order
+    pmi = features["pmi_idx"].to_numpy()[order]
+    ch = _channel_ids(features, channels)[order]
+    count, total, squares, lo, hi, rough = (features[n].to_numpy().astype(np.float64)[order] for n in ("count", "sum", "sumsq", "min", "max", "rough"))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = total / count
+        std = np.sqrt(np.maximum(squares / count - mean * mean, 0.0))
+    profiles = features.column("profile").combine_chunks()
+    bins = int(profiles.value_lengths()[0].as_py()) if len(profiles) else PROFILE_BINS
+    profile = profiles.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(profiles), bins)[order]
+    rows = table_rows(pmis)
+    wanted = np.array([r["pmi_idx"] for r in rows], np.int64)
+    starts, stops = np.searchsorted(pmi, wanted, "left").tolist(), np.searchsorted(pmi, wanted, "right").tolist()
+    # copies, so that an execution kept long (a history reference) does not keep the whole table alive
+    return [Execution(row, ch[a:b].copy(), count[a:b].copy(), mean[a:b].copy(), std[a:b].copy(), lo[a:b].copy(), hi[a:b].copy(),
+                      rough[a:b].copy(), profile[a:b].copy()) for row, a, b in zip(rows, starts, stops)]
+
+
+def _channel_ids(features: pa.Table, channels: Channels) -> np.ndarray:
+    """The channel id of every row of a features table (new channels numbered in row order)."""
+    if features.num_rows == 0:
+        return np.empty(0, np.int32)
+    parameter = features["parameter"].combine_chunks()
+    names = parameter.dictionary.to_pylist()
+    pair = features["joint"].to_numpy().astype(np.int64) * len(names) + parameter.indices.to_numpy()
+    keys, first, inverse = np.unique(pair, return_index=True, return_inverse=True)
+    ids = np.empty(len(keys), np.int32)
+    for k in np.argsort(first, kind="stable"):
+        ids[k] = channels.id(int(keys[k] // len(names)), names[keys[k] % len(names)])
+    return ids[inverse.reshape(-1)]
 
 
 class Ingest:

@@ -158,10 +158,7 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
                         records.setdefault((a["detector"], a.get("pmi_idx")), []).append(a)
                 line["anomalies"] = records.get((c.detector, c.pmi_idx), [])
             lines.append(line)
-        start = printed.get(name, 0)
-        for detector, interval in p.engine.intervals[start:]:
-            lines.append({"type": "interval", "device": name, "detector": detector, "joint": interval.joint, "parameter": interval.parameter,
-                          "start_ms": interval.start_ms, "end_ms": interval.end_ms, "score": interval.score})
+        lines.extend({"type": "interval", "device": name, **i} for i in p.engine.intervals.rows(printed.get(name, 0)))
         printed[name] = len(p.engine.intervals)
     return lines
 

@@ -12,9 +12,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+import pyarrow.compute as pc
 
 from pmwatch.ingest import DevicePipeline, Ingest
-from pmwatch.traceback import reasons, trace
+from pmwatch.traceback import reasons, settled_anomalies_of, trace
 
 MAX_ANOMALY_ROWS = 2000
 
@@ -128,20 +129,8 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                 sigma, candidate = (), ()
             pm_rows.append(PMRow(g, row["pm_id"], program, version, row["program_idx"], motion, command, len(engine.groups[g]), sigma, candidate))
         main = "verdict" if "verdict" in engine.results else "pm_method"
-        settled_pmis = set()
-        for s in engine.settled["anomalies"]:
-            a = s["row"]
-            if a["detector"] != main:
-                continue
-            settled_pmis.add(a["pmi_idx"])
-            top = max(s["reasons"] or [{}], key=lambda r: r.get("over_cut") or 0)
-            program, _ = engine.programs.get(a["program_id"], ("", ""))
-            motion, command = engine.motions.get(a["motion_id"], ("", ""))
-            anomalies.append(AnomalyRow(main, a["start_ms"], a["pmi_idx"], a["joint"] if a["joint"] is not None else top.get("joint"),
-                                        a["parameter"] or top.get("parameter"), a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
-                                        a["score"], program, motion, command, a["boot_idx"], a["program_idx"],
-                                        tuple(r["detector"] for r in s["reasons"] or ())))
-        anomalous_pmis += len(settled_pmis)
+        settled, anomalous_pmis = _settled_anomalies(engine, main)
+        anomalies.extend(settled)
         for g, verdict in engine.results.get(main, {}).items():
             if not verdict.anomalous.any():
                 continue
@@ -163,8 +152,8 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                 anomalies.append(AnomalyRow(main, int(group.start_ms[i]), pmi, top.get("joint"), top.get("parameter"),
                                             top.get("relative_residual"), float(verdict.score[i]), ctx.program, ctx.motion, ctx.command,
                                             ctx.boot_idx, ctx.program_idx, tuple(r["detector"] for r in why)))
-        for name, interval in engine.intervals[-MAX_ANOMALY_ROWS:]:
-            anomalies.append(AnomalyRow(name, interval.start_ms, None, interval.joint, interval.parameter, None, interval.score, "", "", "", None, None))
+        for i in engine.intervals.rows(max(0, len(engine.intervals) - MAX_ANOMALY_ROWS)):
+            anomalies.append(AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None))
     anomalies.sort(key=lambda a: (a.t_ms, a.pmi_idx or 0), reverse=True)
     boot, program, motion = _now(p)
     backlog = sum(max(0, s.size - s.read_pos) for s in p.streams if s.readable and not s.compressed and s.attached)
@@ -173,11 +162,34 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                       tuple(str(m) for m in p.problems.messages[-50:]), backlog, p.indexer.join.sense_wm)
 
 
+def _settled_anomalies(engine: Any, main: str) -> tuple[list[AnomalyRow], int]:
+    """The newest settled anomalies of the ``main`` detector as rows (as many as can be shown),
+    and how many executions they flag in all."""
+    table = engine.settled["anomalies"].table()
+    table = table.filter(pc.equal(table["detector"], main))
+    flagged = pc.count_distinct(table["pmi_idx"]).as_py() if table.num_rows else 0
+    if table.num_rows > MAX_ANOMALY_ROWS:  # the newest rows, and any that tie with the last of them
+        order = pc.sort_indices(table, [("start_time", "descending"), ("pmi_idx", "descending")])
+        last = order[MAX_ANOMALY_ROWS - 1].as_py()
+        t, pmi = table["start_time"][last], table["pmi_idx"][last]
+        newer = pc.or_(pc.greater(table["start_time"], t), pc.and_(pc.equal(table["start_time"], t), pc.greater_equal(table["pmi_idx"], pmi)))
+        table = table.filter(newer)
+    rows = []
+    for a, why in settled_anomalies_of(table):
+        top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
+        program, _ = engine.programs.get(a["program_id"], ("", ""))
+        motion, command = engine.motions.get(a["motion_id"], ("", ""))
+        rows.append(AnomalyRow(main, a["start_ms"], a["pmi_idx"], a["joint"] if a["joint"] is not None else top.get("joint"),
+                               a["parameter"] or top.get("parameter"), a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
+                               a["score"], program, motion, command, a["boot_idx"], a["program_idx"], tuple(r["detector"] for r in why or ())))
+    return rows, flagged
+
+
 def _settled_pm_rows(engine: Any) -> list[PMRow]:
     """The variance table's rows of settled PM_idx, from what they left (see the engine)."""
     column = {key: c for c, key in enumerate(engine.channels)}
     by_group: dict[int, list[dict[str, Any]]] = {}
-    for r in engine.settled["variance"]:
+    for r in engine.settled["variance"].rows():
         by_group.setdefault(r["pm_idx"], []).append(r)
     out = []
     for g, rows in sorted(by_group.items()):

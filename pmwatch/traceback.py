@@ -8,12 +8,16 @@ PMI_idx, the residual and relative residual, the detector and its score, the sta
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
+import pyarrow as pa
+import pyarrow.compute as pc
 
 from pmwatch.detect.engine import DetectionEngine
 from pmwatch.parse.operation import LEVEL_NAMES
+from pmwatch.store.schema import rows_to_table, table_rows
 from pmwatch.timebase import iso_utc
 
 _DETAIL_FIELDS = ("e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual")
@@ -24,13 +28,55 @@ def _num(x: Any) -> float | None:
     return None if np.isnan(x) or np.isinf(x) else x
 
 
+def settled_anomalies(engine: DetectionEngine, groups: set[int] | None = None,
+                      detectors: set[str] | None = None) -> list[tuple[dict[str, Any], list | None]]:
+    """The anomalies settled groups left (of ``groups`` and ``detectors`` only, if given): each
+    row of the ``anomalies`` table (times in ms) and, for a combined verdict's, its reasons."""
+    table = engine.settled["anomalies"].table()
+    if groups is not None:
+        table = table.filter(pc.is_in(table["pm_idx"], value_set=pa.array(sorted(groups), pa.int32())))
+    if detectors is not None:
+        table = table.filter(pc.is_in(table["detector"], value_set=pa.array(sorted(detectors), pa.string())))
+    return settled_anomalies_of(table)
+
+
+def settled_anomalies_of(table: pa.Table) -> list[tuple[dict[str, Any], list | None]]:
+    """Rows of a ``settled_anomalies`` table: (the anomalies row, its reasons or None)."""
+    out = []
+    for row in table_rows(table):
+        why = row.pop("reasons")
+        out.append((row, None if why is None else json.loads(why)))
+    return out
+
+
+def settled_anomaly_table(engine: DetectionEngine, groups: list[int]) -> pa.Table:
+    """What the anomalies of ``groups`` leave when they settle: their rows with, for a combined
+    verdict's, its reasons as JSON (see :meth:`DetectionEngine.run`)."""
+    rows = [dict(row, reasons=None if (why := _why(engine, row)) is None else json.dumps(why)) for row in anomaly_rows(engine, groups)]
+    return rows_to_table("settled_anomalies", engine.device, rows)
+
+
+def anomaly_table(engine: DetectionEngine) -> pa.Table:
+    """The ``anomalies`` table: the rows settled groups left, then those of the groups in memory."""
+    settled = engine.settled["anomalies"].table().drop_columns(["reasons"])
+    live = rows_to_table("anomalies", engine.device, anomaly_rows(engine, sorted(engine.groups)))
+    return pa.concat_tables([settled, live]).combine_chunks()
+
+
+def variance_table(engine: DetectionEngine) -> pa.Table:
+    """The ``pm_variance`` table: settled PM_idx first, then those in memory."""
+    live = rows_to_table("pm_variance", engine.device, variance_rows(engine, groups=sorted(engine.groups)))
+    return pa.concat_tables([engine.settled["variance"].table(), live]).combine_chunks()
+
+
 def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None) -> list[dict[str, Any]]:
     """Every current anomaly of the PM detectors as a row of the ``anomalies`` table (times in
     ms): of settled groups, then of the groups in memory (or only of ``groups``)."""
-    rows = [s["row"] for s in engine.settled["anomalies"]] if groups is None else []
+    rows = [row for row, _ in settled_anomalies(engine)] if groups is None else []
+    wanted = None if groups is None else set(groups)
     for det in engine.detectors:
         for g, verdict in sorted(engine.results[det.name].items()):
-            if not verdict.anomalous.any() or (groups is not None and g not in groups):
+            if not verdict.anomalous.any() or (wanted is not None and g not in wanted):
                 continue
             group = engine.group(g)
             ctx = group.context
@@ -57,9 +103,10 @@ def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", gr
     """Per PM_idx and channel: σ of the residuals and whether it is a candidate (settled PM_idx
     first; only ``groups`` if given)."""
     results = engine.results.get(detector, {})
-    rows = list(engine.settled["variance"]) if groups is None and detector == "variance_filter" else []
+    rows = engine.settled["variance"].rows() if groups is None and detector == "variance_filter" else []
+    wanted = None if groups is None else set(groups)
     for g, verdict in sorted(results.items()):
-        if len(verdict.score) == 0 or (groups is not None and g not in groups):
+        if len(verdict.score) == 0 or (wanted is not None and g not in wanted):
             continue
         ctx = engine.group(g).context
         sigma, candidate = verdict.details["sigma"][0], verdict.anomalous[0]
@@ -127,12 +174,10 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
     those PM_idx (and leaves the stream detectors' intervals out)."""
     out = []
     tick = engine.tick_ms
-    found = [(s["row"], s["reasons"]) for s in engine.settled["anomalies"] if groups is None or s["row"]["pm_idx"] in groups]
+    found = settled_anomalies(engine, groups, detectors)
     live = sorted(engine.groups if groups is None else groups & engine.groups.keys())
-    found += [(row, _why(engine, row)) for row in anomaly_rows(engine, live)]
+    found += [(row, _why(engine, row)) for row in anomaly_rows(engine, live) if detectors is None or row["detector"] in detectors]
     for row, why in found:
-        if detectors is not None and row["detector"] not in detectors:
-            continue
         if why is not None:
             row = dict(row, reasons=why)
             per_channel = [r for r in why if "joint" in r]
@@ -146,20 +191,19 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
                   "start_tick": row["start_ms"] // tick, "end_tick": row["end_ms"] // tick}
         record["events"] = events_near(engine, row["start_ms"], row["end_ms"], before_ms, after_ms, row["pmi_idx"])
         out.append(record)
-    for name, interval in engine.intervals if groups is None else ():
-        if detectors is not None and name not in detectors:
-            continue
-        out.append({"device": engine.device, "detector": name, "joint": interval.joint, "parameter": interval.parameter,
-                    "score": interval.score, "start": iso_utc(interval.start_ms), "end": iso_utc(interval.end_ms),
-                    "start_ms": interval.start_ms, "end_ms": interval.end_ms,
-                    "start_tick": interval.start_ms // tick, "end_tick": interval.end_ms // tick})
+    for i in _intervals(engine, detectors) if groups is None else ():
+        out.append({"device": engine.device, "detector": i["detector"], "joint": i["joint"], "parameter": i["parameter"],
+                    "score": i["score"], "start": iso_utc(i["start_ms"]), "end": iso_utc(i["end_ms"]),
+                    "start_ms": i["start_ms"], "end_ms": i["end_ms"], "start_tick": i["start_ms"] // tick, "end_tick": i["end_ms"] // tick})
     return out
 
 
-def settled_anomalies(engine: DetectionEngine, groups: list[int]) -> list[dict[str, Any]]:
-    """What the anomalies of ``groups`` leave when they settle: each row and, for a combined
-    verdict's, its reasons (see :meth:`DetectionEngine.run`)."""
-    return [{"row": row, "reasons": _why(engine, row)} for row in anomaly_rows(engine, groups)]
+def _intervals(engine: DetectionEngine, detectors: set[str] | None) -> list[dict[str, Any]]:
+    """The stream detectors' intervals (of ``detectors`` only, if given) as rows, times in ms."""
+    if detectors is None:
+        return engine.intervals.rows()
+    table = engine.intervals.table()
+    return table_rows(table.filter(pc.is_in(table["detector"], value_set=pa.array(sorted(detectors), pa.string()))))
 
 
 def _why(engine: DetectionEngine, row: dict[str, Any]) -> list[dict[str, Any]] | None:

@@ -28,6 +28,7 @@ import numpy as np
 from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
 from pmwatch.errors import PmwatchError
+from pmwatch.store.schema import RowLog
 
 
 def dependency_order(detectors: list[Detector]) -> list[Detector]:
@@ -104,9 +105,9 @@ class DetectionEngine:
         self.closed_runs: set[int] = set()
         self.closed_order: list[int] = []  # program_idx in the order the runs closed
         self.settled_runs: set[int] = set()
-        #: what settled groups leave for reports (filled by ``on_settle``): "anomalies" (each row
-        #: of the anomalies table with its reasons) and "variance" (rows of the PM_idx variances)
-        self.settled: dict[str, list[dict[str, Any]]] = {"anomalies": [], "variance": []}
+        #: what settled groups leave for reports (filled by ``on_settle``), columnar: "anomalies"
+        #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances)
+        self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("settled_variance", self.device)}
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
@@ -115,12 +116,13 @@ class DetectionEngine:
         self.summaries: dict[str, np.ndarray] = {}
         self.verdicts: dict[tuple[str, int], tuple[bool, float]] = {}
         self.stream_state: dict[str, dict[int, dict[str, Any]]] = {d.name: {} for d in self.stream_detectors}
-        self.intervals: list[tuple[str, Interval]] = []
+        self.intervals = RowLog("intervals", self.device)  # every interval of the stream detectors
         self._built: dict[int, PMGroup] = {}
         self._dirty: set[int] = set()
         self._reference: dict[int, list[Execution]] = {}  # per group: the history executions
         self._by_pm_id: dict[int, tuple[list[Execution], list[int]]] = {}  # executions and their runs
         self._pm_idx_of: dict[int, int] = {}  # PMI_idx -> PM_idx
+        self._run_groups: dict[int, list[int]] = {}  # program_idx -> its PM_idx
         self._history_cache: dict[int, tuple[int, History]] = {}  # per group: (channels, its history)
 
     # --- input -----------------------------------------------------------------------------------
@@ -136,6 +138,7 @@ class DetectionEngine:
             self.motions[m["motion_id"]] = (m["name"], m["command"])
         for r in pm_idx:
             self.pm_rows[r["pm_idx"]] = r
+            self._run_groups.setdefault(r["program_idx"], []).append(r["pm_idx"])
 
     def add_runs(self, runs: list[dict]) -> None:
         """Program runs that ended, in the order they ended, each once every execution of it has
@@ -146,7 +149,7 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
-            self._dirty.update(g for g, row in self.pm_rows.items() if row["program_idx"] == run and g in self.groups)
+            self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if self.settle_after and len(self.closed_order) > self.settle_after:
                 target = self.closed_order[-1 - self.settle_after]
                 if target not in self.settled_runs:
@@ -189,7 +192,8 @@ class DetectionEngine:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
                 for interval in det.feed(t[idx], val[idx], state, joint, parameter):
                     found.append((det.name, interval))
-        self.intervals.extend(found)
+        self.intervals.extend([{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms,
+                                "score": i.score} for name, i in found])
         return found
 
     def replace_detectors(self, detectors: list[Detector]) -> None:
@@ -284,7 +288,7 @@ class DetectionEngine:
         while self._to_settle:
             run = self._to_settle.pop(0)
             members = self.settled_runs | {run}
-            groups = sorted(g for g in self.groups if self.pm_rows[g]["program_idx"] == run)
+            groups = sorted(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if groups:
                 self._dirty.difference_update(groups)
                 changes += self._judge(set(groups), members)

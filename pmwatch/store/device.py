@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import re
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -251,9 +252,10 @@ class DeviceStore:
         committed = [] if table in self._replaced else list(self.manifest.get(table, []))
         return committed + list(self._staged.get(table, []))
 
-    def read(self, table: str, schema: pa.Schema | None = None) -> pa.Table:
-        """Every committed (and staged) row of ``table``."""
-        parts = [read_table(self.dir / table / e["name"]) for e in self.segments(table)]
+    def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None) -> pa.Table:
+        """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
+        their manifest entries)."""
+        parts = [read_table(self.dir / table / e["name"]) for e in self.segments(table) if where is None or where(e)]
         if not parts:
             if schema is None:
                 raise KeyError(table)
@@ -284,7 +286,9 @@ def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> li
 
 
 def _merged_meta(entries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The ranges a merged segment covers: of times (raw) or PMI_idx (features), when all its parts know theirs."""
     meta: dict[str, Any] = {}
-    if all("min_ms" in e for e in entries):
-        meta = {"min_ms": min(e["min_ms"] for e in entries), "max_ms": max(e["max_ms"] for e in entries)}
+    for lo, hi in (("min_ms", "max_ms"), ("min_pmi", "max_pmi")):
+        if all(lo in e for e in entries):
+            meta.update({lo: min(e[lo] for e in entries), hi: max(e[hi] for e in entries)})
     return meta

@@ -8,8 +8,9 @@ TS = pa.timestamp("ms", tz="UTC")
 DEVICE = pa.dictionary(pa.int8(), pa.string())
 PARAMETER = pa.dictionary(pa.int16(), pa.string())
 
-#: Bump when a table changes incompatibly; a store written by a newer schema is refused.
-SCHEMA_VERSION = 1
+#: Bump when a table changes incompatibly; a store written by a newer schema is refused, one
+#: written by an older schema is migrated when it is opened (``pmwatch/store/migrate.py``).
+SCHEMA_VERSION = 2
 
 SCHEMAS: dict[str, pa.Schema] = {
     "boots": pa.schema([
@@ -70,11 +71,10 @@ SCHEMAS: dict[str, pa.Schema] = {
         ("parameter", pa.string()), ("sigma", pa.float64()), ("candidate", pa.bool_()), ("n_pmis", pa.int32()),
     ]),
     # what settled PM_idx leave (docs/store.md): a detector's population measure ("measure:NAME",
-    # ``values`` reshaped to rows of ``width``), the run's E_PMI level per channel ("level"), an
-    # anomaly row with its reasons and a variance row ("anomaly", "variance": JSON in ``doc``)
+    # ``values`` reshaped to rows of ``width``) and the run's E_PMI level per channel ("level")
     "settled": pa.schema([
         ("device", DEVICE), ("kind", pa.string()), ("pm_idx", pa.int32()), ("pm_id", pa.int32()), ("program_idx", pa.int32()),
-        ("time_ms", pa.int64()), ("width", pa.int32()), ("values", pa.list_(pa.float64())), ("doc", pa.string()),
+        ("time_ms", pa.int64()), ("width", pa.int32()), ("values", pa.list_(pa.float64())),
     ]),
     "faults": pa.schema([
         ("device", DEVICE), ("fault_id", pa.int64()), ("time", TS), ("level", pa.int8()), ("identifier", pa.string()),
@@ -92,6 +92,10 @@ SCHEMAS: dict[str, pa.Schema] = {
         ("device", DEVICE), ("time", TS), ("joint", pa.int8()), ("parameter", PARAMETER), ("value", pa.float64()),
     ]),
 }
+
+# the final anomalies (with a combined verdict's reasons, JSON) and variance rows of settled PM_idx
+SCHEMAS["settled_anomalies"] = SCHEMAS["anomalies"].append(pa.field("reasons", pa.string()))
+SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"]
 
 # Columns that hold times in milliseconds in the indexer's rows (renamed on the way in).
 _TIME_COLUMNS = {"start_ms": "start_time", "end_ms": "end_time", "first_seen_ms": "first_seen", "t_ms": "time",
@@ -124,3 +128,71 @@ def rows_to_table(name: str, device: str, rows: list[dict]) -> pa.Table:
 def dictionary(values: list[str], indices, type_: pa.DataType) -> pa.Array:
     """A dictionary array of ``type_`` from a list of distinct strings and integer indices."""
     return pa.DictionaryArray.from_arrays(pa.array(indices, type_.index_type), pa.array(values, pa.string()))
+
+
+_MS_COLUMNS = {stored: ms for ms, stored in _TIME_COLUMNS.items()}
+
+
+def table_rows(table: pa.Table) -> list[dict]:
+    """Rows of a stored table as the indexer writes them (times in ms, no ``device``)."""
+    columns = {}
+    for name in table.column_names:
+        if name == "device":
+            continue
+        column = table[name]
+        if pa.types.is_timestamp(column.type):
+            column = column.cast(pa.int64())
+        elif pa.types.is_dictionary(column.type):
+            column = column.cast(pa.string())
+        columns[_MS_COLUMNS.get(name, name)] = column
+    return pa.table(columns).to_pylist() if columns else []
+
+
+class RowLog:
+    """Rows of one table's schema kept columnar (a few bytes a row), appended in order: rows
+    given as the indexer's dictionaries are converted a batch at a time."""
+
+    BATCH = 4096
+
+    def __init__(self, name: str, device: str, table: pa.Table | None = None) -> None:
+        self.name, self.device = name, device
+        self._parts: list[pa.Table] = [table] if table is not None and table.num_rows else []
+        self._pending: list[dict] = []
+        self._rows = sum(t.num_rows for t in self._parts)
+
+    def __len__(self) -> int:
+        return self._rows + len(self._pending)
+
+    def extend(self, rows: list[dict]) -> None:
+        self._pending.extend(rows)
+        if len(self._pending) >= self.BATCH:
+            self._flush()
+
+    def add_table(self, table: pa.Table) -> None:
+        """Append the rows of a table of the schema."""
+        self._flush()
+        if table.num_rows:
+            self._parts.append(table)
+            self._rows += table.num_rows
+
+    def _flush(self) -> None:
+        if self._pending:
+            self._parts.append(rows_to_table(self.name, self.device, self._pending))
+            self._rows += len(self._pending)
+            self._pending = []
+
+    def table(self) -> pa.Table:
+        """Every row, as one table of the schema."""
+        self._flush()
+        if len(self._parts) > 1:
+            self._parts = [pa.concat_tables(self._parts).combine_chunks()]
+        return self._parts[0] if self._parts else SCHEMAS[self.name].empty_table()
+
+    def rows(self, start: int = 0) -> list[dict]:
+        """Rows from ``start`` on (see :func:`table_rows`)."""
+        n = len(self)
+        if start >= n:
+            return []
+        if start >= self._rows:
+            return [dict(r) for r in self._pending[start - self._rows :]]
+        return table_rows(self.table().slice(start))
