@@ -347,7 +347,7 @@ def _run_once(args: argparse.Namespace) -> int:
 
         print(status_line(result.doc))
     else:
-        print(json.dumps(result.doc, indent=1) if args.json else report.text(result.doc))
+        print(report.to_json(result.doc) if args.json else report.text(result.doc))
     sys.stdout.flush()
     result.remember()
     return result.status

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 from pmwatch import __version__
@@ -56,6 +57,20 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if scores:
             doc["scores"] = all_scores
     return doc
+
+
+def to_json(doc: dict[str, Any]) -> str:
+    """The document as JSON for people and tools alike: a line per key, and a line per element
+    of each list (the elements are written by json's C encoder: a backlog of 100 k rows takes
+    a fraction of a second, where ``indent`` would take seconds)."""
+    lines = []
+    for key, value in doc.items():
+        name = json.dumps(key)
+        if isinstance(value, list) and value:
+            lines.append(f" {name}: [\n" + ",\n".join(f"  {json.dumps(v)}" for v in value) + "\n ]")
+        else:
+            lines.append(f" {name}: {json.dumps(value)}")
+    return "{\n" + ",\n".join(lines) + "\n}"
 
 
 def text(doc: dict[str, Any]) -> str:
