@@ -28,7 +28,7 @@ def test_small_segments_merge_in_bounded_batches_and_keep_every_row(tmp_path, mo
     assert before == store_device.COMPACT_AFTER + 6 and len(after) < before
     assert all(e["rows"] <= 250 for e in after)
     assert all(e["name"].startswith("date=2020-05-19/") for e in after)
-    assert sorted(store.read("numbers")["x"].to_pylist()) == list(range(total))
+    assert store.read("numbers")["x"].to_pylist() == list(range(total))  # in the order written
     reopened = DeviceStore(tmp_path, "1")
     reopened.load()
-    assert sorted(reopened.read("numbers")["x"].to_pylist()) == list(range(total))
+    assert reopened.read("numbers")["x"].to_pylist() == list(range(total))

@@ -227,20 +227,25 @@ class DeviceStore:
         self._collect_garbage()
 
     def compact(self) -> None:
-        """Merge many small segments of a table (or raw partition) into one, for the next commit."""
+        """Merge many small segments of a table (or raw partition) into one, for the next commit.
+
+        Only neighbours are merged, and the merged segment takes their place: a table reads back
+        in the order its rows were written."""
         for table, entries in list(self.manifest.items()):
             groups: dict[str, list[dict[str, Any]]] = {}
             for e in entries:
                 groups.setdefault(e["name"].rpartition("/")[0], []).append(e)
             for partition, group in groups.items():
-                small = [e for e in group if e["size"] < SMALL_SEGMENT]
-                if len(small) < COMPACT_AFTER:
+                if sum(e["size"] < SMALL_SEGMENT for e in group) < COMPACT_AFTER:
                     continue
-                for batch in _batches(small, COMPACT_ROWS, COMPACT_BYTES):
+                for batch in _batches(group, COMPACT_ROWS, COMPACT_BYTES):
                     merged = pa.concat_tables([read_table(self.dir / table / e["name"]) for e in batch])
                     self.stage(table, merged, partition or None, **_merged_meta(batch))
+                    entry = self._staged[table].pop()
                     names = {e["name"] for e in batch}
+                    at = next(i for i, e in enumerate(self.manifest[table]) if e["name"] in names)
                     self.manifest[table] = [e for e in self.manifest[table] if e["name"] not in names]
+                    self.manifest[table].insert(at, entry)
 
     def drop_raw_before(self, day: str) -> None:
         """Retention: forget raw partitions of days before ``day`` (YYYY-MM-DD)."""
@@ -272,11 +277,15 @@ class DeviceStore:
 
 
 def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> list[list[dict[str, Any]]]:
-    """Consecutive runs of ``entries`` of at most ``max_rows`` rows and ``max_bytes`` bytes
-    together (runs of one are left out: there is nothing to merge)."""
+    """Consecutive runs of small ``entries`` of at most ``max_rows`` rows and ``max_bytes`` bytes
+    together (a large segment ends a run; runs of one are left out: there is nothing to merge)."""
     out: list[list[dict[str, Any]]] = [[]]
     rows = size = 0
     for e in entries:
+        if e["size"] >= SMALL_SEGMENT:
+            out.append([])
+            rows = size = 0
+            continue
         if out[-1] and (rows + e.get("rows", 0) > max_rows or size + e["size"] > max_bytes):
             out.append([])
             rows = size = 0

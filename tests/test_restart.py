@@ -1,0 +1,184 @@
+"""Restarts read what settled runs left as columnar tables, only the feature segments they need,
+and a store of schema 1 (settled rows as JSON) is migrated: the documents stay the same."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+import pytest
+
+from pmwatch.config import load_config
+from pmwatch.detect.configure import build_detectors
+from pmwatch.ingest import Ingest
+from pmwatch.report import summary, to_json
+from pmwatch.sim import SimOptions, simulate
+from pmwatch.store import Store
+from pmwatch.store.device import DeviceStore
+from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
+from pmwatch.store.segments import seal_table
+
+AFTER = 2
+_V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
+
+
+@pytest.fixture(scope="module")
+def logs(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("runs")
+    simulate(out, SimOptions(seed=23, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.08, power_loss_rate=0.0))
+    return out
+
+
+def _ingest(logdir: Path, store: Path) -> Ingest:
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": AFTER, "ingest.commit_bytes": 1 << 20, "ingest.chunk_bytes": 1 << 18})
+    return Ingest(logdir, Store(store, logdir), config, build_detectors(config, None, None))
+
+
+def _document(ingest: Ingest) -> dict:
+    """What ``--once --json --all`` reports (every detector), without what a restart does not repeat."""
+    doc = summary(ingest, all_anomalies=True)
+    doc.pop("store")
+    for d in doc["devices"]:
+        d.pop("read_bytes"), d.pop("recovery"), d.pop("messages")  # problem messages are not kept across a restart
+    return json.loads(json.dumps(doc))
+
+
+def _once(logdir: Path, store: Path) -> dict:
+    ingest = _ingest(logdir, store)
+    try:
+        ingest.run_once()
+        return _document(ingest)
+    finally:
+        ingest.close()
+
+
+@pytest.fixture(scope="module")
+def first(logs, tmp_path_factory) -> tuple[Path, dict]:
+    store = tmp_path_factory.mktemp("first") / "store"
+    return store, _once(logs, store)
+
+
+def test_a_restart_reports_what_the_first_run_did(logs, first, tmp_path):
+    store, doc = first
+    assert doc["anomalies"] and doc["pm_variance"] and any(a["detector"] == "static_window" for a in doc["anomalies"])
+    again = _ingest(logs, store)
+    try:
+        again.run_once()
+        assert again.pipelines["1"].read_bytes == 0 and _document(again) == doc
+    finally:
+        again.close()
+
+
+def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs(logs, first, monkeypatch):
+    store, _ = first
+    entries = DeviceStore(store, "1")
+    entries.load()
+    features = entries.manifest["features"]
+    assert len(features) > 1 and all(e["min_pmi"] <= e["max_pmi"] for e in features)
+    read: list[str] = []
+    real = DeviceStore.read
+
+    def spy(self, table, schema=None, where=None):
+        if table == "features":
+            read.extend(e["name"] for e in self.segments(table) if where is None or where(e))
+        return real(self, table, schema, where)
+
+    monkeypatch.setattr(DeviceStore, "read", spy)
+    again = _ingest(logs, store)
+    try:
+        engine = again.pipelines["1"].engine
+        held = {e.row["pmi_idx"] for executions, _ in engine._by_pm_id.values() for e in executions}
+        needed = {e["name"] for e in features if any(e["min_pmi"] <= p <= e["max_pmi"] for p in held)}
+        assert set(read) == needed
+        read.clear()
+        newest = features[-1]
+        got = again.pipelines["1"]._features_of(np.array([newest["max_pmi"]]))
+        assert read == [newest["name"]] and set(got["pmi_idx"].to_pylist()) == {newest["max_pmi"]}
+    finally:
+        again.close()
+
+
+def _downgrade(store: Path) -> None:
+    """Rewrite a device store as schema 1 wrote it: settled anomalies and variances as JSON
+    documents in the ``settled`` table, features segments without their PMI range."""
+    device = DeviceStore(store, "1")
+    device.load()
+    newest = sorted((device.dir / "checkpoints").glob("*.json"))[-1]
+    checkpoint = json.loads(newest.read_text())
+    docs = []
+    for kind, name in (("anomaly", "settled_anomalies"), ("variance", "settled_variance")):
+        for row in table_rows(device.read(name, SCHEMAS[name])):
+            if kind == "anomaly":
+                reasons = row.pop("reasons")
+                row = {"row": row, "reasons": None if reasons is None else json.loads(reasons)}
+            docs.append({"kind": kind, "pm_idx": row.get("pm_idx", row.get("row", {}).get("pm_idx")),
+                         "pm_id": row.get("pm_id", row.get("row", {}).get("pm_id")),
+                         "program_idx": row.get("program_idx", row.get("row", {}).get("program_idx")), "doc": json.dumps(row)})
+    numbers = device.read("settled", SCHEMAS["settled"])
+    numbers = numbers.append_column("doc", pa.array([""] * numbers.num_rows, pa.string()))
+    extra = pa.table({f.name: pa.array([d.get(f.name, 0 if f.name in ("time_ms", "width") else [] if f.name == "values" else "1")
+                                        for d in docs], f.type) for f in _V1_SETTLED}).cast(_V1_SETTLED)
+    name = f"{checkpoint['seq']:08d}-9999.arrow"
+    entry = seal_table(device.dir / "settled" / name, pa.concat_tables([numbers.cast(_V1_SETTLED), extra]))
+    entry.update(name=name, seq=checkpoint["seq"], rows=numbers.num_rows + extra.num_rows)
+    segments = checkpoint["segments"]
+    segments["settled"] = [entry]
+    for table in ("settled_anomalies", "settled_variance"):
+        segments.pop(table, None)
+    for e in segments["features"]:
+        e.pop("min_pmi"), e.pop("max_pmi")
+    checkpoint["store_schema"] = 1
+    newest.write_text(json.dumps(checkpoint))
+
+
+def test_a_schema_1_store_is_migrated_and_reports_the_same(logs, first, tmp_path):
+    import shutil
+
+    store = tmp_path / "store"
+    shutil.copytree(first[0], store)
+    _downgrade(store)
+    opened = _ingest(logs, store)
+    try:
+        assert any("migrated to 2" in n for n in opened.pipelines["1"].notes)
+        opened.run_once()
+        assert _document(opened) == first[1]
+    finally:
+        opened.close()
+    device = DeviceStore(store, "1")
+    checkpoint, _, _ = device.load()
+    assert checkpoint["store_schema"] == 2 and "doc" not in device.read("settled").column_names
+    assert all("min_pmi" in e for e in device.manifest["features"]) and device.manifest["settled_anomalies"]
+    assert _once(logs, store) == first[1]
+
+
+def test_row_log_keeps_rows_in_order_whatever_way_they_came():
+    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(10)]
+    log = RowLog("intervals", "1", rows_to_table("intervals", "1", rows[:3]))
+    log.extend(rows[3:5])
+    log.add_table(rows_to_table("intervals", "1", rows[5:8]))
+    log.extend(rows[8:])
+    assert len(log) == 10 and log.rows() == rows and log.rows(9) == rows[9:] and log.rows(4) == rows[4:]
+    assert table_rows(log.table()) == rows and log.rows(10) == []
+
+
+def test_the_json_document_reads_back_as_it_was(first):
+    doc = {"a": [1, {"b": None, "c": [1.5, "x"]}], "d": {}, "e": [], "f": "é"}
+    assert json.loads(to_json(doc)) == doc
+    assert json.loads(to_json(first[1])) == first[1]
+
+
+def test_once_json_on_a_restart_prints_the_same_document(logs, first):
+    store, _ = first
+    run = lambda: subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],  # noqa: E731
+                                 capture_output=True, text=True, check=False)
+    a, b = (json.loads(run().stdout) for _ in range(2))
+    for doc in (a, b):
+        for key in ("started", "finished"):
+            doc.pop(key)
+        for d in doc["devices"]:
+            d.pop("lag_s")
+    assert a == b and a["totals"]["current"] > 0
