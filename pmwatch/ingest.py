@@ -40,7 +40,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
-from pmwatch.store.segments import read_table
+from pmwatch.store.segments import read_table, release_freed_memory
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
 from pmwatch.tail.watch import Wakeup
@@ -489,6 +489,7 @@ class DevicePipeline:
         self.indexer.out = Outbox()
         self._fed = {}
         self.bytes_since_commit = 0
+        release_freed_memory()
 
     def _stage_detection(self) -> None:
         """Seal detection output: current anomalies and PM_idx variances (snapshots), and the
@@ -606,12 +607,13 @@ def raw_tables(device: str, channels: Channels, samples: Samples) -> list[tuple[
 def execution(row: dict[str, Any], f: Features) -> Execution:
     """An engine execution from an indexer PMI row and its features.
 
-    The profile is rounded to float32, as the store keeps it: an execution judged from memory
-    and the same one judged from the store after a restart get the same scores."""
+    The profile is kept in float32, as the store keeps it (half the memory of an execution):
+    one judged from memory and the same one judged from the store after a restart get the same
+    scores."""
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = f.sum / f.count
         std = np.sqrt(np.maximum(f.sumsq / f.count - mean * mean, 0.0))
-    profile = f.profile.astype(np.float32).astype(np.float64)
+    profile = f.profile.astype(np.float32)
     return Execution(row, f.channels, f.count.astype(float), mean, std, f.min, f.max, f.rough, profile)
 
 
@@ -658,7 +660,7 @@ def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channel
         std = np.sqrt(np.maximum(squares / count - mean * mean, 0.0))
     profiles = features.column("profile").combine_chunks()
     bins = int(profiles.value_lengths()[0].as_py()) if len(profiles) else PROFILE_BINS
-    profile = profiles.flatten().to_numpy(zero_copy_only=False).astype(np.float64).reshape(len(profiles), bins)[order]
+    profile = profiles.flatten().to_numpy(zero_copy_only=False).reshape(len(profiles), bins)[order]
     rows = table_rows(pmis)
     wanted = np.array([r["pmi_idx"] for r in rows], np.int64)
     starts, stops = np.searchsorted(pmi, wanted, "left").tolist(), np.searchsorted(pmi, wanted, "right").tolist()

@@ -67,7 +67,7 @@ class Execution:
     minimum: np.ndarray
     maximum: np.ndarray
     rough: np.ndarray
-    profile: np.ndarray  # (channels, bins)
+    profile: np.ndarray  # (channels, bins), float32 (as stored)
 
 
 @dataclass
