@@ -132,7 +132,9 @@ class DevicePipeline:
         if settled:
             self._restore_settled(settled)
             old = pc.is_in(pmis["program_idx"], value_set=pa.array(sorted(settled), pa.int32()))
-            history = _history_tail(pmis.filter(old), engine.history_window)
+            engine.superseded = set(state.get("superseded", []))
+            kept = pc.invert(pc.is_in(pmis["program_id"], value_set=pa.array(sorted(engine.superseded), pa.int32())))
+            history = _history_tail(pmis.filter(pc.and_(old, kept)), engine.history_window)
             pmis = pmis.filter(pc.invert(old))
         both = pa.concat_tables([history, pmis])
         executions = executions_from_tables(both, self._features_of(both["pmi_idx"].to_numpy()), self.channels)
@@ -483,7 +485,7 @@ class DevicePipeline:
             "problem_counts": dict(self.problems.counts),
             "faults": fault_state,
             "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in self.engine.stream_state.items()},
-                          "settled_runs": sorted(self.engine.settled_runs)} if self.engine else {},
+                          "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded)} if self.engine else {},
         }
         self.store.commit(checkpoint, {"join": held, **fault_held})
         self.indexer.out = Outbox()

@@ -182,3 +182,37 @@ def test_once_json_on_a_restart_prints_the_same_document(logs, first):
         for d in doc["devices"]:
             d.pop("lag_s")
     assert a == b and a["totals"]["current"] > 0
+
+
+@pytest.fixture(scope="module")
+def edited(tmp_path_factory) -> Path:
+    """Programs edited often: many versions, so many PM_ids whose program has a newer version."""
+    out = tmp_path_factory.mktemp("edited")
+    simulate(out, SimOptions(seed=29, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.05,
+                             power_loss_rate=0.0, revision_rate=0.6))
+    return out
+
+
+def test_older_versions_keep_no_history_once_a_newer_one_settled(edited, tmp_path):
+    ingest = _ingest(edited, tmp_path / "once")
+    try:
+        ingest.run_once()
+        engine = ingest.pipelines["1"].engine
+        whole = _document(ingest)
+        assert engine.superseded
+        for executions, runs in engine._by_pm_id.values():
+            if executions and executions[0].row["program_id"] in engine.superseded:
+                assert not set(runs) & engine.settled_runs
+    finally:
+        ingest.close()
+    # in small steps with restarts in between, the same
+    store = tmp_path / "steps"
+    for _ in range(6):
+        step = _ingest(edited, store)
+        try:
+            step.scan()
+            step.pump(budget=8 << 20)
+            step.commit()
+        finally:
+            step.close()
+    assert _once(edited, store) == whole

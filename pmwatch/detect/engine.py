@@ -123,6 +123,9 @@ class DetectionEngine:
         self._by_pm_id: dict[int, tuple[list[Execution], list[int]]] = {}  # executions and their runs
         self._pm_idx_of: dict[int, int] = {}  # PMI_idx -> PM_idx
         self._run_groups: dict[int, list[int]] = {}  # program_idx -> its PM_idx
+        self._run_program: dict[int, int] = {}  # program_idx -> program_id of closed runs
+        #: program_ids whose PM_ids keep no history of settled runs (a newer version settled)
+        self.superseded: set[int] = set()
         self._history_cache: dict[int, tuple[int, History]] = {}  # per group: (channels, its history)
 
     # --- input -----------------------------------------------------------------------------------
@@ -149,6 +152,7 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
+            self._run_program[run] = r["program_id"]
             self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if self.settle_after and len(self.closed_order) > self.settle_after:
                 target = self.closed_order[-1 - self.settle_after]
@@ -360,12 +364,39 @@ class DetectionEngine:
             for cache in (self.groups, self._built, self._reference, self._history_cache):
                 cache.pop(g, None)
         self.settled_runs.add(run)
+        self._supersede(run)
         for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
             executions, runs = self._by_pm_id[pm_id]
             old = [i for i, r in enumerate(runs) if r in self.settled_runs]
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
+
+    def _supersede(self, run: int) -> None:
+        """Forget the settled history of older versions of ``run``'s program that did not run in
+        the ``settle_after`` runs closed after it: programs are edited, and the PM_ids of an old
+        version would otherwise keep their history tails for ever. A group of such a version still
+        in memory (the old version runs again) is judged again without that history; whether
+        and when a version is superseded depends on the order runs closed in, not on reading."""
+        program = self._run_program.get(run)
+        if program not in self.programs:
+            return
+        at = self.closed_order.index(run)
+        recent = {self._run_program[r] for r in self.closed_order[at + 1 : at + 1 + self.settle_after]}
+        name = self.programs[program][0]
+        older = {q for q, (n, _) in self.programs.items() if n == name and q < program and q not in recent} - self.superseded
+        if not older:
+            return
+        self.superseded |= older
+        for pm_id, (executions, runs) in list(self._by_pm_id.items()):
+            if executions and executions[0].row["program_id"] in older:
+                kept = [(e, r) for e, r in zip(executions, runs) if r not in self.settled_runs]
+                self._by_pm_id[pm_id] = ([e for e, _ in kept], [r for _, r in kept])
+        for g in self.groups:
+            if self.pm_rows[g]["program_id"] in older:
+                for cache in (self._built, self._reference, self._history_cache):
+                    cache.pop(g, None)
+                self._dirty.add(g)
 
     def _measure(self, det: Detector, g: int) -> np.ndarray:
         group = self._group(g)
