@@ -29,8 +29,9 @@ KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
 SMALL_SEGMENT = 16 << 20
 # a merged segment at most (what a merge holds in memory): rows, and bytes of its inputs on disk
-COMPACT_ROWS = 4_000_000
-COMPACT_BYTES = 32 << 20
+# (1 M raw samples are 20 MB decompressed; larger merges raised the peak RSS of long logs)
+COMPACT_ROWS = 1_000_000
+COMPACT_BYTES = 8 << 20
 _STATE_SCHEMA = pa.schema([("t", pa.int64()), ("ch", pa.int32()), ("val", pa.float64())])
 
 
