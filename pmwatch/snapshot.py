@@ -8,6 +8,7 @@ only renders it. Building one is cheap: per device, counts, what is running now,
 from __future__ import annotations
 
 import time
+import weakref
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -185,7 +186,21 @@ def _settled_anomalies(engine: Any, main: str) -> tuple[list[AnomalyRow], int]:
     return rows, flagged
 
 
+#: per settled-variance log: (its length and the channel count, the rows built from it)
+_SETTLED_PM_ROWS: weakref.WeakKeyDictionary[Any, tuple[tuple[int, int], list[PMRow]]] = weakref.WeakKeyDictionary()
+
+
 def _settled_pm_rows(engine: Any) -> list[PMRow]:
+    """The variance table's rows of settled PM_idx (built again only when more have settled)."""
+    log = engine.settled["variance"]
+    key = (len(log), len(engine.channels))
+    cached = _SETTLED_PM_ROWS.get(log)
+    if cached is None or cached[0] != key:
+        cached = _SETTLED_PM_ROWS[log] = (key, _build_settled_pm_rows(engine))
+    return cached[1]
+
+
+def _build_settled_pm_rows(engine: Any) -> list[PMRow]:
     """The variance table's rows of settled PM_idx, from what they left (see the engine)."""
     column = {key: c for c, key in enumerate(engine.channels)}
     by_group: dict[int, list[dict[str, Any]]] = {}
