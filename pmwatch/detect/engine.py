@@ -29,6 +29,7 @@ from pmwatch.channels import by_channel
 from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
 from pmwatch.errors import PmwatchError
+from pmwatch.store.schema import RowLog
 
 
 def dependency_order(detectors: list[Detector]) -> list[Detector]:
@@ -67,7 +68,7 @@ class Execution:
     minimum: np.ndarray
     maximum: np.ndarray
     rough: np.ndarray
-    profile: np.ndarray  # (channels, bins)
+    profile: np.ndarray  # (channels, bins), float32 (as stored)
 
 
 @dataclass
@@ -105,9 +106,9 @@ class DetectionEngine:
         self.closed_runs: set[int] = set()
         self.closed_order: list[int] = []  # program_idx in the order the runs closed
         self.settled_runs: set[int] = set()
-        #: what settled groups leave for reports (filled by ``on_settle``): "anomalies" (each row
-        #: of the anomalies table with its reasons) and "variance" (rows of the PM_idx variances)
-        self.settled: dict[str, list[dict[str, Any]]] = {"anomalies": [], "variance": []}
+        #: what settled groups leave for reports (filled by ``on_settle``), columnar: "anomalies"
+        #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances)
+        self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("settled_variance", self.device)}
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
@@ -116,12 +117,16 @@ class DetectionEngine:
         self.summaries: dict[str, np.ndarray] = {}
         self.verdicts: dict[tuple[str, int], tuple[bool, float]] = {}
         self.stream_state: dict[str, dict[int, dict[str, Any]]] = {d.name: {} for d in self.stream_detectors}
-        self.intervals: list[tuple[str, Interval]] = []
+        self.intervals = RowLog("intervals", self.device)  # every interval of the stream detectors
         self._built: dict[int, PMGroup] = {}
         self._dirty: set[int] = set()
         self._reference: dict[int, list[Execution]] = {}  # per group: the history executions
         self._by_pm_id: dict[int, tuple[list[Execution], list[int]]] = {}  # executions and their runs
         self._pm_idx_of: dict[int, int] = {}  # PMI_idx -> PM_idx
+        self._run_groups: dict[int, list[int]] = {}  # program_idx -> its PM_idx
+        self._run_program: dict[int, int] = {}  # program_idx -> program_id of closed runs
+        #: program_ids whose PM_ids keep no history of settled runs (a newer version settled)
+        self.superseded: set[int] = set()
         self._history_cache: dict[int, tuple[int, History]] = {}  # per group: (channels, its history)
 
     # --- input -----------------------------------------------------------------------------------
@@ -137,6 +142,7 @@ class DetectionEngine:
             self.motions[m["motion_id"]] = (m["name"], m["command"])
         for r in pm_idx:
             self.pm_rows[r["pm_idx"]] = r
+            self._run_groups.setdefault(r["program_idx"], []).append(r["pm_idx"])
 
     def add_runs(self, runs: list[dict]) -> None:
         """Program runs that ended, in the order they ended, each once every execution of it has
@@ -147,7 +153,8 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
-            self._dirty.update(g for g, row in self.pm_rows.items() if row["program_idx"] == run and g in self.groups)
+            self._run_program[run] = r["program_id"]
+            self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if self.settle_after and len(self.closed_order) > self.settle_after:
                 target = self.closed_order[-1 - self.settle_after]
                 if target not in self.settled_runs:
@@ -190,7 +197,8 @@ class DetectionEngine:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
                 for interval in det.feed(t[idx], val[idx], state, joint, parameter):
                     found.append((det.name, interval))
-        self.intervals.extend(found)
+        self.intervals.extend([{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms,
+                                "score": i.score} for name, i in found])
         return found
 
     def replace_detectors(self, detectors: list[Detector]) -> None:
@@ -286,7 +294,7 @@ class DetectionEngine:
         while self._to_settle:
             run = self._to_settle.pop(0)
             members = self.settled_runs | {run}
-            groups = sorted(g for g in self.groups if self.pm_rows[g]["program_idx"] == run)
+            groups = sorted(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if groups:
                 self._dirty.difference_update(groups)
                 changes += self._judge(set(groups), members)
@@ -360,12 +368,39 @@ class DetectionEngine:
             for cache in (self.groups, self._built, self._reference, self._history_cache):
                 cache.pop(g, None)
         self.settled_runs.add(run)
+        self._supersede(run)
         for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
             executions, runs = self._by_pm_id[pm_id]
             old = [i for i, r in enumerate(runs) if r in self.settled_runs]
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
+
+    def _supersede(self, run: int) -> None:
+        """Forget the settled history of older versions of ``run``'s program that did not run in
+        the ``settle_after`` runs closed after it: programs are edited, and the PM_ids of an old
+        version would otherwise keep their history tails for ever. A group of such a version still
+        in memory (the old version runs again) is judged again without that history; whether
+        and when a version is superseded depends on the order runs closed in, not on reading."""
+        program = self._run_program.get(run)
+        if program not in self.programs:
+            return
+        at = self.closed_order.index(run)
+        recent = {self._run_program[r] for r in self.closed_order[at + 1 : at + 1 + self.settle_after]}
+        name = self.programs[program][0]
+        older = {q for q, (n, _) in self.programs.items() if n == name and q < program and q not in recent} - self.superseded
+        if not older:
+            return
+        self.superseded |= older
+        for pm_id, (executions, runs) in list(self._by_pm_id.items()):
+            if executions and executions[0].row["program_id"] in older:
+                kept = [(e, r) for e, r in zip(executions, runs) if r not in self.settled_runs]
+                self._by_pm_id[pm_id] = ([e for e, _ in kept], [r for _, r in kept])
+        for g in self.groups:
+            if self.pm_rows[g]["program_id"] in older:
+                for cache in (self._built, self._reference, self._history_cache):
+                    cache.pop(g, None)
+                self._dirty.add(g)
 
     def _measure(self, det: Detector, g: int) -> np.ndarray:
         group = self._group(g)

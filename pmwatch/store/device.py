@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import re
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -28,8 +29,9 @@ KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
 SMALL_SEGMENT = 16 << 20
 # a merged segment at most (what a merge holds in memory): rows, and bytes of its inputs on disk
-COMPACT_ROWS = 4_000_000
-COMPACT_BYTES = 32 << 20
+# (1 M raw samples are 20 MB decompressed; larger merges raised the peak RSS of long logs)
+COMPACT_ROWS = 1_000_000
+COMPACT_BYTES = 8 << 20
 _STATE_SCHEMA = pa.schema([("t", pa.int64()), ("ch", pa.int32()), ("val", pa.float64())])
 
 
@@ -226,20 +228,25 @@ class DeviceStore:
         self._collect_garbage()
 
     def compact(self) -> None:
-        """Merge many small segments of a table (or raw partition) into one, for the next commit."""
+        """Merge many small segments of a table (or raw partition) into one, for the next commit.
+
+        Only neighbours are merged, and the merged segment takes their place: a table reads back
+        in the order its rows were written."""
         for table, entries in list(self.manifest.items()):
             groups: dict[str, list[dict[str, Any]]] = {}
             for e in entries:
                 groups.setdefault(e["name"].rpartition("/")[0], []).append(e)
             for partition, group in groups.items():
-                small = [e for e in group if e["size"] < SMALL_SEGMENT]
-                if len(small) < COMPACT_AFTER:
+                if sum(e["size"] < SMALL_SEGMENT for e in group) < COMPACT_AFTER:
                     continue
-                for batch in _batches(small, COMPACT_ROWS, COMPACT_BYTES):
+                for batch in _batches(group, COMPACT_ROWS, COMPACT_BYTES):
                     merged = pa.concat_tables([read_table(self.dir / table / e["name"]) for e in batch])
                     self.stage(table, merged, partition or None, **_merged_meta(batch))
+                    entry = self._staged[table].pop()
                     names = {e["name"] for e in batch}
+                    at = next(i for i, e in enumerate(self.manifest[table]) if e["name"] in names)
                     self.manifest[table] = [e for e in self.manifest[table] if e["name"] not in names]
+                    self.manifest[table].insert(at, entry)
 
     def drop_raw_before(self, day: str) -> None:
         """Retention: forget raw partitions of days before ``day`` (YYYY-MM-DD)."""
@@ -251,9 +258,10 @@ class DeviceStore:
         committed = [] if table in self._replaced else list(self.manifest.get(table, []))
         return committed + list(self._staged.get(table, []))
 
-    def read(self, table: str, schema: pa.Schema | None = None) -> pa.Table:
-        """Every committed (and staged) row of ``table``."""
-        parts = [read_table(self.dir / table / e["name"]) for e in self.segments(table)]
+    def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None) -> pa.Table:
+        """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
+        their manifest entries)."""
+        parts = [read_table(self.dir / table / e["name"]) for e in self.segments(table) if where is None or where(e)]
         if not parts:
             if schema is None:
                 raise KeyError(table)
@@ -270,11 +278,15 @@ class DeviceStore:
 
 
 def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> list[list[dict[str, Any]]]:
-    """Consecutive runs of ``entries`` of at most ``max_rows`` rows and ``max_bytes`` bytes
-    together (runs of one are left out: there is nothing to merge)."""
+    """Consecutive runs of small ``entries`` of at most ``max_rows`` rows and ``max_bytes`` bytes
+    together (a large segment ends a run; runs of one are left out: there is nothing to merge)."""
     out: list[list[dict[str, Any]]] = [[]]
     rows = size = 0
     for e in entries:
+        if e["size"] >= SMALL_SEGMENT:
+            out.append([])
+            rows = size = 0
+            continue
         if out[-1] and (rows + e.get("rows", 0) > max_rows or size + e["size"] > max_bytes):
             out.append([])
             rows = size = 0
@@ -284,7 +296,9 @@ def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> li
 
 
 def _merged_meta(entries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The ranges a merged segment covers: of times (raw) or PMI_idx (features), when all its parts know theirs."""
     meta: dict[str, Any] = {}
-    if all("min_ms" in e for e in entries):
-        meta = {"min_ms": min(e["min_ms"] for e in entries), "max_ms": max(e["max_ms"] for e in entries)}
+    for lo, hi in (("min_ms", "max_ms"), ("min_pmi", "max_pmi")):
+        if all(lo in e for e in entries):
+            meta.update({lo: min(e[lo] for e in entries), hi: max(e[hi] for e in entries)})
     return meta
