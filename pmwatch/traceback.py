@@ -199,11 +199,14 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
 
 
 def _intervals(engine: DetectionEngine, detectors: set[str] | None) -> list[dict[str, Any]]:
-    """The stream detectors' intervals (of ``detectors`` only, if given) as rows, times in ms."""
+    """The stream detectors' intervals (of ``detectors`` only, if given) as rows, times in ms, in
+    time order: the order they were found in depends on where the reads of the logs ended."""
     if detectors is None:
-        return engine.intervals.rows()
-    table = engine.intervals.table()
-    return table_rows(table.filter(pc.is_in(table["detector"], value_set=pa.array(sorted(detectors), pa.string()))))
+        rows = engine.intervals.rows()
+    else:
+        table = engine.intervals.table()
+        rows = table_rows(table.filter(pc.is_in(table["detector"], value_set=pa.array(sorted(detectors), pa.string()))))
+    return sorted(rows, key=lambda r: (r["start_ms"], r["end_ms"], r["detector"], r["joint"], r["parameter"]))
 
 
 def _why(engine: DetectionEngine, row: dict[str, Any]) -> list[dict[str, Any]] | None:
