@@ -125,6 +125,22 @@ def test_static_window_flags_jumps_between_consecutive_windows():
     assert sw.feed(t2, v2, gap_state, 2, "current") == []
 
 
+@pytest.mark.parametrize("sizes", [[1], [3], [7, 1, 13], [40, 1, 2], [500]])
+def test_static_window_finds_the_same_intervals_however_the_stream_is_cut(sizes):
+    sw = StaticWindow(window_ticks=4, threshold=0.15, floors={"current": 0.1})
+    rng = np.random.default_rng(5)
+    t = np.cumsum(rng.choice([10, 10, 10, 30, 90], 500)).astype(np.int64)  # gaps now and then
+    v = 1.0 + (rng.random(500) < 0.05) * rng.uniform(0.5, 2.0, 500)
+    whole = {"tick_ms": 10}
+    expected = sw.feed(t, v, whole, 2, "current")
+    state, got, at, k = {"tick_ms": 10}, [], 0, 0
+    while at < len(t):
+        n = sizes[k % len(sizes)]
+        got += sw.feed(t[at : at + n], v[at : at + n], state, 2, "current")
+        at, k = at + n, k + 1
+    assert expected and got == expected and state == whole
+
+
 def _engine_executions(n_groups=12, per_group=6, seed=0):
     rng = np.random.default_rng(seed)
     out = []

@@ -30,15 +30,21 @@ class StaticWindow(StreamDetector):
 
     def feed(self, t: np.ndarray, v: np.ndarray, state: dict[str, Any], joint: int, parameter: str) -> list[Interval]:
         width = self.window_ticks * PAPER_TICK_MS
-        floor = float(floor_vector(self.floors, [(joint, parameter)])[0])
         if len(t) == 0:
             return []
         windows = (t // width).astype(np.int64)
+        if windows[0] == windows[-1] and state.get("w") in (None, int(windows[0])):
+            # live, a call brings a few frames: they only continue the open window
+            state["values"] = (state["values"] if state.get("w") is not None else []) + np.asarray(v, dtype=float).tolist()
+            state["w"] = int(windows[0])
+            return []
+        floor = float(floor_vector(self.floors, [(joint, parameter)])[0])
         # the window still open from the last call, continued by these samples
         if state.get("w") is not None:
             windows = np.concatenate([[state["w"]] * len(state["values"]), windows])
             v = np.concatenate([np.asarray(state["values"], dtype=float), v])
-        ids, starts = np.unique(windows, return_index=True)
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(windows)) + 1])  # samples come in time order
+        ids = windows[starts]
         ends = np.append(starts[1:], len(windows))
         last = len(ids) - 1  # the newest window may still grow: it stays open in the state
         state["w"], state["values"] = int(ids[last]), v[starts[last] :].tolist()
