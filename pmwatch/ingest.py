@@ -201,12 +201,15 @@ class DevicePipeline:
 
     # --- reading --------------------------------------------------------------------------------------
     def pump(self, follower: Follower, chunk: int, budget: int) -> int:
-        """Read and index up to ``budget`` bytes, keeping the two kinds of stream in step.
+        """Read and index up to ``budget`` bytes of what the files hold now (bytes written
+        meanwhile wait for the next call), keeping the two kinds of stream in step; then hand
+        what the indexer released on, once for all of it.
 
         Returns the bytes read."""
         read = 0
+        now: dict[str, int] = {}  # per stream: its size when first looked at in this call
         while read < budget:
-            op, sense = self._next(follower, OPERATION), self._next(follower, SENSING)
+            op, sense = self._next(follower, OPERATION, now), self._next(follower, SENSING, now)
             got = 0
             op_time, sense_time = self.indexer.last_ms, self.indexer.join.sense_wm
             if op and (not sense or op_time <= sense_time + self.max_lead_ms):
@@ -216,18 +219,24 @@ class DevicePipeline:
             if not got:
                 break
             read += got
+        if read:
+            self._hand_on()
+            if self._raw_pending > RAW_FLUSH_SAMPLES:
+                self._stage_raw()
         return read
 
-    def _next(self, follower: Follower, kind: str) -> Stream | None:
-        """The oldest stream of ``kind`` with bytes to read. A newer one is never read while an
-        older one's state is unknown (renamed since the last scan): that waits for a rescan."""
+    def _next(self, follower: Follower, kind: str, now: dict[str, int]) -> Stream | None:
+        """The oldest stream of ``kind`` with bytes to read below its size in ``now`` (noted
+        the first time it is looked at; archives have no such bound). A newer one is never read
+        while an older one's state is unknown (renamed since the last scan): that waits for a
+        rescan."""
         for s in self.ordered(kind):
             unread = follower.has_unread(s)
             if unread is None:
                 self.need_scan = True
                 return None
             if unread:
-                return s
+                return s if s.compressed or s.read_pos < now.setdefault(s.key, s.size) else None
         return None
 
     def _reader(self, s: Stream) -> RecordStream:
@@ -266,9 +275,6 @@ class DevicePipeline:
             self._sensing(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished
         self.indexer.advance(sensing_ended=self.sensing_ended())
-        self._hand_on()
-        if self._raw_pending > RAW_FLUSH_SAMPLES:
-            self._stage_raw()
         return len(data)
 
     def _new(self, name: str) -> list:
@@ -279,11 +285,11 @@ class DevicePipeline:
         return rows[start:]
 
     def _hand_on(self) -> None:
-        """Give what the indexer finished to the fault collector and the detection engine."""
-        released = self._new("raw")
-        self._raw_pending += sum(len(r) for r in released)
-        for part in released:
-            self.faults.samples(part, self.indexer.last_ms)
+        """Give what the indexer finished to the fault collector and the detection engine (the
+        samples released since the last call in one piece: both take them in any chunks)."""
+        released = Samples.concat(self._new("raw"))
+        self._raw_pending += len(released)
+        self.faults.samples(released, self.indexer.last_ms)
         sense_upto = self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms
         for row, records, samples in self.faults.complete(self.indexer.last_ms, sense_upto):
             self._detected["faults"].append(row)
@@ -305,8 +311,7 @@ class DevicePipeline:
         # then depends on the logs only, not on how far the sensing had been read
         self._runs_waiting.extend(self._new("program_runs"))
         self._release_runs(sense_upto)
-        for part in released:
-            self._detected["intervals"].extend(engine.add_samples(part.t, part.ch, part.val))
+        self._detected["intervals"].extend(engine.add_samples(released.t, released.ch, released.val))
 
     def _release_runs(self, sense_upto: int) -> None:
         """Give the engine, in order, the ended runs whose executions are all released."""
@@ -694,23 +699,30 @@ class Ingest:
             log.add(Problem("duplicate_file", rel, 0, f"a copy of {original}, which is already read; ignored"))
 
     def pump(self, budget: int | None = None, on_progress: Callable[[int], None] | None = None) -> int:
-        """Read what the files hold now (up to ``budget`` bytes); commit after large amounts."""
+        """Read what the files hold (up to ``budget`` bytes), pass after pass until a pass finds
+        nothing new; commit after large amounts."""
         total = 0
         limit = budget if budget is not None else 1 << 62
         while total < limit:
-            step = 0
-            for p in list(self.pipelines.values()):
-                step += p.pump(self.follower, self.chunk, min(self.chunk * 4, limit - total))
-                if p.bytes_since_commit >= self.commit_bytes:
-                    p.commit(self.follower, self.raw_days)
-                    if not self.following:
-                        p.changes.clear()  # nobody reads the verdict changes of a --once run
+            step = self.step(limit - total)
             total += step
             if on_progress is not None and step:
                 on_progress(step)
             if not step:
                 break
         return total
+
+    def step(self, budget: int) -> int:
+        """One pass over the devices: each reads what its files hold when its turn comes (up to
+        ``budget`` bytes and ``4 × chunk`` each); commit after large amounts."""
+        read = 0
+        for p in list(self.pipelines.values()):
+            read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
+            if p.bytes_since_commit >= self.commit_bytes:
+                p.commit(self.follower, self.raw_days)
+                if not self.following:
+                    p.changes.clear()  # nobody reads the verdict changes of a --once run
+        return read
 
     def commit(self) -> None:
         for p in self.pipelines.values():
@@ -765,7 +777,7 @@ class Ingest:
                     last_scan = now
                     for p in self.pipelines.values():
                         p.need_scan = False
-                got = self.pump(budget=step_bytes) if reading else 0
+                got = self.step(step_bytes or 1 << 62) if reading else 0
                 dirty = dirty or bool(got)
                 if got:
                     self.judge()

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pyarrow as pa
 import pytest
-from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
+from helpers import T0, device_doc, fig8_records, follow_a_live_writer, frames, make_ingest, op_log, run_once, table
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -137,6 +137,42 @@ def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     pmis = table(store, "pmis").to_pylist()
     assert [p["pmi_idx"] for p in pmis] == list(range(1, d2["counts"]["pmi_idx"] + 1))
     assert not any(p["truncated"] for p in pmis)
+
+
+def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
+    """A writer as fast as the reader must not keep one round going (its verdicts wait for the
+    round's end): a step reads what each file held when the device's turn came (at most the
+    last chunk runs past it); what was written meanwhile is left for the next step."""
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
+    sensing = logs / "SensingData.xml"
+    tick = T0 // 10
+
+    def some_frames(n: int) -> str:
+        nonlocal tick
+        text = frames(list(range(tick, tick + n)), {(1, "current"): [1.0] * n}, closed=False)
+        tick += n
+        return text[text.index("  <Frame") :]
+
+    sensing.write_text(frames([tick], {(1, "current"): [1.0]}, closed=False))
+    tick += 1
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=4096)
+    ingest.scan()
+    held = sum(p.stat().st_size for p in logs.iterdir())
+    read = ingest.follower.read
+
+    def read_while_writing(s, max_bytes):
+        with open(sensing, "a") as fh:
+            fh.write(some_frames(200))  # more than a chunk for every chunk read
+        return read(s, max_bytes)
+
+    ingest.follower.read = read_while_writing
+    try:
+        assert held <= ingest.step(1 << 62) < held + 4096
+        assert ingest.step(1 << 62) > 0  # the rest
+    finally:
+        ingest.close()
 
 
 COPYTRUNCATE_RACE = ("known race (docs/reliability.md): when the reader is behind at a copy-truncate, it can read the "
