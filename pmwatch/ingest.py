@@ -48,6 +48,7 @@ from pmwatch.tail.watch import Wakeup
 from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
 RAW_FLUSH_SAMPLES = 1_000_000
+WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 
@@ -672,6 +673,7 @@ class Ingest:
         self.raw_days = int(config.get("retention.raw_days"))
         self.settle_after_runs = settle_after_runs
         self.following = False  # follow() runs: verdict changes are read as they come
+        self.waiting: list[str] = []  # files whose first record was not complete at the last scan
         for name in store.devices():
             self._pipeline(name)
 
@@ -689,6 +691,7 @@ class Ingest:
     def scan(self) -> None:
         """Look for new, renamed, rotated and vanished files."""
         report = self.follower.scan()
+        self.waiting = report.waiting
         for s in report.new:
             self._pipeline(s.device).add_stream(s)
         for rel, reason in report.errors:
@@ -755,7 +758,9 @@ class Ingest:
         control: Callable[[Ingest], bool] | None = None,
     ) -> None:
         """Follow the logs until ``stop`` is set: read new bytes when notified (or polled),
-        rescan when files appear, move or vanish, judge, and commit every ``commit_interval_s``.
+        rescan when files appear, move or vanish (and every ``WAITING_RESCAN_S`` while a file
+        has no complete first record: its writes are not structural), judge, and commit every
+        ``commit_interval_s``.
 
         ``on_step`` is called after every round that read something (and after commits).
         ``control`` is called every round; returning False pauses reading for that round (the
@@ -772,7 +777,8 @@ class Ingest:
                 reading = control(self) if control is not None else True
                 now = time.monotonic()
                 rescan = any(p.need_scan for p in self.pipelines.values())
-                if reading and (rescan or wake.take_structural() or now - last_scan >= max(interval, 2.0)):
+                due = WAITING_RESCAN_S if self.waiting else max(interval, 2.0)
+                if reading and (rescan or wake.take_structural() or now - last_scan >= due):
                     self.scan()
                     last_scan = now
                     for p in self.pipelines.values():
@@ -789,7 +795,7 @@ class Ingest:
                     if on_step is not None:
                         on_step(self)
                 if not got:
-                    wake.wait()
+                    wake.wait(WAITING_RESCAN_S if self.waiting else None)
         finally:
             wake.close()
             self._wake = None

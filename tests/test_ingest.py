@@ -234,6 +234,39 @@ def test_files_appearing_later_are_followed(tmp_path, small_log):
     assert summary(ingest)["devices"][0]["counts"] == want  # found by notification, not the 5 s poll
 
 
+def test_a_file_whose_first_record_comes_after_its_creation_is_followed(tmp_path, small_log):
+    """Writes to a file that has no stream yet are not structural changes: following rescans
+    while such a file waits, instead of leaving it to the periodic rescan (here an hour)."""
+    logs, store = tmp_path / "logs", tmp_path / "store"
+    logs.mkdir()
+    files = {p.name: p.read_bytes() for p in small_log.glob("*.xml")}
+    for name, data in files.items():
+        root = data.index(b"<", data.index(b"?>"))
+        (logs / name).write_bytes(data[: data.index(b">", root) + 1])  # the header only, as a writer opens its file
+    ingest = make_ingest(logs, store, ingest__commit_interval_s=3600.0, ingest__poll_interval_s=3600.0)
+    stop = threading.Event()
+    follower = threading.Thread(target=ingest.follow, args=(stop,))
+    follower.start()
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and len(ingest.waiting) < len(files):
+        time.sleep(0.02)
+    assert sorted(ingest.waiting) == sorted(files)
+    handles = [open(logs / name, "ab") for name in files]  # kept open, as a live writer does: no "closed" event
+    for fh, data in zip(handles, files.values()):
+        fh.write(data[fh.tell() :])
+        fh.flush()
+    want = __import__("json").loads((small_log / "truth.json").read_text())["devices"][0]["counts"]
+    while time.monotonic() < deadline and not ((d := summary(ingest)["devices"]) and d[0]["counts"] == want):
+        time.sleep(0.05)
+    stop.set()
+    ingest.nudge()
+    follower.join()
+    ingest.close()
+    for fh in handles:
+        fh.close()
+    assert summary(ingest)["devices"][0]["counts"] == want and not ingest.waiting
+
+
 def test_cli_reports_a_missing_logdir_in_one_line(tmp_path):
     result = subprocess.run([sys.executable, "-m", "pmwatch", str(tmp_path / "nope"), "--once", "--store", str(tmp_path / "s")], capture_output=True, text=True)
     assert result.returncode == 3

@@ -103,11 +103,13 @@ class Stream:
 
 @dataclass(slots=True)
 class ScanReport:
-    """What one scan found: new streams, and files that could not be used, with reasons."""
+    """What one scan found: new streams, files that could not be used (with reasons), and
+    files whose first record is not complete yet (``waiting``: they start a stream later)."""
 
     new: list[Stream]
     errors: list[tuple[str, str]]
     duplicates: list[tuple[str, str]]
+    waiting: list[str] = field(default_factory=list)
 
 
 class Follower:
@@ -137,6 +139,7 @@ class Follower:
         seen: set[str] = set()
         new: list[Stream] = []
         duplicates: list[tuple[str, str]] = []
+        waiting: list[str] = []
         opened: list[tuple[Candidate, IO[bytes], os.stat_result]] = []
         for c in candidates:
             # Open once and look through that handle only: the name may be rotated under us.
@@ -161,7 +164,7 @@ class Follower:
                     self._detach(tracked)  # truncated or replaced in place
                 unknown.append((c, fh, st))
             for c, fh, st in unknown:  # then new files: new streams, or copies of known ones
-                stream = self._identify(c, st, fh, errors, duplicates)
+                stream = self._identify(c, st, fh, errors, duplicates, waiting)
                 if stream is not None:
                     self.streams[stream.key] = stream
                     by_inode[(stream.dev, stream.ino)] = stream
@@ -178,7 +181,7 @@ class Follower:
                 s.searching = 0
             elif s.searching:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
-        return ScanReport(new, errors, duplicates)
+        return ScanReport(new, errors, duplicates, waiting)
 
     def _close_if_idle(self, s: Stream) -> None:
         """Close the handle of a stream read to its end that has not grown for
@@ -220,7 +223,7 @@ class Follower:
             s.searching = 1
         s.attached = False
 
-    def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list) -> Stream | None:
+    def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list) -> Stream | None:
         try:
             if c.compressed:
                 with gzip.GzipFile(fileobj=fh, mode="rb") as gz:
@@ -235,7 +238,8 @@ class Follower:
             return None
         head = read_head(data, c.kind)
         if head is None:
-            return None  # empty, or its first record is not complete yet
+            waiting.append(c.rel)  # empty, or its first record is not complete yet
+            return None
         device = c.folder_device or head.device or "1"
         for s in self.streams.values():
             if s.fingerprint != head.fingerprint or s.kind != c.kind or s.device != device:
