@@ -76,6 +76,7 @@ class DevicePipeline:
         self.channels = Channels()
         self.indexer = DeviceIndexer(self.device, self.reorder_ms, self.problems)
         self.streams: list[Stream] = []
+        self._first_ms: dict[tuple[str, int], int] = {}  # (stream, tick_ms) -> its first record's time: streams are ordered often
         self.tick_ms = 10
         self._readers: dict[str, RecordStream] = {}
         self._decoders: dict[str, SensingDecoder] = {}
@@ -182,14 +183,20 @@ class DevicePipeline:
                     pass
 
     def _order(self, s: Stream) -> tuple:
+        key = (s.key, self.tick_ms)
+        t = self._first_ms.get(key)
+        if t is None:
+            t = self._first_ms[key] = self._first_time(s)
+        return (t, s.rel)
+
+    def _first_time(self, s: Stream) -> int:
+        """The time (ms) of the stream's first record, or 0 when it cannot be read."""
         try:
             if s.kind == OPERATION:
-                t = parse_datetime_ms(s.first_stamp, self.tz) if s.first_stamp else 0
-            else:
-                t = int(s.first_stamp) * self._tick_of(s)
+                return parse_datetime_ms(s.first_stamp, self.tz) if s.first_stamp else 0
+            return int(s.first_stamp) * self._tick_of(s)
         except ValueError:
-            t = 0
-        return (t, s.rel)
+            return 0
 
     def _tick_of(self, s: Stream) -> int:
         try:
@@ -759,18 +766,19 @@ class Ingest:
     ) -> None:
         """Follow the logs until ``stop`` is set: read new bytes when notified (or polled),
         rescan when files appear, move or vanish (and every ``WAITING_RESCAN_S`` while a file
-        has no complete first record: its writes are not structural), judge, and commit every
-        ``commit_interval_s``.
+        has no complete first record: its writes are not structural), judge, and commit each
+        device that read something every ``commit_interval_s`` (one device a round, so that the
+        commits of many devices do not hold up one round).
 
-        ``on_step`` is called after every round that read something (and after commits).
+        ``on_step`` is called after every round that read or committed something.
         ``control`` is called every round; returning False pauses reading for that round (the
         caller's own requests, such as a new threshold, are served there). :meth:`nudge` wakes
         a waiting round at once."""
         self.following = True
         wake = self._wake = Wakeup(self.logdir, float(self.config.get("ingest.poll_interval_s")))
         interval = float(self.config.get("ingest.commit_interval_s"))
-        last_commit = last_scan = time.monotonic()
-        dirty = False
+        last_scan = time.monotonic()
+        last_commit: dict[str, float] = {}
         try:
             self.scan()
             while not stop.is_set():
@@ -784,23 +792,32 @@ class Ingest:
                     for p in self.pipelines.values():
                         p.need_scan = False
                 got = self.step(step_bytes or 1 << 62) if reading else 0
-                dirty = dirty or bool(got)
                 if got:
                     self.judge()
-                    if on_step is not None:
-                        on_step(self)
-                if dirty and time.monotonic() - last_commit >= interval:
-                    self.commit()
-                    last_commit, dirty = time.monotonic(), False
-                    if on_step is not None:
-                        on_step(self)
-                if not got:
+                committed = self._commit_oldest(last_commit, interval)
+                if (got or committed) and on_step is not None:
+                    on_step(self)
+                if not got and not committed:  # another device may be due too
                     wake.wait(WAITING_RESCAN_S if self.waiting else None)
         finally:
             wake.close()
             self._wake = None
-            if dirty:
+            if any(p.bytes_since_commit for p in self.pipelines.values()):
                 self.commit()
+
+    def _commit_oldest(self, last_commit: dict[str, float], interval: float) -> bool:
+        """Commit the device that read something and whose last commit (``last_commit``, noted
+        here; a device not in it counts from now) is the oldest, if that is ``interval`` ago."""
+        now = time.monotonic()
+        for name in self.pipelines:
+            last_commit.setdefault(name, now)
+        dirty = [name for name, p in self.pipelines.items() if p.bytes_since_commit]
+        name = min(dirty, key=last_commit.__getitem__, default=None)
+        if name is None or now - last_commit[name] < interval:
+            return False
+        self.pipelines[name].commit(self.follower, self.raw_days)
+        last_commit[name] = time.monotonic()
+        return True
 
     def nudge(self) -> None:
         """Wake :meth:`follow` from its wait (thread-safe)."""

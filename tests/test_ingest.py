@@ -175,6 +175,27 @@ def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
         ingest.close()
 
 
+def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path):
+    """Commits of many devices are spread over rounds rather than holding one round up."""
+    logs = tmp_path / "logs"
+    for name in ("a", "b", "c"):
+        (logs / name).mkdir(parents=True)
+        (logs / name / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
+        (logs / name / "SensingData.xml").write_text(frames(list(range(T0 // 10, T0 // 10 + 50)), {(1, "current"): [1.0] * 50}, closed=False))
+    ingest = make_ingest(logs, tmp_path / "store")
+    try:
+        ingest.scan()
+        ingest.pump()
+        now = time.monotonic()
+        last_commit = {"a": now - 20, "b": now - 30, "c": now}
+        order = []
+        while ingest._commit_oldest(last_commit, 10.0):
+            order.append([name for name, p in sorted(ingest.pipelines.items()) if not p.bytes_since_commit])
+        assert order == [["b"], ["a", "b"]]  # c committed 0 s ago: not due
+    finally:
+        ingest.close()
+
+
 COPYTRUNCATE_RACE = ("known race (docs/reliability.md): when the reader is behind at a copy-truncate, it can read the "
                      "truncated file's new records before the old tail in the copy, and drops that tail as late samples")
 
