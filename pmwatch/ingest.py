@@ -770,7 +770,7 @@ class Ingest:
         device that read something every ``commit_interval_s`` (one device a round, so that the
         commits of many devices do not hold up one round).
 
-        ``on_step`` is called after every round that read or committed something.
+        ``on_step`` is called after every round that read something, and after commits.
         ``control`` is called every round; returning False pauses reading for that round (the
         caller's own requests, such as a new threshold, are served there). :meth:`nudge` wakes
         a waiting round at once."""
@@ -794,8 +794,10 @@ class Ingest:
                 got = self.step(step_bytes or 1 << 62) if reading else 0
                 if got:
                     self.judge()
+                    if on_step is not None:
+                        on_step(self)  # before any commit: verdicts do not wait for it
                 committed = self._commit_oldest(last_commit, interval)
-                if (got or committed) and on_step is not None:
+                if committed and on_step is not None:
                     on_step(self)
                 if not got and not committed:  # another device may be due too
                     wake.wait(WAITING_RESCAN_S if self.waiting else None)
