@@ -49,6 +49,7 @@ from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
 RAW_FLUSH_SAMPLES = 1_000_000
 WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
+COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 
@@ -809,13 +810,17 @@ class Ingest:
 
     def _commit_oldest(self, last_commit: dict[str, float], interval: float) -> bool:
         """Commit the device that read something and whose last commit (``last_commit``, noted
-        here; a device not in it counts from now) is the oldest, if that is ``interval`` ago."""
+        here; a device not in it counts from now) is the oldest, if that is ``interval`` ago,
+        and no device has an ended motion waiting for its sensing (its verdict is due within
+        moments and would wait for the commit) or the commit is ``COMMIT_DEFER_S`` overdue."""
         now = time.monotonic()
         for name in self.pipelines:
             last_commit.setdefault(name, now)
         dirty = [name for name, p in self.pipelines.items() if p.bytes_since_commit]
         name = min(dirty, key=last_commit.__getitem__, default=None)
         if name is None or now - last_commit[name] < interval:
+            return False
+        if now - last_commit[name] < interval + COMMIT_DEFER_S and any(p.indexer.awaiting for p in self.pipelines.values()):
             return False
         self.pipelines[name].commit(self.follower, self.raw_days)
         last_commit[name] = time.monotonic()

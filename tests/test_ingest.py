@@ -17,6 +17,7 @@ from helpers import T0, device_doc, fig8_records, follow_a_live_writer, frames, 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from pmwatch.ingest import COMMIT_DEFER_S
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 
@@ -176,22 +177,28 @@ def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
 
 
 def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path):
-    """Commits of many devices are spread over rounds rather than holding one round up."""
+    """Commits of many devices are spread over rounds rather than holding one round up, and
+    a due commit waits (a little) while a device has an ended motion whose verdict is due."""
     logs = tmp_path / "logs"
-    for name in ("a", "b", "c"):
+    for name, n in (("a", 50), ("b", 50), ("c", 10)):  # c's sensing stops before its first END
         (logs / name).mkdir(parents=True)
         (logs / name / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
-        (logs / name / "SensingData.xml").write_text(frames(list(range(T0 // 10, T0 // 10 + 50)), {(1, "current"): [1.0] * 50}, closed=False))
+        (logs / name / "SensingData.xml").write_text(frames(list(range(T0 // 10, T0 // 10 + n)), {(1, "current"): [1.0] * n}, closed=False))
     ingest = make_ingest(logs, tmp_path / "store")
     try:
         ingest.scan()
         ingest.pump()
+        assert ingest.pipelines["c"].indexer.awaiting and not ingest.pipelines["a"].indexer.awaiting
+        committed = lambda: [name for name, p in sorted(ingest.pipelines.items()) if not p.bytes_since_commit]  # noqa: E731
         now = time.monotonic()
-        last_commit = {"a": now - 20, "b": now - 30, "c": now}
+        last_commit = {"a": now - 30, "b": now - 10.5, "c": now}
         order = []
         while ingest._commit_oldest(last_commit, 10.0):
-            order.append([name for name, p in sorted(ingest.pipelines.items()) if not p.bytes_since_commit])
-        assert order == [["b"], ["a", "b"]]  # c committed 0 s ago: not due
+            order.append(committed())
+        assert order == [["a"]]  # b is due, but c's verdict is about to come: b waits
+        last_commit["b"] = now - 10 - COMMIT_DEFER_S
+        assert ingest._commit_oldest(last_commit, 10.0) and committed() == ["a", "b"]  # waited long enough
+        assert not ingest._commit_oldest(last_commit, 10.0)  # c was committed 0 s ago
     finally:
         ingest.close()
 
