@@ -49,6 +49,8 @@ from pmwatch.tail.watch import Wakeup
 from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
 RAW_FLUSH_SAMPLES = 1_000_000
+WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
+COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 
@@ -76,6 +78,7 @@ class DevicePipeline:
         self.channels = Channels()
         self.indexer = DeviceIndexer(self.device, self.reorder_ms, self.problems)
         self.streams: list[Stream] = []
+        self._first_ms: dict[tuple[str, int], int] = {}  # (stream, tick_ms) -> its first record's time: streams are ordered often
         self.tick_ms = 10
         self._readers: dict[str, RecordStream] = {}
         self.sensing: SensingReaders = InlineReaders()  # the readers of its sensing files (set by Ingest)
@@ -205,14 +208,20 @@ class DevicePipeline:
                     pass
 
     def _order(self, s: Stream) -> tuple:
+        key = (s.key, self.tick_ms)
+        t = self._first_ms.get(key)
+        if t is None:
+            t = self._first_ms[key] = self._first_time(s)
+        return (t, s.rel)
+
+    def _first_time(self, s: Stream) -> int:
+        """The time (ms) of the stream's first record, or 0 when it cannot be read."""
         try:
             if s.kind == OPERATION:
-                t = parse_datetime_ms(s.first_stamp, self.tz) if s.first_stamp else 0
-            else:
-                t = int(s.first_stamp) * self._tick_of(s)
+                return parse_datetime_ms(s.first_stamp, self.tz) if s.first_stamp else 0
+            return int(s.first_stamp) * self._tick_of(s)
         except ValueError:
-            t = 0
-        return (t, s.rel)
+            return 0
 
     def _tick_of(self, s: Stream) -> int:
         try:
@@ -225,12 +234,15 @@ class DevicePipeline:
 
     # --- reading --------------------------------------------------------------------------------------
     def pump(self, follower: Follower, chunk: int, budget: int) -> int:
-        """Read and index up to ``budget`` bytes, keeping the two kinds of stream in step.
+        """Read and index up to ``budget`` bytes of what the files hold now (bytes written
+        meanwhile wait for the next call), keeping the two kinds of stream in step; then hand
+        what the indexer released on, once for all of it.
 
         Returns the bytes read."""
         read = 0
+        now: dict[str, int] = {}  # per stream: its size when first looked at in this call
         while read < budget:
-            op, sense = self._next(follower, OPERATION), self._next(follower, SENSING)
+            op, sense = self._next(follower, OPERATION, now), self._next(follower, SENSING, now)
             got = 0
             op_time, sense_time = self.indexer.last_ms, self.indexer.join.sense_wm
             if op and (not sense or op_time <= sense_time + self.max_lead_ms):
@@ -240,12 +252,17 @@ class DevicePipeline:
             if not got:
                 break
             read += got
+        if read:
+            self._hand_on()
+            if self._raw_pending > RAW_FLUSH_SAMPLES:
+                self._stage_raw()
         return read
 
-    def _next(self, follower: Follower, kind: str) -> Stream | None:
-        """The oldest stream of ``kind`` with bytes to read. A newer one is never read while an
-        older one's state is unknown (renamed since the last scan): that waits for a rescan.
-        A sensing stream with chunks in flight comes first: at most one has any at a time."""
+    def _next(self, follower: Follower, kind: str, now: dict[str, int]) -> Stream | None:
+        """The oldest stream of ``kind`` with bytes to read below its size in ``now`` (noted
+        the first time it is looked at; archives have no such bound). A newer one is never read
+        while an older one's state is unknown (renamed since the last scan): that waits for a
+        rescan. A sensing stream with chunks in flight comes first: at most one has any at a time."""
         streams = self.ordered(kind)
         if kind == SENSING:
             busy = next((s for s in streams if self.sensing.pending(s.key)), None)
@@ -257,7 +274,7 @@ class DevicePipeline:
                 self.need_scan = True
                 return None
             if unread:
-                return s
+                return s if s.compressed or s.read_pos < now.setdefault(s.key, s.size) else None
         return None
 
     def _read(self, follower: Follower, s: Stream, chunk: int) -> int:
@@ -288,7 +305,7 @@ class DevicePipeline:
         self.records += len(records)
         self._operation(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished
-        self._after_read()
+        self.indexer.advance(sensing_ended=self.sensing_ended())
         return len(data)
 
     def _read_sensing(self, follower: Follower, s: Stream, chunk: int) -> int:
@@ -335,7 +352,7 @@ class DevicePipeline:
             self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
                                       f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)
         s.committed, s.damaged, s.finished = parsed.committed, parsed.broken, parsed.finished
-        self._after_read()
+        self.indexer.advance(sensing_ended=self.sensing_ended())
         return parsed.size
 
     def drain(self) -> None:
@@ -354,12 +371,6 @@ class DevicePipeline:
             self._refuse(s, "the file is not in an ASCII-compatible encoding (UTF-8 expected)")
         return bool(s.refused)
 
-    def _after_read(self) -> None:
-        self.indexer.advance(sensing_ended=self.sensing_ended())
-        self._hand_on()
-        if self._raw_pending > RAW_FLUSH_SAMPLES:
-            self._stage_raw()
-
     def _new(self, name: str) -> list:
         """Rows of the indexer's outbox not yet handed to detection."""
         rows = getattr(self.indexer.out, name)
@@ -368,11 +379,11 @@ class DevicePipeline:
         return rows[start:]
 
     def _hand_on(self) -> None:
-        """Give what the indexer finished to the fault collector and the detection engine."""
-        released = self._new("raw")
-        self._raw_pending += sum(len(r) for r in released)
-        for part in released:
-            self.faults.samples(part, self.indexer.last_ms)
+        """Give what the indexer finished to the fault collector and the detection engine (the
+        samples released since the last call in one piece: both take them in any chunks)."""
+        released = Samples.concat(self._new("raw"))
+        self._raw_pending += len(released)
+        self.faults.samples(released, self.indexer.last_ms)
         sense_upto = self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms
         for row, records, samples in self.faults.complete(self.indexer.last_ms, sense_upto):
             self._detected["faults"].append(row)
@@ -394,8 +405,7 @@ class DevicePipeline:
         # then depends on the logs only, not on how far the sensing had been read
         self._runs_waiting.extend(self._new("program_runs"))
         self._release_runs(sense_upto)
-        for part in released:
-            self._detected["intervals"].extend(engine.add_samples(part.t, part.ch, part.val))
+        self._detected["intervals"].extend(engine.add_samples(released.t, released.ch, released.val))
 
     def _release_runs(self, sense_upto: int) -> None:
         """Give the engine, in order, the ended runs whose executions are all released."""
@@ -763,6 +773,7 @@ class Ingest:
         self.following = False  # follow() runs: verdict changes are read as they come
         self.sensing: SensingReaders = InlineReaders()  # every device's sensing readers
         self._starting: ProcessReaders | None = None  # a second process, until it has started
+        self.waiting: list[str] = []  # files whose first record was not complete at the last scan
         for name in store.devices():
             self._pipeline(name)
 
@@ -781,6 +792,7 @@ class Ingest:
     def scan(self) -> None:
         """Look for new, renamed, rotated and vanished files."""
         report = self.follower.scan()
+        self.waiting = report.waiting
         for s in report.new:
             self._pipeline(s.device).add_stream(s)
         for rel, reason in report.errors:
@@ -791,19 +803,14 @@ class Ingest:
             log.add(Problem("duplicate_file", rel, 0, f"a copy of {original}, which is already read; ignored"))
 
     def pump(self, budget: int | None = None, on_progress: Callable[[int], None] | None = None) -> int:
-        """Read what the files hold now (up to ``budget`` bytes); commit after large amounts."""
+        """Read what the files hold (up to ``budget`` bytes), pass after pass until a pass finds
+        nothing new; commit after large amounts."""
         total = 0
         limit = budget if budget is not None else 1 << 62
         while total < limit:
-            step = 0
             self._take_up_reader_process()
             try:
-                for p in list(self.pipelines.values()):
-                    step += p.pump(self.follower, self.chunk, min(self.chunk * 4, limit - total))
-                    if p.bytes_since_commit >= self.commit_bytes:
-                        p.commit(self.follower, self.raw_days)
-                        if not self.following:
-                            p.changes.clear()  # nobody reads the verdict changes of a --once run
+                step = self.step(limit - total)
             except ReaderLost as exc:
                 print(f"pmwatch: {exc}; reading on in this process", file=sys.stderr)
                 self._read_sensing_with(InlineReaders())
@@ -814,6 +821,18 @@ class Ingest:
             if not step:
                 break
         return total
+
+    def step(self, budget: int) -> int:
+        """One pass over the devices: each reads what its files hold when its turn comes (up to
+        ``budget`` bytes and ``4 × chunk`` each); commit after large amounts."""
+        read = 0
+        for p in list(self.pipelines.values()):
+            read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
+            if p.bytes_since_commit >= self.commit_bytes:
+                p.commit(self.follower, self.raw_days)
+                if not self.following:
+                    p.changes.clear()  # nobody reads the verdict changes of a --once run
+        return read
 
     def _read_sensing_with(self, readers: SensingReaders) -> None:
         """Read sensing files with ``readers`` from now on. What the old ones had in flight is
@@ -888,46 +907,65 @@ class Ingest:
         control: Callable[[Ingest], bool] | None = None,
     ) -> None:
         """Follow the logs until ``stop`` is set: read new bytes when notified (or polled),
-        rescan when files appear, move or vanish, judge, and commit every ``commit_interval_s``.
+        rescan when files appear, move or vanish (and every ``WAITING_RESCAN_S`` while a file
+        has no complete first record: its writes are not structural), judge, and commit each
+        device that read something every ``commit_interval_s`` (one device a round, so that the
+        commits of many devices do not hold up one round).
 
-        ``on_step`` is called after every round that read something (and after commits).
+        ``on_step`` is called after every round that read something, and after commits.
         ``control`` is called every round; returning False pauses reading for that round (the
         caller's own requests, such as a new threshold, are served there). :meth:`nudge` wakes
         a waiting round at once."""
         self.following = True
         wake = self._wake = Wakeup(self.logdir, float(self.config.get("ingest.poll_interval_s")))
         interval = float(self.config.get("ingest.commit_interval_s"))
-        last_commit = last_scan = time.monotonic()
-        dirty = False
+        last_scan = time.monotonic()
+        last_commit: dict[str, float] = {}
         try:
             self.scan()
             while not stop.is_set():
                 reading = control(self) if control is not None else True
                 now = time.monotonic()
                 rescan = any(p.need_scan for p in self.pipelines.values())
-                if reading and (rescan or wake.take_structural() or now - last_scan >= max(interval, 2.0)):
+                due = WAITING_RESCAN_S if self.waiting else max(interval, 2.0)
+                if reading and (rescan or wake.take_structural() or now - last_scan >= due):
                     self.scan()
                     last_scan = now
                     for p in self.pipelines.values():
                         p.need_scan = False
-                got = self.pump(budget=step_bytes) if reading else 0
-                dirty = dirty or bool(got)
+                got = self.step(step_bytes or 1 << 62) if reading else 0
                 if got:
                     self.judge()
                     if on_step is not None:
-                        on_step(self)
-                if dirty and time.monotonic() - last_commit >= interval:
-                    self.commit()
-                    last_commit, dirty = time.monotonic(), False
-                    if on_step is not None:
-                        on_step(self)
-                if not got:
-                    wake.wait()
+                        on_step(self)  # before any commit: verdicts do not wait for it
+                committed = self._commit_oldest(last_commit, interval)
+                if committed and on_step is not None:
+                    on_step(self)
+                if not got and not committed:  # another device may be due too
+                    wake.wait(WAITING_RESCAN_S if self.waiting else None)
         finally:
             wake.close()
             self._wake = None
-            if dirty:
+            if any(p.bytes_since_commit for p in self.pipelines.values()):
                 self.commit()
+
+    def _commit_oldest(self, last_commit: dict[str, float], interval: float) -> bool:
+        """Commit the device that read something and whose last commit (``last_commit``, noted
+        here; a device not in it counts from now) is the oldest, if that is ``interval`` ago,
+        and no device has an ended motion waiting for its sensing (its verdict is due within
+        moments and would wait for the commit) or the commit is ``COMMIT_DEFER_S`` overdue."""
+        now = time.monotonic()
+        for name in self.pipelines:
+            last_commit.setdefault(name, now)
+        dirty = [name for name, p in self.pipelines.items() if p.bytes_since_commit]
+        name = min(dirty, key=last_commit.__getitem__, default=None)
+        if name is None or now - last_commit[name] < interval:
+            return False
+        if now - last_commit[name] < interval + COMMIT_DEFER_S and any(p.indexer.awaiting for p in self.pipelines.values()):
+            return False
+        self.pipelines[name].commit(self.follower, self.raw_days)
+        last_commit[name] = time.monotonic()
+        return True
 
     def nudge(self) -> None:
         """Wake :meth:`follow` from its wait (thread-safe)."""

@@ -13,10 +13,11 @@ from pathlib import Path
 
 import pyarrow as pa
 import pytest
-from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
+from helpers import T0, device_doc, fig8_records, follow_a_live_writer, frames, make_ingest, op_log, run_once, table
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from pmwatch.ingest import COMMIT_DEFER_S
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 
@@ -139,6 +140,69 @@ def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     assert not any(p["truncated"] for p in pmis)
 
 
+def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
+    """A writer as fast as the reader must not keep one round going (its verdicts wait for the
+    round's end): a step reads what each file held when the device's turn came (at most the
+    last chunk runs past it); what was written meanwhile is left for the next step."""
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
+    sensing = logs / "SensingData.xml"
+    tick = T0 // 10
+
+    def some_frames(n: int) -> str:
+        nonlocal tick
+        text = frames(list(range(tick, tick + n)), {(1, "current"): [1.0] * n}, closed=False)
+        tick += n
+        return text[text.index("  <Frame") :]
+
+    sensing.write_text(frames([tick], {(1, "current"): [1.0]}, closed=False))
+    tick += 1
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=4096)
+    ingest.scan()
+    held = sum(p.stat().st_size for p in logs.iterdir())
+    read = ingest.follower.read
+
+    def read_while_writing(s, max_bytes):
+        with open(sensing, "a") as fh:
+            fh.write(some_frames(200))  # more than a chunk for every chunk read
+        return read(s, max_bytes)
+
+    ingest.follower.read = read_while_writing
+    try:
+        assert held <= ingest.step(1 << 62) < held + 4096
+        assert ingest.step(1 << 62) > 0  # the rest
+    finally:
+        ingest.close()
+
+
+def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path):
+    """Commits of many devices are spread over rounds rather than holding one round up, and
+    a due commit waits (a little) while a device has an ended motion whose verdict is due."""
+    logs = tmp_path / "logs"
+    for name, n in (("a", 50), ("b", 50), ("c", 10)):  # c's sensing stops before its first END
+        (logs / name).mkdir(parents=True)
+        (logs / name / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
+        (logs / name / "SensingData.xml").write_text(frames(list(range(T0 // 10, T0 // 10 + n)), {(1, "current"): [1.0] * n}, closed=False))
+    ingest = make_ingest(logs, tmp_path / "store")
+    try:
+        ingest.scan()
+        ingest.pump()
+        assert ingest.pipelines["c"].indexer.awaiting and not ingest.pipelines["a"].indexer.awaiting
+        committed = lambda: [name for name, p in sorted(ingest.pipelines.items()) if not p.bytes_since_commit]  # noqa: E731
+        now = time.monotonic()
+        last_commit = {"a": now - 30, "b": now - 10.5, "c": now}
+        order = []
+        while ingest._commit_oldest(last_commit, 10.0):
+            order.append(committed())
+        assert order == [["a"]]  # b is due, but c's verdict is about to come: b waits
+        last_commit["b"] = now - 10 - COMMIT_DEFER_S
+        assert ingest._commit_oldest(last_commit, 10.0) and committed() == ["a", "b"]  # waited long enough
+        assert not ingest._commit_oldest(last_commit, 10.0)  # c was committed 0 s ago
+    finally:
+        ingest.close()
+
+
 COPYTRUNCATE_RACE = ("known race (docs/reliability.md): when the reader is behind at a copy-truncate, it can read the "
                      "truncated file's new records before the old tail in the copy, and drops that tail as late samples")
 
@@ -196,6 +260,39 @@ def test_files_appearing_later_are_followed(tmp_path, small_log):
     follower.join()
     ingest.close()
     assert summary(ingest)["devices"][0]["counts"] == want  # found by notification, not the 5 s poll
+
+
+def test_a_file_whose_first_record_comes_after_its_creation_is_followed(tmp_path, small_log):
+    """Writes to a file that has no stream yet are not structural changes: following rescans
+    while such a file waits, instead of leaving it to the periodic rescan (here an hour)."""
+    logs, store = tmp_path / "logs", tmp_path / "store"
+    logs.mkdir()
+    files = {p.name: p.read_bytes() for p in small_log.glob("*.xml")}
+    for name, data in files.items():
+        root = data.index(b"<", data.index(b"?>"))
+        (logs / name).write_bytes(data[: data.index(b">", root) + 1])  # the header only, as a writer opens its file
+    ingest = make_ingest(logs, store, ingest__commit_interval_s=3600.0, ingest__poll_interval_s=3600.0)
+    stop = threading.Event()
+    follower = threading.Thread(target=ingest.follow, args=(stop,))
+    follower.start()
+    deadline = time.monotonic() + 20
+    while time.monotonic() < deadline and len(ingest.waiting) < len(files):
+        time.sleep(0.02)
+    assert sorted(ingest.waiting) == sorted(files)
+    handles = [open(logs / name, "ab") for name in files]  # kept open, as a live writer does: no "closed" event
+    for fh, data in zip(handles, files.values()):
+        fh.write(data[fh.tell() :])
+        fh.flush()
+    want = __import__("json").loads((small_log / "truth.json").read_text())["devices"][0]["counts"]
+    while time.monotonic() < deadline and not ((d := summary(ingest)["devices"]) and d[0]["counts"] == want):
+        time.sleep(0.05)
+    stop.set()
+    ingest.nudge()
+    follower.join()
+    ingest.close()
+    for fh in handles:
+        fh.close()
+    assert summary(ingest)["devices"][0]["counts"] == want and not ingest.waiting
 
 
 def test_cli_reports_a_missing_logdir_in_one_line(tmp_path):

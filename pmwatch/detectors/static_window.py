@@ -31,12 +31,17 @@ class StaticWindow(StreamDetector):
 
     def feed(self, t: np.ndarray, v: np.ndarray, state: dict[str, Any], joint: int, parameter: str) -> list[Interval]:
         width = self.window_ticks * PAPER_TICK_MS
-        floor = self._floor.get((joint, parameter))
-        if floor is None:
-            floor = self._floor[joint, parameter] = float(floor_vector(self.floors, [(joint, parameter)])[0])
         if len(t) == 0:
             return []
         windows = np.floor(t / width).astype(np.int64)  # = t // width for |t| < 2**53, twice as fast
+        if windows[0] == windows[-1] and state.get("w") in (None, int(windows[0])):
+            # live, a call brings a few frames: they only continue the open window
+            state["values"] = (state["values"] if state.get("w") is not None else []) + np.asarray(v, dtype=float).tolist()
+            state["w"] = int(windows[0])
+            return []
+        floor = self._floor.get((joint, parameter))
+        if floor is None:
+            floor = self._floor[joint, parameter] = float(floor_vector(self.floors, [(joint, parameter)])[0])
         # the window still open from the last call, continued by these samples
         if state.get("w") is not None:
             windows = np.concatenate([[state["w"]] * len(state["values"]), windows])
