@@ -55,7 +55,7 @@ def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[fl
     """Run ``cmd``; return its wall time (s), its peak memory (MB) and its exit status.
 
     The peak memory is the child's peak RSS (exact, from the kernel), or, if larger, the peak of
-    the proportional set size of the child and its own children together, sampled every 20 ms:
+    the proportional set size of the child and its own children together, sampled every 0.25 s:
     pmwatch may read in a second process, whose private memory counts, while the library pages
     the two share count once."""
     started = time.perf_counter()
@@ -73,23 +73,36 @@ def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[fl
 
 
 def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event) -> None:
-    while not done.wait(0.02):
-        peak[0] = max(peak[0], tree_pss_mb(pid))
+    """Every 0.25 s while ``pid`` has children of its own, the PSS of them all (reading
+    smaps_rollup walks every mapping: sampled sparingly, and not at all for one process,
+    whose peak RSS the kernel reports exactly)."""
+    while not done.wait(0.25):
+        tree = descendants(pid)
+        if len(tree) > 1:
+            peak[0] = max(peak[0], sum(map(pss_mb, tree)))
 
 
-def tree_pss_mb(pid: int) -> float:
-    """Proportional set size (MB) of a process and all its descendants now."""
-    total, todo = 0, [pid]
+def descendants(pid: int) -> list[int]:
+    """A process and all its descendants now."""
+    out, todo = [], [pid]
     while todo:
         p = todo.pop()
         try:
-            rollup = Path(f"/proc/{p}/smaps_rollup").read_text()
-            total += next((int(line.split()[1]) for line in rollup.splitlines() if line.startswith("Pss:")), 0)
             for task in os.listdir(f"/proc/{p}/task"):
                 todo.extend(int(c) for c in Path(f"/proc/{p}/task/{task}/children").read_text().split())
         except (FileNotFoundError, ProcessLookupError, ValueError):
             continue
-    return total / 1024
+        out.append(p)
+    return out
+
+
+def pss_mb(pid: int) -> float:
+    """Proportional set size (MB) of a process now (0 if it has gone)."""
+    try:
+        rollup = Path(f"/proc/{pid}/smaps_rollup").read_text()
+    except (FileNotFoundError, ProcessLookupError):
+        return 0.0
+    return next((int(line.split()[1]) for line in rollup.splitlines() if line.startswith("Pss:")), 0) / 1024
 
 
 def once(logdir: Path, store: Path, config: Path | None = None) -> tuple[float, float]:

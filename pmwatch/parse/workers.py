@@ -7,9 +7,9 @@ so the second chunk is read while the first is indexed. :class:`InlineReaders` r
 when it is handed over, in this process. Both answer the same chunks with the same
 :class:`Parsed` results in the same order; only when the work is done differs.
 
-Chunks go to the worker over one pipe and results come back over another; a thread in the
-worker takes chunks off the pipe as they come, so neither side ever waits on a full pipe while
-the other waits on it. The worker ends when the pipe closes (this process exited or was killed).
+Chunks go to the worker over one pipe and results come back over another; threads in the worker
+take chunks off the one and put results on the other, so neither side ever waits on a full pipe
+while the other waits on it, and the worker reads on while a result waits for its turn. The worker ends when the pipe closes (this process exited or was killed).
 If it fails, :class:`ReaderLost` is raised before anything of the lost chunks was used: the
 caller reads them again from its committed offsets, in this process.
 """
@@ -17,6 +17,7 @@ caller reads them again from its committed offsets, in this process.
 from __future__ import annotations
 
 import os
+import pickle
 import queue
 import subprocess
 import sys
@@ -25,7 +26,7 @@ import traceback
 from collections import defaultdict, deque
 from multiprocessing.connection import Connection
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 from pmwatch.channels import Channels
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
@@ -103,7 +104,7 @@ class ProcessReaders:
     multiprocessing spawn: it imports only what reading needs, whatever the parent's main module
     is. Raises ``OSError`` if it cannot be started."""
 
-    depth = 2
+    depth = 4
 
     def __init__(self) -> None:
         inbox, requests = os.pipe()
@@ -175,7 +176,7 @@ class ProcessReaders:
 
     def _receive(self) -> None:
         try:
-            status, value = self._results.recv()
+            status, value = receive(self._results)
         except (EOFError, OSError):
             raise self._lost("stopped") from None
         if status == "ready":
@@ -203,24 +204,59 @@ def _same_pmwatch() -> dict[str, str]:
 
 
 def serve(inbox: Connection, outbox: Connection) -> None:
-    """The worker: answer every chunk with its :class:`Parsed`, until ``inbox`` closes."""
+    """The worker: answer every chunk with its :class:`Parsed`, until ``inbox`` closes.
+
+    A thread takes requests off ``inbox`` and another sends results: a result waits in the pipe
+    until the parent takes it, and meanwhile the next chunks are read."""
     arrived: queue.SimpleQueue = queue.SimpleQueue()
+    answers: queue.SimpleQueue = queue.SimpleQueue()
     threading.Thread(target=_take_requests, args=(inbox, arrived), daemon=True).start()
+    sender = threading.Thread(target=_send_answers, args=(outbox, answers), daemon=True)
+    sender.start()
     readers = _Readers()
-    outbox.send(("ready", None))
+    answers.put(("ready", None))
     while (message := arrived.get()) is not None:
         try:
             if message[0] == "open":
                 readers.open(*message[1:])
                 continue
-            result: tuple[str, object] = ("ok", readers.feed(message[1], message[2]))
+            answers.put(("ok", readers.feed(message[1], message[2])))
         except Exception:  # noqa: BLE001 - the parent raises it as ReaderLost and reads on itself
-            result = ("error", traceback.format_exc())
-        try:
-            outbox.send(result)
-        except OSError:  # the parent has gone
-            return
+            answers.put(("error", traceback.format_exc()))
+    answers.put(None)
+    sender.join()
+
+
+def _send_answers(outbox: Connection, answers: queue.SimpleQueue) -> None:
+    """Send the worker's answers in order, until None (or the parent has gone)."""
+    try:
+        while (answer := answers.get()) is not None:
+            send(outbox, answer)
+    except OSError:
+        return
     outbox.close()
+
+
+def send(conn: Connection, obj: object) -> None:
+    """Send ``obj`` with its arrays' memory out of band (pickle protocol 5): written to the pipe
+    as it is, not copied into the pickle first."""
+    buffers: list[pickle.PickleBuffer] = []
+    head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
+    raw = [b.raw() for b in buffers]
+    conn.send((head, [r.nbytes for r in raw]))
+    for r in raw:
+        conn.send_bytes(r)
+
+
+def receive(conn: Connection) -> Any:
+    """What :func:`send` sent, its arrays in memory of their own (writable, not copied again)."""
+    head, sizes = conn.recv()
+    buffers = []
+    for size in sizes:
+        buffer = bytearray(size)
+        conn.recv_bytes_into(buffer)
+        buffers.append(buffer)
+    return pickle.loads(head, buffers=buffers)
 
 
 def _main(argv: list[str]) -> None:

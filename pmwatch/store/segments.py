@@ -82,14 +82,16 @@ def _libc() -> ctypes.CDLL | None:
 
 _LIBC = _libc()
 _M_MMAP_THRESHOLD = -3
-MMAP_THRESHOLD = 256 << 10
+MMAP_THRESHOLD = 1 << 20
 
 
 def tune_allocator() -> None:
-    """Serve blocks of 256 KiB and more from their own pages, returned when freed. glibc raises
+    """Serve blocks of 1 MiB and more from their own pages, returned when freed. glibc raises
     this threshold up to 32 MiB as large blocks are freed; the decompressed and sealed segments
     of each commit then land in its heap, where long-lived small objects pin them: peak RSS of
-    ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md)."""
+    ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md). Not lower: at 256 KiB every
+    array of a read's samples is a fresh mapping, and the page faults cost a quarter of the
+    frame benchmark's time (9.8 s against 7.7 s; 276 against 310 MB)."""
     if _LIBC is not None:
         _LIBC.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)
 
