@@ -16,6 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pmwatch.ingest import Ingest
+from pmwatch.parse.sensing_reader import SensingFile
 from pmwatch.parse.workers import ProcessReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
@@ -140,3 +141,16 @@ def _alive(pid: int) -> bool:
     except (FileNotFoundError, ProcessLookupError):
         return False
     return state != "Z"
+
+
+def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):
+    readers = ProcessReaders()
+    path = sorted(logs.glob("SensingData-*.xml"))[0]
+    readers.open("k", "1", SensingFile(path.name, "1", None, 0, False, 10, 1 << 20, ()))
+    data = path.read_bytes()
+    for at in range(0, 4 << 20, 1 << 20):
+        readers.submit("k", data[at : at + (1 << 20)])
+    started = time.monotonic()
+    readers.close()
+    assert time.monotonic() - started < 3
+    assert not _alive(readers.pid)

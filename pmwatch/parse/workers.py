@@ -160,13 +160,14 @@ class ProcessReaders:
         return self._done[key].popleft()
 
     def close(self) -> None:
+        """End the worker; what it still had in flight is dropped (its sends fail at once)."""
         self._requests.close()
+        self._results.close()
         try:
             self._process.wait(timeout=5)
         except subprocess.TimeoutExpired:
             self._process.kill()
             self._process.wait()
-        self._results.close()
 
     def _send(self, message: tuple) -> None:
         try:
