@@ -19,6 +19,7 @@ from __future__ import annotations
 import os
 import pickle
 import queue
+import site
 import subprocess
 import sys
 import threading
@@ -198,9 +199,14 @@ class ProcessReaders:
 
 
 def _same_pmwatch() -> dict[str, str]:
-    """The environment of the worker: it imports this very pmwatch, wherever that came from."""
-    here = str(Path(__file__).resolve().parents[2])
-    paths = [here, *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    """The environment of the worker: it imports this very pmwatch, wherever that came from (a
+    checkout is put first on its path; an installed one is found where it is installed, and its
+    site-packages is not put before the standard library)."""
+    here = Path(__file__).resolve().parents[2]
+    installed = {Path(p).resolve() for p in [*site.getsitepackages(), site.getusersitepackages()]}
+    if here in installed:
+        return dict(os.environ)
+    paths = [str(here), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
     return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
 
 
