@@ -862,14 +862,16 @@ class Ingest:
         second core to run it on?"""
         least = int(self.config.get("ingest.reader_process_bytes"))
         backlog = sum(max(0, s.size - s.read_pos) for s in self.follower.streams.values() if s.kind == SENSING and s.readable)
-        return least > 0 and backlog >= least and len(os.sched_getaffinity(0)) > 1
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1  # not on macOS
+        return least > 0 and backlog >= least and cores > 1
 
     def commit(self) -> None:
         for p in self.pipelines.values():
             p.commit(self.follower, self.raw_days)
 
     def run_once(self, on_progress: Callable[[int], None] | None = None) -> None:
-        """Ingest everything present now, judge, then commit."""
+        """Ingest everything present now (a large sensing backlog is read by a second process,
+        :mod:`pmwatch.parse.workers`), judge, then commit."""
         self.scan()
         if self._reader_process_pays():
             try:
