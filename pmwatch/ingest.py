@@ -659,14 +659,18 @@ def samples_table(name: str, device: str, channels: Channels, samples: Samples, 
 
 
 def raw_tables(device: str, channels: Channels, samples: Samples) -> list[tuple[str, pa.Table]]:
-    """Raw samples as tables of the raw schema, one per UTC day."""
-    day = np.floor(samples.t / 86_400_000).astype(np.int64)  # = t // 86_400_000 for |t| < 2**53, faster
+    """Raw samples (in time order, as the indexer releases them) as tables of the raw schema,
+    one per UTC day. The days' edges are found by bisection, not by a pass over every sample."""
+    day_ms = 86_400_000
+    if not len(samples):
+        return []
+    first, last = int(samples.t[0]) // day_ms, int(samples.t[-1]) // day_ms
+    edges = np.searchsorted(samples.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left")
     out = []
-    edges = np.flatnonzero(np.diff(day)) + 1
-    for lo, hi in zip(np.concatenate([[0], edges]), np.concatenate([edges, [len(day)]])):
-        part = samples.take(slice(int(lo), int(hi)))
-        stamp = datetime.fromtimestamp(int(day[lo]) * 86_400, UTC).strftime("%Y-%m-%d")
-        out.append((stamp, samples_table("raw", device, channels, part)))
+    for day, lo, hi in zip(range(first, last + 1), [0, *edges.tolist()], [*edges.tolist(), len(samples)]):
+        if hi > lo:
+            stamp = datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d")
+            out.append((stamp, samples_table("raw", device, channels, samples.take(slice(lo, hi)))))
     return out
 
 
