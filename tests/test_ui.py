@@ -19,6 +19,7 @@ from pmwatch.ui import make_app
 from pmwatch.ui.screens.trace import TraceScreen
 from pmwatch.ui.widgets.anomaly_table import AnomalyTable
 from pmwatch.ui.widgets.pm_table import PMTable
+from pmwatch.ui.widgets.status import StatusBar
 
 SAMPLE = Path(__file__).parents[1] / "sample_logs"
 TRUTH = json.loads((SAMPLE / "truth.json").read_text())["devices"][0]
@@ -238,3 +239,13 @@ def test_real_terminal_follows_a_live_log(tmp_path):
         subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
         writer.kill()
         writer.wait()
+
+
+async def test_a_refresh_while_the_app_closes_is_skipped(tmp_path):
+    app = app_for(tmp_path)
+    async with app.run_test(size=(100, 34)) as pilot:
+        await settled(pilot)
+        await app.query_one(StatusBar).remove()  # as when the app tears its widgets down
+        app._fresh = True
+        app._render_snapshot()  # the interval timer's call: nothing to draw on, no error
+        assert app._fresh

@@ -9,6 +9,7 @@ from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Container
+from textual.css.query import NoMatches
 from textual.widgets import DataTable, Footer, Input, ProgressBar, Static
 
 from pmwatch.snapshot import DeviceView, Snapshot, TraceView
@@ -136,11 +137,14 @@ class PmwatchApp(App):
             return
         if self.screen is not self.screen_stack[0]:
             return  # the help or a traceback is on top: the main screen is drawn when it is back
+        try:
+            status, progress = self.query_one(StatusBar), self.query_one(ProgressBar)
+        except NoMatches:
+            return  # the app is closing: the timer can fire once more after its widgets are gone
         self._fresh = False
         snap, view = self.snapshot, self._view()
         index, channel = self._channel(view)
-        self.query_one(StatusBar).show(snap, view, self.device_no, channel, self.live)
-        progress = self.query_one(ProgressBar)
+        status.show(snap, view, self.device_no, channel, self.live)
         if snap.backlog_bytes > 0:
             progress.display = True
             progress.update(total=snap.read_bytes + snap.backlog_bytes, progress=snap.read_bytes)
