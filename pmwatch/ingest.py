@@ -37,7 +37,7 @@ from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Parsed, SensingFile
 from pmwatch.parse.workers import InlineReaders, ProcessReaders, ReaderLost, SensingReaders
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
-from pmwatch.problems import Problem, ProblemLog
+from pmwatch.problems import Problem, ProblemLog, skipped_record
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.migrate import migrate
@@ -301,7 +301,7 @@ class DevicePipeline:
             self._refuse(s, str(exc))
             return len(data)
         for k in skipped:
-            self.problems.add(Problem("skipped_record", s.rel, k.start, f"{k.reason}; skipped {k.end - k.start} bytes to the next record"))
+            self.problems.add(skipped_record(s.rel, k.start, k.end, k.reason))
         self.records += len(records)
         self._operation(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished

@@ -63,3 +63,8 @@ class ProblemLog:
         """Messages added since the last call (for the store and for live display)."""
         new, self._new = self._new, []
         return new
+
+
+def skipped_record(file: str, start: int, end: int, reason: str) -> Problem:
+    """The problem of bytes ``start``–``end`` of ``file`` skipped as damaged, and why."""
+    return Problem("skipped_record", file, start, f"{reason}; skipped {end - start} bytes to the next record")

@@ -15,7 +15,7 @@ from pmwatch.channels import Channels
 from pmwatch.parse.bulk import Block, BulkReader, record_count
 from pmwatch.parse.sensing import RECORD_TAGS, Samples, SensingDecoder, layout
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
-from pmwatch.problems import Problem
+from pmwatch.problems import Problem, skipped_record
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,8 +78,7 @@ class SensingReader:
                 self.refused = str(exc)
         if self.refused:
             return Parsed(len(data), Samples.empty(), [], 0, -1, stream.committed, stream.broken, stream.finished, refused=self.refused)
-        problems = [Problem("skipped_record", self.rel, k.start, f"{k.reason}; skipped {k.end - k.start} bytes to the next record")
-                    for k in skipped]
+        problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
