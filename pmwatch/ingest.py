@@ -16,6 +16,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -504,13 +505,14 @@ class DevicePipeline:
         out = self.indexer.out
         if not out.raw:
             return
-        samples = Samples.concat(out.raw)
+        days = raw_days(out.raw)
         out.raw = []
         self._fed["raw"] = 0
         self._raw_pending = 0
-        for day, table in raw_tables(self.device, self.channels, samples):
-            self.store.stage("raw", table, f"date={day}", min_ms=int(table["time"].cast(pa.int64())[0].as_py()),
-                             max_ms=int(table["time"].cast(pa.int64())[-1].as_py()))
+        channels = Channels(list(self.channels.keys))  # as they are now: the main thread may add more meanwhile
+        for day, parts in days:
+            self.store.stage_soon("raw", partial(raw_table, self.device, channels, parts), f"date={day}",
+                                  min_ms=int(parts[0].t[0]), max_ms=int(parts[-1].t[-1]))
 
     def commit(self, follower: Follower, raw_days: int) -> None:
         """Seal everything indexed since the last commit, then the checkpoint."""
@@ -658,20 +660,27 @@ def samples_table(name: str, device: str, channels: Channels, samples: Samples, 
     return pa.Table.from_arrays([columns[f.name] for f in schema], schema=schema)
 
 
-def raw_tables(device: str, channels: Channels, samples: Samples) -> list[tuple[str, pa.Table]]:
-    """Raw samples (in time order, as the indexer releases them) as tables of the raw schema,
-    one per UTC day. The days' edges are found by bisection, not by a pass over every sample."""
-    day_ms = 86_400_000
-    if not len(samples):
+def raw_days(parts: list[Samples]) -> list[tuple[str, list[Samples]]]:
+    """Raw samples (in time order, as the indexer releases them, in parts) split by UTC day
+    (YYYY-MM-DD). Parts of one day are left as they are (:func:`raw_table` joins them); the
+    edges between days are found by bisection, not by a pass over every sample."""
+    parts = [p for p in parts if len(p)]
+    if not parts:
         return []
-    first, last = int(samples.t[0]) // day_ms, int(samples.t[-1]) // day_ms
-    edges = np.searchsorted(samples.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left")
-    out = []
-    for day, lo, hi in zip(range(first, last + 1), [0, *edges.tolist()], [*edges.tolist(), len(samples)]):
-        if hi > lo:
-            stamp = datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d")
-            out.append((stamp, samples_table("raw", device, channels, samples.take(slice(lo, hi)))))
-    return out
+    day_ms = 86_400_000
+    first, last = int(parts[0].t[0]) // day_ms, int(parts[-1].t[-1]) // day_ms
+    if first == last:
+        days = [(first, parts)]
+    else:
+        samples = Samples.concat(parts)
+        edges = np.searchsorted(samples.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left").tolist()
+        days = [(day, [samples.take(slice(lo, hi))]) for day, lo, hi in zip(range(first, last + 1), [0, *edges], [*edges, len(samples)]) if hi > lo]
+    return [(datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d"), ps) for day, ps in days]
+
+
+def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table:
+    """Samples of one day, in parts, as one table of the raw schema."""
+    return samples_table("raw", device, channels, Samples.concat(parts))
 
 
 def execution(row: dict[str, Any], f: Features) -> Execution:

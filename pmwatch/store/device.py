@@ -14,6 +14,7 @@ import json
 import re
 import shutil
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,17 @@ SMALL_SEGMENT = 16 << 20
 COMPACT_ROWS = 1_000_000
 COMPACT_BYTES = 8 << 20
 _STATE_SCHEMA = pa.schema([("t", pa.int64()), ("ch", pa.int32()), ("val", pa.float64())])
+WRITES_AHEAD = 2  # segments built and sealed in the background at most (each holds its rows)
+_writer: ThreadPoolExecutor | None = None
+
+
+def _background() -> ThreadPoolExecutor:
+    """The one thread that builds and seals segments staged with :meth:`DeviceStore.stage_soon`
+    (Arrow's encoding, zstd and fsync release the GIL: the main thread indexes meanwhile)."""
+    global _writer
+    if _writer is None:
+        _writer = ThreadPoolExecutor(1, thread_name_prefix="pmwatch-store")
+    return _writer
 
 
 def safe_name(device: str) -> str:
@@ -52,6 +64,7 @@ class DeviceStore:
         self._staged: dict[str, list[dict[str, Any]]] = {}
         self._replaced: set[str] = set()
         self._counter = 0
+        self._writing: list[tuple[str, Future[dict[str, Any] | None]]] = []  # (table, its entry), in the order staged
         self.failed = ""  # why an earlier write failed (then no more writes are tried)
 
     # --- loading -----------------------------------------------------------------------------
@@ -181,25 +194,53 @@ class DeviceStore:
 
         With ``replace`` the segment replaces the whole table at that commit (a snapshot)."""
         self._check_writable()
+        self._finish_writes()
         if replace:
             self._replaced.add(table)
             self._staged.pop(table, None)
-        if data.num_rows == 0:
-            return
+        entry = self._seal(table, self._name(partition), data, meta)
+        if entry is not None:
+            self._staged.setdefault(table, []).append(entry)
+
+    def stage_soon(self, table: str, make: Callable[[], pa.Table], partition: str | None = None, **meta: Any) -> None:
+        """:meth:`stage` the table ``make()`` returns, built and sealed on a background thread.
+
+        Segments staged so keep their order; every read of the store, stage and commit waits for
+        them first (a write that failed fails that call). At most ``WRITES_AHEAD`` are pending."""
+        self._check_writable()
+        name = self._name(partition)
+        self._writing.append((table, _background().submit(lambda: self._seal(table, name, make(), meta))))
+        if len(self._writing) > WRITES_AHEAD:
+            self._finish_writes(keep=WRITES_AHEAD)
+
+    def _name(self, partition: str | None) -> str:
         self._counter += 1
         name = f"{self.seq + 1:08d}-{self._counter:04d}.arrow"
-        if partition:
-            name = f"{partition}/{name}"
+        return f"{partition}/{name}" if partition else name
+
+    def _seal(self, table: str, name: str, data: pa.Table, meta: dict[str, Any]) -> dict[str, Any] | None:
+        """Seal ``data`` as segment ``name`` of ``table``; its manifest entry (None if it has no rows)."""
+        if data.num_rows == 0:
+            return None
         try:
             entry = seal_table(self.dir / table / name, data)
         except OSError as exc:
             raise self._write_failed(exc) from None
         entry.update(name=name, seq=self.seq + 1, rows=data.num_rows, **meta)
-        self._staged.setdefault(table, []).append(entry)
+        return entry
+
+    def _finish_writes(self, keep: int = 0) -> None:
+        """Wait for the background writes (all but the newest ``keep``) and list what they sealed."""
+        while len(self._writing) > keep:
+            table, future = self._writing.pop(0)
+            entry = future.result()
+            if entry is not None:
+                self._staged.setdefault(table, []).append(entry)
 
     def commit(self, checkpoint: dict[str, Any], held: dict[str, Samples]) -> None:
         """Seal the held samples (by part) and a checkpoint listing every segment; clean up."""
         self._check_writable()
+        self._finish_writes()
         seq = self.seq + 1
         for table in self._replaced:
             self.manifest[table] = []
@@ -255,6 +296,7 @@ class DeviceStore:
 
     # --- reading ------------------------------------------------------------------------------------
     def segments(self, table: str) -> list[dict[str, Any]]:
+        self._finish_writes()
         committed = [] if table in self._replaced else list(self.manifest.get(table, []))
         return committed + list(self._staged.get(table, []))
 
