@@ -30,6 +30,15 @@ def app_for(tmp_path: Path, logdir: Path = SAMPLE):
     return make_app(logdir, Store(tmp_path / "store", logdir), config, build_detectors(config), follow=False, interval_s=0.05)
 
 
+async def until(pilot, check, timeout: float = 20.0) -> None:
+    """Let the app run until ``check()`` is true (or ``timeout`` seconds pass: the caller's assert
+    then says what is missing). A loaded machine can take far longer than a fixed pause."""
+    for _ in range(int(timeout / 0.05)):
+        if check():
+            return
+        await pilot.pause(0.05)
+
+
 async def settled(pilot, rows: int = 1) -> None:
     """Wait until the backlog is indexed and the anomalies table shows ``rows`` rows."""
     app = pilot.app
@@ -55,7 +64,7 @@ async def test_tables_fill_from_the_sample_logs(tmp_path):
         status = str(app.query_one("#status").render())
         assert "device 1" in status and f"PMIs {TRUTH['counts']['pmi_idx']}" in status and "threshold 0.15" in status
         await pilot.press("w")  # the static window's intervals join the table
-        await pilot.pause(0.3)
+        await until(pilot, lambda: anomalies.row_count > len(times))
         assert anomalies.row_count > len(times)
 
 
@@ -66,10 +75,7 @@ async def test_selecting_an_anomaly_shows_its_traceback(tmp_path):
         await pilot.press("n", "n")  # the third anomaly from the top
         chosen = app.query_one(AnomalyTable).selected()
         await pilot.press("enter")
-        for _ in range(100):
-            await pilot.pause(0.05)
-            if isinstance(app.screen, TraceScreen):
-                break
+        await until(pilot, lambda: isinstance(app.screen, TraceScreen))
         screen = app.screen
         assert isinstance(screen, TraceScreen)
         chain = screen.view.chain
@@ -82,7 +88,7 @@ async def test_selecting_an_anomaly_shows_its_traceback(tmp_path):
         text = screen.text()
         assert chosen.command in text and "ANOMALOUS" in text
         await pilot.press("c")  # next channel: the curves follow
-        await pilot.pause(0.5)
+        await until(pilot, lambda: (screen.view.joint, screen.view.parameter) != expected)
         assert (screen.view.joint, screen.view.parameter) != expected
         await pilot.press("escape")
         assert not isinstance(app.screen, TraceScreen)
@@ -101,17 +107,11 @@ async def test_threshold_keys_agree_with_the_command_line(tmp_path):
         await settled(pilot)
         assert app.snapshot.devices[0].anomalous_pmis == _once_count(0.15, tmp_path)
         await pilot.press("minus", "minus")  # 0.15 → 0.05: strict, as for chip assembly
-        for _ in range(200):
-            await pilot.pause(0.05)
-            if app.snapshot.threshold == pytest.approx(0.05):
-                break
+        await until(pilot, lambda: app.snapshot.threshold == pytest.approx(0.05))
         assert app.snapshot.threshold == pytest.approx(0.05)
         strict = app.snapshot.devices[0].anomalous_pmis
         assert strict == _once_count(0.05, tmp_path) and strict > _once_count(0.15, tmp_path)
-        for _ in range(40):  # drawn at the next coalesced refresh
-            await pilot.pause(0.05)
-            if "threshold 0.05" in str(app.query_one("#status").render()):
-                break
+        await until(pilot, lambda: "threshold 0.05" in str(app.query_one("#status").render()))  # the next coalesced refresh
         assert "threshold 0.05" in str(app.query_one("#status").render())
 
 
@@ -123,23 +123,24 @@ async def test_the_filter_narrows_both_tables(tmp_path):
         all_pm, all_anomalies = pm.row_count, anomalies.row_count
         program = anomalies.rows_shown[0].program
         await pilot.press("slash", *program.lower(), "enter")
-        await pilot.pause(0.3)
+        await until(pilot, lambda: pm.row_count < all_pm)
         assert 0 < pm.row_count < all_pm and 0 < anomalies.row_count <= all_anomalies
         assert all(a.program == program for a in anomalies.rows_shown)
         await pilot.press("slash", "space", *"j2", "space", *"current", "enter")
-        await pilot.pause(0.3)
+        await until(pilot, lambda: all(a.joint == 2 and a.parameter == "current" for a in anomalies.rows_shown))
         assert all(a.joint == 2 and a.parameter == "current" for a in anomalies.rows_shown)
         await pilot.press("escape")
-        await pilot.pause(0.3)
+        await until(pilot, lambda: pm.row_count == all_pm and anomalies.row_count == all_anomalies)
         assert pm.row_count == all_pm and anomalies.row_count == all_anomalies
 
 
 async def test_help_lists_every_key(tmp_path):
     app = app_for(tmp_path)
     async with app.run_test(size=(100, 34)) as pilot:
-        await pilot.press("question_mark")
-        await pilot.pause(0.2)
         from pmwatch.ui.screens.help import KEYS, HelpScreen
+
+        await pilot.press("question_mark")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
 
         assert isinstance(app.screen, HelpScreen)
         bound = {b.key for b in app.BINDINGS}
@@ -156,13 +157,10 @@ async def test_a_pipeline_error_is_shown_not_fatal(tmp_path):
     (logs / "OperationData.xml").write_bytes(b'<?xml version="1.0"?><!DOCTYPE x [<!ENTITY a "b">]><OperationData/>')
     app = app_for(tmp_path, logs)
     async with app.run_test(size=(100, 30)) as pilot:
-        for _ in range(100):
-            await pilot.pause(0.05)
-            if app.snapshot and app.snapshot.devices and app.snapshot.devices[0].problems:
-                break
+        await until(pilot, lambda: app.snapshot and app.snapshot.devices and app.snapshot.devices[0].problems)
         assert app.snapshot.devices[0].problems == {"refused_file": 1}
         await pilot.press("e")
-        await pilot.pause(0.3)
+        await until(pilot, lambda: "refused" in str(app.query_one("#problems").render()))
         assert "refused" in str(app.query_one("#problems").render())
         assert app.is_running
 
@@ -180,10 +178,7 @@ def test_traceback_screen_snapshot(snap_compare, tmp_path):
     async def ready(pilot):
         await settled(pilot)
         await pilot.press("enter")
-        for _ in range(100):
-            await pilot.pause(0.05)
-            if isinstance(pilot.app.screen, TraceScreen):
-                break
+        await until(pilot, lambda: isinstance(pilot.app.screen, TraceScreen))
         await pilot.pause(0.3)
 
     assert snap_compare(app_for(tmp_path), terminal_size=(100, 34), run_before=ready)
