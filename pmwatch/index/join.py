@@ -64,7 +64,6 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     n = len(windows)
     lengths = np.array([len(s) for s, _, _ in windows])
     pmi = np.repeat(np.arange(n), lengths)
-    t = np.concatenate([s.t for s, _, _ in windows])
     ch = np.concatenate([s.ch for s, _, _ in windows])
     val = np.concatenate([s.val for s, _, _ in windows])
     size = int(ch.max()) + 1
@@ -81,19 +80,25 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     with np.errstate(invalid="ignore"):  # a NaN is its key's extreme
         lo[k_sorted[firsts]] = np.minimum.reduceat(v_sorted, firsts)
         hi[k_sorted[firsts]] = np.maximum.reduceat(v_sorted, firsts)
-    second = v_sorted[2:] - 2 * v_sorted[1:-1] + v_sorted[:-2]
-    same = k_sorted[2:] == k_sorted[:-2]
-    n_rough = np.bincount(k_sorted[2:][same], minlength=n * size)
-    s_rough = np.bincount(k_sorted[2:][same], weights=np.abs(second[same]), minlength=n * size)
+    # a key of c samples has c - 2 second differences; those spanning two keys weigh +0.0, which
+    # leaves every sum as it is (sums of absolute values start at +0.0 and never reach -0.0)
+    second = np.abs(v_sorted[2:] - 2 * v_sorted[1:-1] + v_sorted[:-2])
+    n_rough = np.maximum(count - 2, 0)
+    s_rough = np.bincount(k_sorted[2:], weights=np.where(k_sorted[2:] == k_sorted[:-2], second, 0.0), minlength=n * size).reshape(n, size)
     with np.errstate(invalid="ignore", divide="ignore"):
-        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan).reshape(n, size)
-    # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins
+        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
+    # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins, that
+    # is with t >= start + ceil(b·span/bins); each PMI's samples are in time order, so its bins are
+    # runs found by bisection at those edges
     start = np.array([w[1] for w in windows], np.int64)
     span = np.maximum(1, np.array([w[2] for w in windows], np.int64) - start)
-    # in floats (twice as fast): a quotient of integers below 2**53 that is not a whole number is
-    # at least 1/span below the next one, never rounded up to it, so truncating it gives the bin
-    # of integer division
-    b = np.minimum(((t - start[pmi]) * bins / span[pmi]).astype(np.int64), bins - 1)
+    edges = start[:, None] + (np.arange(1, bins, dtype=np.int64) * span[:, None] + bins - 1) // bins
+    ends = np.cumsum(lengths)
+    cuts = np.empty((n, bins + 1), np.int64)
+    cuts[:, 0], cuts[:, -1] = ends - lengths, ends
+    for i, (s, _, _) in enumerate(windows):
+        cuts[i, 1:-1] = cuts[i, 0] + np.searchsorted(s.t, edges[i], side="left")
+    b = np.repeat(np.tile(np.arange(bins, dtype=np.int64), n), np.diff(cuts, axis=1).reshape(-1))
     cell = key.astype(np.int64) * bins + b
     n_cell = np.bincount(cell, minlength=n * size * bins).reshape(n, size, bins)
     s_cell = np.bincount(cell, weights=val, minlength=n * size * bins).reshape(n, size, bins)
