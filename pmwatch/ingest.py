@@ -31,7 +31,7 @@ from pmwatch.detect.engine import Change, DetectionEngine, Execution
 from pmwatch.errors import PmwatchError
 from pmwatch.index.faults import FaultCollector
 from pmwatch.index.indexer import DeviceIndexer, Outbox
-from pmwatch.index.join import PROFILE_BINS, Features
+from pmwatch.index.join import PROFILE_BINS, Features, coalesce
 from pmwatch.parse.operation import SECTION_IDENTIFIERS, OpEvent, op_event
 from pmwatch.parse.rules import MessageRules
 from pmwatch.parse.sensing import Samples
@@ -381,10 +381,12 @@ class DevicePipeline:
 
     def _hand_on(self) -> None:
         """Give what the indexer finished to the fault collector and the detection engine (the
-        samples released since the last call in one piece: both take them in any chunks)."""
-        released = Samples.concat(self._new("raw"))
-        self._raw_pending += len(released)
-        self.faults.samples(released, self.indexer.last_ms)
+        samples released since the last call in the parts they were read in, small ones joined:
+        both take them in any chunks)."""
+        released = coalesce(self._new("raw"))
+        for part in released:
+            self._raw_pending += len(part)
+            self.faults.samples(part, self.indexer.last_ms)
         sense_upto = self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms
         for row, records, samples in self.faults.complete(self.indexer.last_ms, sense_upto):
             self._detected["faults"].append(row)
@@ -406,7 +408,8 @@ class DevicePipeline:
         # then depends on the logs only, not on how far the sensing had been read
         self._runs_waiting.extend(self._new("program_runs"))
         self._release_runs(sense_upto)
-        self._detected["intervals"].extend(engine.add_samples(released.t, released.ch, released.val))
+        for part in released:
+            self._detected["intervals"].extend(engine.add_samples(part.t, part.ch, part.val))
 
     def _release_runs(self, sense_upto: int) -> None:
         """Give the engine, in order, the ended runs whose executions are all released."""

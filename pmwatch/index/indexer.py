@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from pmwatch.index.join import NEVER, Features, SampleJoin, features
+from pmwatch.index.join import NEVER, Features, SampleJoin, coalesce, features
 from pmwatch.parse.operation import OpEvent
 from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
@@ -392,9 +392,7 @@ class DeviceIndexer:
         ``sensing_ended`` says the device's sensing log has ended for now (its root element was
         closed), so every sample read so far may be released.
         """
-        released = self.join.release(self.join.sense_wm if sensing_ended else None)
-        if len(released):
-            self.out.raw.append(released)
+        self.out.raw.extend(self.join.release(self.join.sense_wm if sensing_ended else None))
         # Once the sensing log has ended, no sample can still come for a closed execution.
         done = 0
         while done < len(self.awaiting) and (not self.has_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)):
@@ -436,7 +434,7 @@ class DeviceIndexer:
     # --- state --------------------------------------------------------------------------------
     def state(self) -> tuple[dict[str, Any], Samples]:
         """Everything needed to continue after a restart: JSON-able state and held samples."""
-        held = Samples.concat([self.join.released, *self.join.pending])
+        held = Samples.concat([*self.join.released, *self.join.pending])
         state = {
             "counters": self.counters,
             "program_ids": [[k[0], k[1], v] for k, v in self.program_ids.items()],
@@ -450,7 +448,7 @@ class DeviceIndexer:
             "last_ms": self.last_ms,
             "awaiting": [{"motion": asdict(c.motion), "end_ms": c.end_ms, "truncated": c.truncated} for c in self.awaiting],
             "has_sensing": self.has_sensing,
-            "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": len(self.join.released), "late": self.join.late},
+            "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released), "late": self.join.late},
         }
         return state, held
 
@@ -469,9 +467,8 @@ class DeviceIndexer:
         j = state["join"]
         n = j["released"]
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
-        self.join.released = held.take(slice(0, n))
-        rest = held.take(slice(n, None))
-        self.join.pending = [rest] if len(rest) else []
+        self.join.released = coalesce([held.take(slice(0, n))])
+        self.join.pending = coalesce([held.take(slice(n, None))])
 
 
 def _run_state(run: OpenRun | None) -> dict[str, Any] | None:

@@ -115,12 +115,16 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
 
 @dataclass
 class SampleJoin:
-    """Samples of one device between arrival and their last use by a PMI."""
+    """Samples of one device between arrival and their last use by a PMI.
+
+    Pending and released samples are kept as the parts they were read in (each in time order,
+    one after the other), not copied into one array at every release: a part is cut where the
+    window lets go, and small parts (live, a few frames each) are joined."""
 
     reorder_ms: int
     sense_wm: int = NEVER  # latest sample time seen
     released_upto: int = NEVER  # every sample with t <= this has been released
-    released: Samples = field(default_factory=Samples.empty)
+    released: list[Samples] = field(default_factory=list)
     pending: list[Samples] = field(default_factory=list)
     late: int = 0
 
@@ -138,21 +142,27 @@ class SampleJoin:
             self.sense_wm = max(self.sense_wm, int(samples.t.max()))
         return n_late
 
-    def release(self, upto: int | None = None) -> Samples:
+    def release(self, upto: int | None = None) -> list[Samples]:
         """Release, in time order, every pending sample the reorder window lets go (or up to
-        ``upto`` when the stream has ended); return them."""
+        ``upto`` when the stream has ended); return them, in parts."""
         limit = self.sense_wm - self.reorder_ms if upto is None else upto
         if limit <= self.released_upto or not self.pending:
             self.released_upto = max(self.released_upto, limit)
-            return Samples.empty()
-        pending = Samples.concat(self.pending)
-        if (pending.t[1:] < pending.t[:-1]).any():  # usually in order already
-            pending = pending.take(np.argsort(pending.t, kind="stable"))
-        cut = int(np.searchsorted(pending.t, limit, side="right"))
-        out = pending.take(slice(0, cut))
-        rest = pending.take(slice(cut, None))
-        self.pending = [rest] if len(rest) else []
-        self.released = Samples.concat([self.released, out])
+            return []
+        parts = [p.in_time_order() for p in self.pending]  # as read, each is in order already (the reader sorts it)
+        if any(a.t[-1] > b.t[0] for a, b in zip(parts, parts[1:])):  # parts that overlap in time
+            pending = Samples.concat(parts)
+            parts = [pending.take(np.argsort(pending.t, kind="stable"))]
+        out, rest = [], []
+        for part in parts:
+            cut = int(np.searchsorted(part.t, limit, side="right"))
+            if cut:
+                out.append(part.take(slice(0, cut)))
+            if cut < len(part):
+                rest.append(part.take(slice(cut, None)))
+        self.pending = coalesce(rest)
+        out = coalesce(out)
+        self.released = coalesce(self.released + out)
         self.released_upto = limit
         return out
 
@@ -161,17 +171,43 @@ class SampleJoin:
         return self.released_upto >= end - 1
 
     def take(self, start: int, end: int) -> Samples:
-        """Released samples with ``start <= t < end``."""
-        lo, hi = np.searchsorted(self.released.t, [start, end], side="left")
-        return self.released.take(slice(int(lo), int(hi)))
+        """Released samples with ``start <= t < end`` (a view when they lie in one part)."""
+        found = []
+        for part in self.released:
+            if part.t[-1] >= start and part.t[0] < end:
+                lo, hi = np.searchsorted(part.t, [start, end], side="left")
+                found.append(part.take(slice(int(lo), int(hi))))
+        return Samples.concat(found)
 
     def discard_before(self, t: int) -> None:
         """Forget released samples no PMI can need any more (those before ``t``)."""
-        cut = int(np.searchsorted(self.released.t, t, side="left"))
-        if cut:
-            self.released = self.released.take(slice(cut, None))
+        parts = self.released
+        gone = 0
+        while gone < len(parts) and parts[gone].t[-1] < t:
+            gone += 1
+        del parts[:gone]
+        if parts and parts[0].t[0] < t:
+            parts[0] = parts[0].take(slice(int(np.searchsorted(parts[0].t, t, side="left")), None))
 
     @property
     def held(self) -> int:
         """Samples in memory (released and pending)."""
-        return len(self.released) + sum(len(p) for p in self.pending)
+        return sum(len(p) for p in self.released) + sum(len(p) for p in self.pending)
+
+
+def coalesce(parts: list[Samples], small: int = 4096) -> list[Samples]:
+    """Non-empty parts in order, each run of parts smaller than ``small`` joined into one (large
+    parts are kept as they are, not copied)."""
+    out: list[Samples] = []
+    run: list[Samples] = []
+    for part in parts:
+        if len(part) >= small:
+            if run:
+                out.append(Samples.concat(run))
+                run = []
+            out.append(part)
+        elif len(part):
+            run.append(part)
+    if run:
+        out.append(Samples.concat(run))
+    return out

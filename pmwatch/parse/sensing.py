@@ -58,6 +58,13 @@ class Samples:
     def take(self, index: np.ndarray | slice) -> Samples:
         return Samples(self.t[index], self.ch[index], self.val[index])
 
+    def in_time_order(self) -> Samples:
+        """These samples sorted by time, those of equal times in their order here (itself if
+        they are in order already)."""
+        if (self.t[1:] < self.t[:-1]).any():
+            return self.take(np.argsort(self.t, kind="stable"))
+        return self
+
 
 class SensingDecoder:
     """Decodes one sensing file's records into samples of its device's channels."""

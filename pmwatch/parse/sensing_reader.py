@@ -80,6 +80,7 @@ class SensingReader:
             return Parsed(len(data), Samples.empty(), [], 0, -1, stream.committed, stream.broken, stream.finished, refused=self.refused)
         problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
+        samples = samples.in_time_order()  # here, in the reading process, rather than at the join
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
         return Parsed(len(data), samples, problems + found, record_count(items), last_start, stream.committed, stream.broken,
