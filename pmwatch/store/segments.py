@@ -81,19 +81,28 @@ def _libc() -> ctypes.CDLL | None:
 
 
 _LIBC = _libc()
+_M_TRIM_THRESHOLD = -1
 _M_MMAP_THRESHOLD = -3
-MMAP_THRESHOLD = 1 << 20
+MMAP_THRESHOLD = 2 << 20
+TRIM_THRESHOLD = 32 << 20
 
 
 def tune_allocator() -> None:
-    """Serve blocks of 1 MiB and more from their own pages, returned when freed. glibc raises
-    this threshold up to 32 MiB as large blocks are freed; the decompressed and sealed segments
-    of each commit then land in its heap, where long-lived small objects pin them: peak RSS of
-    ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md). Not lower: at 256 KiB every
-    array of a read's samples is a fresh mapping, and the page faults cost a quarter of the
-    frame benchmark's time (9.8 s against 7.7 s; 276 against 310 MB)."""
+    """Fix glibc's thresholds: blocks of 2 MiB and more get pages of their own, returned when
+    freed, and up to 32 MiB free at the top of the heap is kept for the next arrays.
+
+    glibc raises the mmap threshold up to 32 MiB as large blocks are freed; the decompressed and
+    sealed segments of each commit then land in its heap, where long-lived small objects pin them:
+    peak RSS of ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md). A fixed threshold
+    also fixes the trim threshold at its 128 KiB default, so every freed array at the top of the
+    heap was given back and faulted in again by the next: on the frame benchmark 567 k page
+    faults and 1.75 s of system time, against 79 k and 0.74 s now (the main thread's CPU 4.3 →
+    3.4 s, peak RSS 302 → 308 MB). Below 1 MiB every array of a read's samples is a mapping of
+    its own (256 KiB: 9.8 s against 7.7 s). After each commit :func:`release_freed_memory`
+    returns what the heap keeps."""
     if _LIBC is not None:
         _LIBC.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)
+        _LIBC.mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD)
 
 
 def release_freed_memory() -> None:
