@@ -21,9 +21,14 @@ _TICK = {"frame": re.compile(rb'<Frame tick="(-?\d+)"'), "value": re.compile(rb"
 
 
 def simulate(out: Path, shape: str, seed: int, days: int, boots: str) -> None:
-    """Write a log directory with pmwatch's simulator."""
+    """Write a log directory with pmwatch's simulator; one that an earlier run with the same
+    arguments finished (a kept ``--workdir``: the simulator is deterministic) is used as it is."""
     cmd = [sys.executable, "-m", "pmwatch", "simulate", str(out), "--seed", str(seed), "--days", str(days), "--boots", boots, "--shape", shape]
+    made = out.with_name(out.name + ".simulated")  # beside the logs, not in them
+    if made.is_file() and made.read_text() == " ".join(cmd[3:]):
+        return
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    made.write_text(" ".join(cmd[3:]))
 
 
 def xml_files(logdir: Path) -> list[Path]:
