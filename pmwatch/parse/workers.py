@@ -98,6 +98,9 @@ class InlineReaders:
         self._done.clear()
 
 
+PIPE_BYTES = 1 << 20
+
+
 class ProcessReaders:
     """Reads in a second process, ``depth`` chunks of each file ahead of their use.
 
@@ -110,6 +113,8 @@ class ProcessReaders:
     def __init__(self) -> None:
         inbox, requests = os.pipe()
         results, outbox = os.pipe()
+        for fd in (requests, outbox):
+            _widen(fd)
         try:
             self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox), str(outbox)], pass_fds=(inbox, outbox),
                                              stdin=subprocess.DEVNULL, env=_same_pmwatch(), start_new_session=True)  # Ctrl-C is the parent's
@@ -196,6 +201,17 @@ class ProcessReaders:
         except subprocess.TimeoutExpired:
             code = None
         return ReaderLost(f"the reading process {what}" + (f" (exit status {code})" if code is not None else ""))
+
+
+def _widen(fd: int) -> None:
+    """Let a pipe hold 1 MiB (Linux; 64 KiB by default): a chunk of a few MB then crosses in a
+    few writes instead of sixty, each a switch between the processes."""
+    try:
+        import fcntl
+
+        fcntl.fcntl(fd, fcntl.F_SETPIPE_SZ, PIPE_BYTES)
+    except (ImportError, AttributeError, OSError):  # not Linux, or above the system's pipe-max-size
+        pass
 
 
 def _same_pmwatch() -> dict[str, str]:
