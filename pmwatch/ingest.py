@@ -824,19 +824,23 @@ class Ingest:
         total = 0
         limit = budget if budget is not None else 1 << 62
         while total < limit:
-            self._take_up_reader_process()
-            try:
-                step = self.step(limit - total)
-            except ReaderLost as exc:
-                print(f"pmwatch: {exc}; reading on in this process", file=sys.stderr)
-                self._read_sensing_with(InlineReaders())
-                continue
+            step = self._step_reading(limit - total)
             total += step
             if on_progress is not None and step:
                 on_progress(step)
             if not step:
                 break
         return total
+
+    def _step_reading(self, budget: int) -> int:
+        """:meth:`step`, with the reading process once it has started; if it is lost, read on here."""
+        self._take_up_reader_process()
+        try:
+            return self.step(budget)
+        except ReaderLost as exc:
+            print(f"pmwatch: {exc}; reading on in this process", file=sys.stderr)
+            self._read_sensing_with(InlineReaders())
+            return self.step(budget)
 
     def step(self, budget: int) -> int:
         """One pass over the devices: each reads what its files hold when its turn comes (up to
@@ -873,6 +877,23 @@ class Ingest:
             self._read_sensing_with(starting)
         self._starting = None
 
+    def _start_reader_process(self) -> None:
+        """Start a second process to read a large sensing backlog; it takes over once started."""
+        if not self._reader_process_pays():
+            return
+        try:
+            self._starting = ProcessReaders()
+        except OSError as exc:
+            print(f"pmwatch: cannot start a reading process ({exc}); reading in this process", file=sys.stderr)
+
+    def _stop_reader_process(self) -> None:
+        """Read here again (the backlog is read): end the second process, started or starting."""
+        if self._starting is not None:
+            self._starting.close()
+            self._starting = None
+        if isinstance(self.sensing, ProcessReaders):
+            self._read_sensing_with(InlineReaders())
+
     def _reader_process_pays(self) -> bool:
         """Is the unread sensing backlog large enough for a second process, and is there a
         second core to run it on?"""
@@ -889,19 +910,11 @@ class Ingest:
         """Ingest everything present now (a large sensing backlog is read by a second process,
         :mod:`pmwatch.parse.workers`), judge, then commit."""
         self.scan()
-        if self._reader_process_pays():
-            try:
-                self._starting = ProcessReaders()
-            except OSError as exc:
-                print(f"pmwatch: cannot start a reading process ({exc}); reading in this process", file=sys.stderr)
+        self._start_reader_process()
         try:
             self.pump(on_progress=on_progress)
         finally:
-            if self._starting is not None:
-                self._starting.close()
-                self._starting = None
-            if isinstance(self.sensing, ProcessReaders):
-                self._read_sensing_with(InlineReaders())
+            self._stop_reader_process()
         self.judge()
         self.commit()
 
@@ -928,7 +941,9 @@ class Ingest:
         rescan when files appear, move or vanish (and every ``WAITING_RESCAN_S`` while a file
         has no complete first record: its writes are not structural), judge, and commit each
         device that read something every ``commit_interval_s`` (one device a round, so that the
-        commits of many devices do not hold up one round).
+        commits of many devices do not hold up one round). A large sensing backlog found at the
+        start is read by a second process, as by :meth:`run_once`, until a round finds nothing
+        new; from then on everything is read here (a live append is a few frames).
 
         ``on_step`` is called after every round that read something, and after commits.
         ``control`` is called every round; returning False pauses reading for that round (the
@@ -941,6 +956,7 @@ class Ingest:
         last_commit: dict[str, float] = {}
         try:
             self.scan()
+            self._start_reader_process()  # for the backlog; live appends are read here
             while not stop.is_set():
                 reading = control(self) if control is not None else True
                 now = time.monotonic()
@@ -951,7 +967,9 @@ class Ingest:
                     last_scan = now
                     for p in self.pipelines.values():
                         p.need_scan = False
-                got = self.step(step_bytes or 1 << 62) if reading else 0
+                got = self._step_reading(step_bytes or 1 << 62) if reading else 0
+                if reading and not got:
+                    self._stop_reader_process()  # caught up: nothing is in flight
                 if got:
                     self.judge()
                     if on_step is not None:
@@ -964,8 +982,11 @@ class Ingest:
         finally:
             wake.close()
             self._wake = None
-            if any(p.bytes_since_commit for p in self.pipelines.values()):
-                self.commit()
+            try:
+                if any(p.bytes_since_commit for p in self.pipelines.values()):
+                    self.commit()
+            finally:
+                self._stop_reader_process()
 
     def _commit_oldest(self, last_commit: dict[str, float], interval: float) -> bool:
         """Commit the device that read something and whose last commit (``last_commit``, noted

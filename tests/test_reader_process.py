@@ -6,6 +6,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from hypothesis import strategies as st
 
 from pmwatch.ingest import Ingest
 from pmwatch.parse.sensing_reader import SensingFile
-from pmwatch.parse.workers import ProcessReaders
+from pmwatch.parse.workers import InlineReaders, ProcessReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 
@@ -123,7 +124,7 @@ def test_a_killed_reader_process_is_replaced_by_reading_here(logs, here, tmp_pat
 
 
 def test_the_reader_process_ends_when_its_parent_is_killed():
-    code = "import time; from pmwatch.parse.workers import ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
+    code = "import time; from pmwatch.parse.workers import InlineReaders, ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
     parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
     pid = int(parent.stdout.readline())
     parent.kill()
@@ -154,3 +155,41 @@ def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):
     readers.close()
     assert time.monotonic() - started < 3
     assert not _alive(readers.pid)
+
+
+def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_here(logs, here, tmp_path, monkeypatch):
+    started: list[ProcessReaders] = []
+    original = ProcessReaders.__init__
+
+    def spy(self):
+        original(self)
+        started.append(self)
+
+    monkeypatch.setattr(ProcessReaders, "__init__", spy)
+    store = tmp_path / "store"
+    ingest = make_ingest(logs, store, ingest__reader_process_bytes=1, ingest__commit_interval_s=0.2, ingest__poll_interval_s=0.1)
+    stop = threading.Event()
+    used: list[str] = []
+
+    def on_step(i: Ingest) -> None:
+        used.append(type(i.sensing).__name__)
+
+    follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"on_step": on_step})
+    follower.start()
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not (used and isinstance(ingest.sensing, InlineReaders) and ingest.backlog_bytes() == 0):
+            time.sleep(0.05)
+    finally:
+        stop.set()
+        follower.join()
+    try:
+        assert len(started) == 1 and "ProcessReaders" in used, "the backlog was not read by a second process"
+        assert isinstance(ingest.sensing, InlineReaders), "the second process was kept after the backlog was read"
+        assert started[0]._process.poll() is not None, "the second process is still running"
+        ingest.judge()
+        ingest.commit()
+        assert differences(store_content(store), here[0]) == []
+        assert verdict_view(summary(ingest)) == here[1]
+    finally:
+        ingest.close()
