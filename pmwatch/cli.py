@@ -547,8 +547,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     # Arrow's default allocator (mimalloc) keeps freed pages: peak RSS of --once on a 277 MB log
     # is 354 MB with it and 293 MB with the system allocator, at the same speed (docs/performance.md)
     os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
+    from pmwatch import arrow_without_pandas
     from pmwatch.store.segments import tune_allocator
 
+    arrow_without_pandas.install()
     tune_allocator()
     started = int(time.time() * 1000)
     args_list = list(sys.argv[1:] if argv is None else argv)
