@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pmwatch.detect.base import Population
+from pmwatch.detect.base import Population, nan_median, quiet_nan
 from pmwatch.detect.engine import DetectionEngine, Execution
 from pmwatch.detect.group import Context, PMGroup
 from pmwatch.detectors.median_residual import MedianResidual, representative
@@ -206,3 +206,15 @@ def test_static_window_gives_the_same_intervals_for_any_chunking(seed, cuts):
     for lo, hi in zip([0, *sorted(cuts)], [*sorted(cuts), 400]):
         parts += sw.feed(t[lo:hi], v[lo:hi], state, 1, "current")
     assert whole and [(i.start_ms, i.end_ms, i.score) for i in parts] == [(i.start_ms, i.end_ms, i.score) for i in whole]
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(st.lists(st.integers(0, 7), min_size=1, max_size=3), st.integers(0, 2), st.floats(0, 1), st.integers(0, 2**32 - 1))
+def test_nan_median_is_numpys_nanmedian(shape, axis, nan_share, seed):
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=shape).round(1)  # ties included
+    a[rng.random(a.shape) < nan_share] = np.nan
+    axis %= a.ndim
+    with quiet_nan():
+        want = np.nanmedian(a, axis=axis) if a.shape[axis] else np.full(np.delete(a.shape, axis), np.nan)
+        assert np.array_equal(nan_median(a, axis=axis), want, equal_nan=True)

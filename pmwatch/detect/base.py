@@ -190,10 +190,11 @@ def nan_median(a: np.ndarray, axis: int = 0) -> np.ndarray:
     a = np.asarray(a, dtype=np.float64)
     if a.shape[axis] == 0:
         return np.full(np.delete(a.shape, axis), np.nan)
-    ordered = np.sort(a, axis=axis)  # NaN sort last
-    n = np.expand_dims(np.count_nonzero(~np.isnan(a), axis=axis), axis)
-    lo = np.take_along_axis(ordered, np.maximum((n - 1) // 2, 0), axis=axis)
-    hi = np.take_along_axis(ordered, np.maximum(n // 2, 0).clip(max=a.shape[axis] - 1), axis=axis)
+    ordered = np.moveaxis(a, axis, -1).copy()  # the reduced axis last and contiguous sorts faster
+    ordered.sort(axis=-1)  # NaN sort last
+    n = np.count_nonzero(~np.isnan(ordered), axis=-1)[..., None]
+    lo = np.take_along_axis(ordered, np.maximum((n - 1) // 2, 0), axis=-1)
+    hi = np.take_along_axis(ordered, np.maximum(n // 2, 0).clip(max=a.shape[axis] - 1), axis=-1)
     with np.errstate(invalid="ignore"):
         out = np.where(n > 0, (lo + hi) / 2, np.nan)
-    return np.squeeze(out, axis=axis)
+    return out[..., 0]
