@@ -86,9 +86,8 @@ class Verdicts:
         """One score per execution: the largest over channels."""
         if not self.per_channel:
             return self.score
-        with np.errstate(all="ignore"):
-            out = np.where(np.isnan(self.score).all(axis=1), np.nan, np.nanmax(np.where(np.isnan(self.score), -np.inf, self.score), axis=1))
-        return out
+        nan = np.isnan(self.score)
+        return np.where(nan.all(axis=1), np.nan, np.where(nan, -np.inf, self.score).max(axis=1, initial=-np.inf))
 
     def pmi_anomalous(self) -> np.ndarray:
         """One verdict per execution: anomalous on any channel."""
