@@ -5,13 +5,18 @@ from __future__ import annotations
 import json
 from typing import Any
 
+import pyarrow as pa
+
 from pmwatch import __version__
 from pmwatch.channels import channel_label
 from pmwatch.drift import drift_rows
 from pmwatch.ingest import Ingest
-from pmwatch.traceback import anomaly_records, default_detectors, score_records, variance_rows
+from pmwatch.store.schema import SCHEMAS
+from pmwatch.tablerows import TableRows
+from pmwatch.traceback import anomaly_records, default_detectors, score_records, variance_table
 
 MESSAGES_PER_DEVICE = 50
+_VARIANCE = SCHEMAS["pm_variance"].set(0, pa.field("device", pa.string()))  # the rows of every device
 
 
 def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -> dict[str, Any]:
@@ -19,7 +24,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     detectors) the current anomalies, the PM_idx variances and optionally every score."""
     devices = []
     anomalies: list[dict[str, Any]] = []
-    variances: list[dict[str, Any]] = []
+    variances: list[pa.Table] = []
     drift: list[dict[str, Any]] = []
     all_scores: list[dict[str, Any]] = []
     before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
@@ -27,7 +32,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         p = ingest.pipelines[name]
         if p.engine is not None:
             anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
-            variances.extend({"device": name, **r} for r in variance_rows(p.engine))
+            variances.append(variance_table(p.engine))
             drift.extend(drift_rows(p.engine, ingest.config.data.get("floors", {}), int(ingest.config.get("drift.min_runs")),
                                     float(ingest.config.get("drift.min_change")), int(ingest.config.get("drift.window"))))
             if scores:
@@ -52,7 +57,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     if ingest.detectors is not None:
         doc["detectors"] = [{"name": d.name, "parameters": d.params()} for d in [*ingest.detectors.pm, *ingest.detectors.stream]]
         doc["anomalies"] = anomalies
-        doc["pm_variance"] = variances
+        doc["pm_variance"] = TableRows(pa.concat_tables(variances).cast(_VARIANCE) if variances else _VARIANCE.empty_table())
         doc["drift"] = drift
         if scores:
             doc["scores"] = all_scores
@@ -62,14 +67,16 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
 def to_json(doc: dict[str, Any]) -> str:
     """The document as JSON for people and tools alike: a line per key, and a line per element
     of each list (the elements are written by json's C encoder: a backlog of 100 k rows takes
-    a fraction of a second, where ``indent`` would take seconds)."""
+    a fraction of a second, where ``indent`` would take seconds; :class:`TableRows` column by
+    column, faster still)."""
     lines = []
     for key, value in doc.items():
         name = json.dumps(key)
-        if isinstance(value, list) and value:
-            lines.append(f" {name}: [\n" + ",\n".join(f"  {json.dumps(v)}" for v in value) + "\n ]")
+        items = value.json_lines() if isinstance(value, TableRows) else [json.dumps(v) for v in value] if isinstance(value, list) else None
+        if items:
+            lines.append(f" {name}: [\n" + ",\n".join(f"  {item}" for item in items) + "\n ]")
         else:
-            lines.append(f" {name}: {json.dumps(value)}")
+            lines.append(f" {name}: {json.dumps(value) if items is None else '[]'}")
     return "{\n" + ",\n".join(lines) + "\n}"
 
 

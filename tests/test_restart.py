@@ -21,6 +21,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import seal_table
+from pmwatch.tablerows import TableRows
 
 AFTER = 2
 _V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
@@ -44,7 +45,7 @@ def _document(ingest: Ingest) -> dict:
     doc.pop("store")
     for d in doc["devices"]:
         d.pop("read_bytes"), d.pop("recovery"), d.pop("messages")  # problem messages are not kept across a restart
-    return json.loads(json.dumps(doc))
+    return json.loads(to_json(doc))
 
 
 def _once(logdir: Path, store: Path) -> dict:
@@ -169,6 +170,15 @@ def test_the_json_document_reads_back_as_it_was(first):
     doc = {"a": [1, {"b": None, "c": [1.5, "x"]}], "d": {}, "e": [], "f": "é"}
     assert json.loads(to_json(doc)) == doc
     assert json.loads(to_json(first[1])) == first[1]
+
+
+def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
+    table = pa.table({"device": pa.array(["1", "é\"", None]), "n": pa.array([1, None, -3], pa.int32()),
+                      "x": pa.array([0.1, float("nan"), float("-inf")]), "y": pa.array([1e-7, 2.5, None], pa.float32()),
+                      "ok": pa.array([True, False, None]), "k": pa.array(["a", "b", "a"]).dictionary_encode()})
+    rows = TableRows(table)
+    assert rows.json_lines() == [json.dumps(r) for r in table.to_pylist()] and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
+    assert to_json({"a": rows, "b": TableRows(table.slice(0, 0))}) == to_json({"a": table.to_pylist(), "b": []})
 
 
 def test_once_json_on_a_restart_prints_the_same_document(logs, first):
