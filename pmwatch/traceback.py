@@ -121,11 +121,12 @@ def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", gr
 def events_near(engine: DetectionEngine, start_ms: int, end_ms: int, before_ms: int, after_ms: int, pmi_idx: int | None = None) -> list[dict[str, Any]]:
     """WARN/ERROR events inside the execution or within the fault window around it."""
     out = []
-    for e in engine.events:
-        inside = e.get("pmi_idx") == pmi_idx and pmi_idx is not None
-        if inside or start_ms - before_ms <= e["t_ms"] < end_ms + after_ms:
-            out.append({"event_idx": e["event_idx"], "time": iso_utc(e["t_ms"]), "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
-                        "identifier": e["identifier"], "message": e["message"], "pmi_idx": e.get("pmi_idx"), "inside": bool(inside)})
+    times, pmis = engine.event_index()
+    inside = pmis == (-2 if pmi_idx is None else pmi_idx)
+    for at in np.flatnonzero(inside | ((times >= start_ms - before_ms) & (times < end_ms + after_ms))).tolist():
+        e = engine.events[at]
+        out.append({"event_idx": e["event_idx"], "time": iso_utc(e["t_ms"]), "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
+                    "identifier": e["identifier"], "message": e["message"], "pmi_idx": e.get("pmi_idx"), "inside": bool(inside[at])})
     return out
 
 

@@ -112,6 +112,7 @@ class DetectionEngine:
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
+        self._event_index: tuple[np.ndarray, np.ndarray] = (np.empty(0, np.int64), np.empty(0, np.int64))
         self.results: dict[str, dict[int, Verdicts]] = {d.name: {} for d in self.detectors}
         self.measures: dict[str, dict[int, np.ndarray]] = {d.name: {} for d in self.detectors if d.population}
         self.summaries: dict[str, np.ndarray] = {}
@@ -451,6 +452,15 @@ class DetectionEngine:
         group = self._group(g)
         group.results = {name: res[g] for name, res in self.results.items() if g in res}
         return group
+
+    def event_index(self) -> tuple[np.ndarray, np.ndarray]:
+        """The times (ms) and PMI_idx (-1: none) of :attr:`events`, in their order, as arrays."""
+        times, pmis = self._event_index
+        if len(times) != len(self.events):
+            new = self.events[len(times) :]
+            self._event_index = (np.concatenate([times, np.array([e["t_ms"] for e in new], np.int64)]),
+                                 np.concatenate([pmis, np.array([-1 if e.get("pmi_idx") is None else e["pmi_idx"] for e in new], np.int64)]))
+        return self._event_index
 
     def pm_idx_of(self, pmi_idx: int) -> int | None:
         return self._pm_idx_of.get(pmi_idx)
