@@ -8,6 +8,7 @@ indexer must hold while it waits for the slower one.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import sys
@@ -23,6 +24,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
+from pmwatch import __version__
 from pmwatch.channels import Channels
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet
@@ -40,6 +42,7 @@ from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, ProblemLog, skipped_record
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
+from pmwatch.store.judged import Unreadable, judged_table, read_judged
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import read_table, release_freed_memory
@@ -52,6 +55,7 @@ RAW_FLUSH_SAMPLES = 1_000_000
 WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
+JUDGED_FORMAT = 1  # of the ``judged`` table (pmwatch/store/judged.py)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 
 
@@ -100,6 +104,8 @@ class DevicePipeline:
         self._fed: dict[str, int] = {}
         self.changes: list[Change] = []  # verdicts first made or changed, for live output
         self._detected: dict[str, list] = {"intervals": [], "faults": [], "fault_records": [], "fault_samples": []}
+        self._staged_revision: int | None = None  # the engine's revision the store's detection snapshots hold
+        self._judged_settings: dict[str, Any] | None = None  # what the store's ``judged`` table was made with
 
     # --- state -------------------------------------------------------------------------------------
     def load(self) -> list[dict[str, Any]]:
@@ -155,6 +161,33 @@ class DevicePipeline:
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
                 engine.stream_state[name] = {int(c): st for c, st in per_channel.items()}
+        self._take_judged(state.get("judged"))
+
+    def _take_judged(self, settings: dict[str, Any] | None) -> None:
+        """Take over the verdicts the last commit saved (the ``judged`` table), if they were made
+        by the same detectors with the same settings; groups they do not cover are judged as usual."""
+        engine = self.engine
+        assert engine is not None
+        self._judged_settings = settings
+        if settings != self._settings_now():
+            return
+        try:
+            summaries, judged = read_judged(self.store.read("judged", SCHEMAS["judged"], verify=True))
+        except (Unreadable, OSError, ValueError) as exc:
+            self.notes.append(f"the verdicts saved at the last commit cannot be used ({exc}); the PM_idx in memory are judged again")
+            return
+        self.changes.extend(engine.take_judged(summaries, judged))
+        self._staged_revision = engine.revision  # the store's snapshots hold these verdicts
+
+    def _settings_now(self) -> dict[str, Any]:
+        """What verdicts depend on besides the data: the detectors and their parameters, the
+        channels, the history window and settling (as JSON reads them back)."""
+        engine = self.engine
+        assert engine is not None
+        return json.loads(json.dumps({
+            "format": JUDGED_FORMAT, "pmwatch": __version__, "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
+            "channels": engine.channels, "history_window": engine.history_window, "settle_after": engine.settle_after,
+        }))
 
     def _features_of(self, pmi_idx: np.ndarray) -> pa.Table:
         """The features of these executions, read from the segments whose PMI range holds one."""
@@ -513,7 +546,8 @@ class DevicePipeline:
                              max_ms=int(table["time"].cast(pa.int64())[-1].as_py()))
 
     def commit(self, follower: Follower, raw_days: int) -> None:
-        """Seal everything indexed since the last commit, then the checkpoint."""
+        """Seal everything indexed since the last commit, then the checkpoint (nothing, when the
+        checkpoint in force already says all of it: a restart that found nothing new)."""
         out = self.indexer.out
         self.drain()
         self._hand_on()
@@ -521,6 +555,8 @@ class DevicePipeline:
             # settled groups leave memory before the checkpoint records them; the rest is
             # judged by the next judge() (a live round, or the end of a --once run)
             self.changes.extend(self.engine.run(settle_only=True))
+        if self._unchanged():
+            return
         self._stage_raw()
         self._stage_detection()
         for name in _ROW_TABLES:
@@ -539,6 +575,15 @@ class DevicePipeline:
         self.store.compact()
         for s in self.streams:
             follower.seal(s)
+        checkpoint, held = self._checkpoint()
+        self.store.commit(checkpoint, held)
+        self.indexer.out = Outbox()
+        self._fed = {}
+        self.bytes_since_commit = 0
+        release_freed_memory()
+
+    def _checkpoint(self) -> tuple[dict[str, Any], dict[str, Samples]]:
+        """The checkpoint of the state now (without its segments) and the samples it holds."""
         state, held = self.indexer.state()
         fault_state, fault_held = self.faults.state()
         checkpoint = {
@@ -550,13 +595,23 @@ class DevicePipeline:
             "problem_counts": dict(self.problems.counts),
             "faults": fault_state,
             "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in self.engine.stream_state.items()},
-                          "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded)} if self.engine else {},
+                          "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded),
+                          "judged": self._judged_settings} if self.engine else {},
         }
-        self.store.commit(checkpoint, {"join": held, **fault_held})
-        self.indexer.out = Outbox()
-        self._fed = {}
-        self.bytes_since_commit = 0
-        release_freed_memory()
+        return checkpoint, {"join": held, **fault_held}
+
+    def _unchanged(self) -> bool:
+        """Would a commit write nothing new? Nothing read, found or staged since the one in force
+        (nor since the load), no verdict changed, and its checkpoint would say the same."""
+        if self.bytes_since_commit or not self.indexer.out.empty() or self.store.has_staged or self.problems.has_new:
+            return False
+        if any(self._detected.values()) or self._settled_rows or self._settled_tables:
+            return False
+        if self.engine is not None and self.engine.revision != self._staged_revision:
+            return False
+        checkpoint, _ = self._checkpoint()  # held samples change only with what is read
+        in_force = self.store.extra
+        return bool(in_force) and json.loads(json.dumps(checkpoint)) == json.loads(json.dumps({k: in_force.get(k) for k in checkpoint}))
 
     def _stage_detection(self) -> None:
         """Seal detection output: current anomalies and PM_idx variances (snapshots), and the
@@ -577,11 +632,13 @@ class DevicePipeline:
         for name, tables in self._settled_tables.items():
             self.store.stage(name, pa.concat_tables(tables).combine_chunks())
         self._settled_tables = {}
-        if self.engine is not None:
+        if self.engine is not None and self.engine.revision != self._staged_revision:
             from pmwatch.traceback import anomaly_table, variance_table
 
             self.store.stage("anomalies", anomaly_table(self.engine), replace=True)
             self.store.stage("pm_variance", variance_table(self.engine), replace=True)
+            self.store.stage("judged", judged_table(self.engine), replace=True)
+            self._judged_settings, self._staged_revision = self._settings_now(), self.engine.revision
 
     def _retention(self, raw_days: int) -> None:
         days = sorted({e["name"].split("/", 1)[0][5:] for e in self.store.segments("raw")})

@@ -59,6 +59,11 @@ class ProblemLog:
             self.messages.append(problem)
             self._new.append(problem)
 
+    @property
+    def has_new(self) -> bool:
+        """Were problems added since the last :meth:`take_new`?"""
+        return bool(self._new)
+
     def take_new(self) -> list[Problem]:
         """Messages added since the last call (for the store and for live display)."""
         new, self._new = self._new, []

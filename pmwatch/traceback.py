@@ -78,8 +78,8 @@ def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None) -> li
         for g, verdict in sorted(engine.results[det.name].items()):
             if not verdict.anomalous.any() or (wanted is not None and g not in wanted):
                 continue
-            group = engine.group(g)
-            ctx = group.context
+            ctx = engine.context(g)
+            pmi_idx, start_ms, end_ms = engine.outline(g)
             hits = np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, -1) for i in np.flatnonzero(verdict.anomalous)]
             for i, c in hits:
                 i, c = int(i), int(c)
@@ -87,14 +87,14 @@ def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None) -> li
                 details = {k: (_num(v[i, c]) if c >= 0 else _num(v[i])) for k, v in verdict.details.items() if k in _DETAIL_FIELDS}
                 rep = details.get("rep_pmi_idx")
                 rows.append({
-                    "detector": det.name, "pmi_idx": int(group.pmi_idx[i]), "pm_idx": g, "pm_id": ctx.pm_id,
+                    "detector": det.name, "pmi_idx": int(pmi_idx[i]), "pm_idx": g, "pm_id": ctx.pm_id,
                     "motion_id": ctx.motion_id, "program_id": ctx.program_id, "program_idx": ctx.program_idx,
                     "boot_idx": ctx.boot_idx, "joint": joint, "parameter": parameter,
                     "score": _num(verdict.score[i, c] if c >= 0 else verdict.score[i]),
                     "e_pmi": details.get("e_pmi"), "e_rep": details.get("e_rep"),
                     "rep_pmi_idx": int(rep) if rep is not None and rep >= 0 else None,
                     "residual": details.get("residual"), "relative_residual": details.get("relative_residual"),
-                    "start_ms": int(group.start_ms[i]), "end_ms": int(group.end_ms[i]),
+                    "start_ms": int(start_ms[i]), "end_ms": int(end_ms[i]),
                 })
     return rows
 
@@ -108,7 +108,7 @@ def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", gr
     for g, verdict in sorted(results.items()):
         if len(verdict.score) == 0 or (wanted is not None and g not in wanted):
             continue
-        ctx = engine.group(g).context
+        ctx = engine.context(g)
         sigma, candidate = verdict.details["sigma"][0], verdict.anomalous[0]
         for c, (joint, parameter) in enumerate(engine.channels[: len(sigma)]):
             if np.isnan(sigma[c]):
@@ -138,8 +138,7 @@ def default_detectors(engine: DetectionEngine) -> set[str] | None:
 def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str, Any]]:
     """The components behind a combined verdict for one execution: each anomalous detector with
     its score over its cut and, for a per-channel one, its strongest channel and its figures."""
-    group = engine.group(pm_idx)
-    i = int(np.flatnonzero(group.pmi_idx == pmi_idx)[0])
+    i = int(np.flatnonzero(engine.outline(pm_idx)[0] == pmi_idx)[0])
     verdict = engine.results.get("verdict", {}).get(pm_idx)
     names = [n for n in engine.results if n != "verdict"] if verdict is None else [
         d.requires for d in engine.detectors if d.name == "verdict"][0]

@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
@@ -83,10 +85,10 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
     read: list[str] = []
     real = DeviceStore.read
 
-    def spy(self, table, schema=None, where=None):
+    def spy(self, table, schema=None, where=None, **options):
         if table == "features":
             read.extend(e["name"] for e in self.segments(table) if where is None or where(e))
-        return real(self, table, schema, where)
+        return real(self, table, schema, where, **options)
 
     monkeypatch.setattr(DeviceStore, "read", spy)
     again = _ingest(logs, store)
@@ -226,3 +228,132 @@ def test_older_versions_keep_no_history_once_a_newer_one_settled(edited, tmp_pat
         finally:
             step.close()
     assert _once(edited, store) == whole
+
+
+# --- the verdicts a commit saves (the ``judged`` table) -------------------------------------------
+
+
+def _copy(store: Path, to: Path) -> Path:
+    import shutil
+
+    shutil.copytree(store, to)
+    return to
+
+
+def _count_judging(monkeypatch) -> list[int]:
+    """The PM_idx each call of the engine's judging got (settling included)."""
+    from pmwatch.detect.engine import DetectionEngine
+
+    judged: list[int] = []
+    real = DetectionEngine._judge
+
+    def spy(self, dirty, runs):
+        judged.extend(dirty)
+        return real(self, dirty, runs)
+
+    monkeypatch.setattr(DetectionEngine, "_judge", spy)
+    return judged
+
+
+def _newest_checkpoint(store: Path) -> str:
+    return sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1].name
+
+
+def test_a_restart_with_nothing_new_takes_the_saved_verdicts_and_writes_nothing(logs, first, tmp_path, monkeypatch):
+    store = _copy(first[0], tmp_path / "store")
+    before = _newest_checkpoint(store)
+    judged = _count_judging(monkeypatch)
+    again = _ingest(logs, store)
+    try:
+        engine = again.pipelines["1"].engine
+        assert engine.groups and not engine._dirty  # every group in memory taken over
+        again.run_once()
+        assert judged == [] and _document(again) == first[1]
+    finally:
+        again.close()
+    assert _newest_checkpoint(store) == before
+
+
+def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs, first, tmp_path, monkeypatch):
+    store = _copy(first[0], tmp_path / "store")
+    judged = _count_judging(monkeypatch)
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": AFTER})
+    other = Ingest(logs, Store(store, logs), config, build_detectors(config, None, 0.3))  # another threshold
+    try:
+        groups = set(other.pipelines["1"].engine.groups)
+        assert groups <= other.pipelines["1"].engine._dirty
+        other.run_once()
+        assert groups <= set(judged)
+    finally:
+        other.close()
+    judged.clear()
+    assert _once(logs, store) == first[1] and judged  # saved with the other threshold: the default judges again
+    # damaged as a table saved by an earlier commit (not checked when the store loads) may be
+    damaged = _copy(first[0], tmp_path / "damaged")
+    checkpoint = damaged / "devices" / "1" / "checkpoints" / _newest_checkpoint(damaged)
+    state = json.loads(checkpoint.read_text())
+    for entry in state["segments"]["judged"]:
+        entry["seq"] -= 1
+        file = damaged / "devices" / "1" / "judged" / entry["name"]
+        data = bytearray(file.read_bytes())
+        data[len(data) // 2] ^= 0xFF
+        file.write_bytes(bytes(data))
+    checkpoint.write_text(json.dumps(state))
+    judged.clear()
+    opened = _ingest(logs, damaged)
+    try:
+        assert any("cannot be used" in n for n in opened.pipelines["1"].notes)
+        opened.run_once()
+        assert judged and _document(opened) == first[1]
+    finally:
+        opened.close()
+
+
+def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(logs, first, tmp_path):
+    from dataclasses import replace
+
+    store = _copy(first[0], tmp_path / "store")
+    saved = _ingest(logs, store)
+    summaries, judged = saved.pipelines["1"].engine.judged()
+    saved.close()
+    checkpoint = sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1]
+    state = json.loads(checkpoint.read_text())
+    state["detection"]["judged"] = None  # as a store written before verdicts were saved
+    checkpoint.write_text(json.dumps(state))
+    fresh = _ingest(logs, store)
+    try:
+        engine = fresh.pipelines["1"].engine
+        assert set(engine.groups) <= engine._dirty
+        grown, opened, other = sorted(judged)[:3]
+        judged[grown] = replace(judged[grown], pmi_idx=judged[grown].pmi_idx[:-1])  # an execution more since
+        judged[opened] = replace(judged[opened], closed=not judged[opened].closed)
+        judged[other] = replace(judged[other], reference=judged[other].reference[1:])  # another history reference
+        changes = engine.take_judged(summaries, judged)
+        assert engine._dirty == {grown, opened, other} and {c.pm_idx for c in changes} == set(engine.groups) - engine._dirty
+        fresh.run_once()
+        assert _document(fresh) == first[1]
+    finally:
+        fresh.close()
+
+
+@settings(max_examples=5, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.integers(100_000, 2_000_000), st.sampled_from(["go", "judge", "restart", "judge_restart", "crash"])), min_size=1, max_size=8))
+def test_restarts_anywhere_with_saved_verdicts_report_what_one_run_does(logs, first, tmp_path_factory, steps):
+    store = tmp_path_factory.mktemp("steps") / "store"
+    ingest = _ingest(logs, store)
+    ingest.scan()
+    try:
+        for budget, then in steps:
+            ingest.pump(budget=budget)
+            if then in ("judge", "judge_restart"):
+                ingest.judge()
+            if then in ("restart", "judge_restart"):
+                ingest.commit()
+            if then in ("restart", "judge_restart", "crash"):
+                ingest.close()
+                ingest = _ingest(logs, store)
+                ingest.scan()
+        ingest.run_once()
+        assert _document(ingest) == first[1]
+    finally:
+        ingest.close()

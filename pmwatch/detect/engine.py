@@ -83,6 +83,17 @@ class Change:
 
 
 @dataclass
+class Judged:
+    """The verdicts of one PM group and what they were made from (see :meth:`DetectionEngine.judged`)."""
+
+    closed: bool
+    pmi_idx: np.ndarray  # its executions
+    reference: np.ndarray  # the PMI_idx of its history reference
+    verdicts: dict[str, Verdicts]  # per detector
+    measures: dict[str, np.ndarray]  # per population detector
+
+
+@dataclass
 class DetectionEngine:
     """Detection for one device (see the module docstring)."""
 
@@ -129,14 +140,21 @@ class DetectionEngine:
         #: program_ids whose PM_ids keep no history of settled runs (a newer version settled)
         self.superseded: set[int] = set()
         self._history_cache: dict[int, tuple[int, History]] = {}  # per group: (channels, its history)
+        self._outlines: dict[int, tuple[int, np.ndarray, np.ndarray, np.ndarray]] = {}  # per group: (executions, its outline)
+        #: counts changes of what the verdicts are made of or say: while it stays, what was
+        #: saved of them (the store's snapshots) is still what they are
+        self.revision = 0
 
     # --- input -----------------------------------------------------------------------------------
     def set_channels(self, channels: list[tuple[int, str]]) -> None:
         if len(channels) != len(self.channels):
             self.channels = list(channels)
             self._dirty.update(self.groups)  # every group gains columns
+            self.revision += 1
 
     def add_identities(self, programs: list[dict], motions: list[dict], pm_idx: list[dict]) -> None:
+        if programs or motions or pm_idx:
+            self.revision += 1
         for p in programs:
             self.programs[p["program_id"]] = (p["name"], p["version"])
         for m in motions:
@@ -154,6 +172,7 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
+            self.revision += 1
             self._run_program[run] = r["program_id"]
             self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if self.settle_after and len(self.closed_order) > self.settle_after:
@@ -170,6 +189,8 @@ class DetectionEngine:
         self.events.extend(e for e in events if e["level"] >= 2)
 
     def add_executions(self, executions: list[Execution]) -> None:
+        if executions:
+            self.revision += 1
         for e in executions:
             self.groups.setdefault(e.row["pm_idx"], []).append(e)
             self._dirty.add(e.row["pm_idx"])
@@ -214,6 +235,7 @@ class DetectionEngine:
         self.summaries = {}
         self.verdicts = {k: v for k, v in self.verdicts.items() if k[0] in self.results}
         self._dirty.update(self.groups)
+        self.revision += 1
 
     # --- judging ---------------------------------------------------------------------------------
     def _build(self, g: int) -> PMGroup:
@@ -227,10 +249,8 @@ class DetectionEngine:
                 arrays[name][i, e.channels] = getattr(e, name)
             if e.profile.size:
                 profile[i, e.channels] = e.profile
-        row = self.pm_rows.get(g) or execs[0].row
-        program, version = self.programs.get(row["program_id"], ("", ""))
-        motion, command = self.motions.get(row["motion_id"], ("", ""))
-        context = Context(self.device, g, row["pm_id"], row["motion_id"], row["program_id"], row["program_idx"], row["boot_idx"], program, version, motion, command)
+        row = self._row(g)
+        context = self.context(g)
 
         def col(key: str, dtype: Any = np.int64) -> np.ndarray:
             return np.array([e.row[key] for e in execs], dtype=dtype)
@@ -239,14 +259,35 @@ class DetectionEngine:
             context, self.channels, col("pmi_idx"), col("iteration"), col("start_ms"), col("end_ms"), col("duration_ms"),
             col("n_warn"), col("n_error"), col("truncated", bool), arrays["mean"], arrays["std"], arrays["count"],
             arrays["minimum"], arrays["maximum"], arrays["rough"], profile, closed=row["program_idx"] in self.closed_runs,
-            history=self._history(g, row), curve_source=self.curve_source,
+            history=self._history(g), curve_source=self.curve_source,
         )
 
-    def _history(self, g: int, row: dict[str, Any]) -> History | None:
-        """The PM_id's reference from runs before this group's (fixed once computed: earlier runs
-        are complete when a group first appears, so live and batch runs agree)."""
+    def _row(self, g: int) -> dict[str, Any]:
+        return self.pm_rows.get(g) or self.groups[g][0].row
+
+    def context(self, g: int) -> Context:
+        """Where the PM group ``g`` sits in the index, and the names of its program and motion."""
+        row = self._row(g)
+        program, version = self.programs.get(row["program_id"], ("", ""))
+        motion, command = self.motions.get(row["motion_id"], ("", ""))
+        return Context(self.device, g, row["pm_id"], row["motion_id"], row["program_id"], row["program_idx"], row["boot_idx"], program, version, motion, command)
+
+    def outline(self, g: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """PMI_idx, start and end (ms) of the executions of group ``g`` in PMI_idx order (the rows
+        of :meth:`group`, without building its features)."""
+        executions = self.groups[g]
+        cached = self._outlines.get(g)
+        if cached is None or cached[0] != len(executions):  # executions are only ever added
+            rows = sorted((e.row for e in executions), key=lambda r: r["pmi_idx"])
+            cached = self._outlines[g] = (len(rows), *(np.array([r[k] for r in rows], dtype=np.int64) for k in ("pmi_idx", "start_ms", "end_ms")))
+        return cached[1], cached[2], cached[3]
+
+    def _reference_of(self, g: int) -> list[Execution]:
+        """The executions of the PM_id's reference from runs before this group's (fixed once
+        computed: earlier runs are complete when a group first appears, so live and batch runs agree)."""
         reference = self._reference.get(g)
         if reference is None:
+            row = self._row(g)
             executions, runs = self._by_pm_id.get(row["pm_id"], ([], []))
             stop = bisect.bisect_left(runs, row["program_idx"])  # executions of earlier runs
             reference = []
@@ -257,6 +298,11 @@ class DetectionEngine:
                         break
             reference.reverse()
             self._reference[g] = reference
+        return reference
+
+    def _history(self, g: int) -> History | None:
+        """The robust reference of :meth:`_reference_of` (None for a PM_id's first run)."""
+        reference = self._reference_of(g)
         if not reference:
             return None
         c = len(self.channels)
@@ -292,6 +338,8 @@ class DetectionEngine:
         """Settle what is due and judge what changed (``settle_only``: leave that for the next
         run); return every PMI verdict first made or changed."""
         changes: list[Change] = []
+        if self._to_settle or (self._dirty and not settle_only):
+            self.revision += 1
         while self._to_settle:
             run = self._to_settle.pop(0)
             members = self.settled_runs | {run}
@@ -366,7 +414,7 @@ class DetectionEngine:
                     self.verdicts.pop((det, pmi), None)
             for res in self.results.values():
                 res.pop(g, None)
-            for cache in (self.groups, self._built, self._reference, self._history_cache):
+            for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines):
                 cache.pop(g, None)
         self.settled_runs.add(run)
         self._supersede(run)
@@ -430,9 +478,8 @@ class DetectionEngine:
                 verdict = self.results[det.name].get(g)
                 if verdict is None:
                     continue
-                group = self._group(g)
                 scores, flags = verdict.pmi_score(), verdict.pmi_anomalous()
-                for pmi, s, a in zip(group.pmi_idx.tolist(), scores.tolist(), flags.tolist()):
+                for pmi, s, a in zip(self.outline(g)[0].tolist(), scores.tolist(), flags.tolist()):
                     key = (det.name, pmi)
                     now = (bool(a), None if s != s else float(s))  # None: not judged (a NaN never equals itself)
                     if self.verdicts.get(key) != now:
@@ -440,6 +487,49 @@ class DetectionEngine:
                         out.append(Change(det.name, pmi, g, now[0], now[1]))
         out.sort(key=lambda c: (c.pmi_idx, c.detector))
         return out
+
+    # --- restarts ---------------------------------------------------------------------------------
+    def judged(self) -> tuple[dict[str, np.ndarray], dict[int, Judged]]:
+        """The population summaries, and every group in memory that every detector has judged and
+        that is not waiting to be judged again: what a restart takes over with
+        :meth:`take_judged` instead of judging it again."""
+        out: dict[int, Judged] = {}
+        for g in sorted(self.groups):
+            if g in self._dirty or any(g not in self.results[d.name] or (d.population and g not in self.measures[d.name]) for d in self.detectors):
+                continue
+            out[g] = Judged(self._row(g)["program_idx"] in self.closed_runs, self.outline(g)[0], self._reference_key(g),
+                            {d.name: self.results[d.name][g] for d in self.detectors},
+                            {d.name: self.measures[d.name][g] for d in self.detectors if d.population})
+        return dict(self.summaries), out
+
+    def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged]) -> list[Change]:
+        """Take over the verdicts of groups judged before a restart by the same detectors (see
+        :meth:`judged`) whose executions, closing and history reference are the same now; the
+        other groups are judged by the next :meth:`run` (which judges every group again if the
+        population's summary has moved, as it would have without the restart). Returns the
+        verdicts taken, as changes."""
+        names = {d.name for d in self.detectors}
+        population = {d.name for d in self.detectors if d.population}
+        taken = set()
+        for g, j in judged.items():
+            if (g not in self.groups or j.verdicts.keys() != names or j.measures.keys() != population
+                    or (self._row(g)["program_idx"] in self.closed_runs) != j.closed
+                    or not np.array_equal(self.outline(g)[0], j.pmi_idx) or not np.array_equal(self._reference_key(g), j.reference)):
+                continue
+            for name, verdict in j.verdicts.items():
+                self.results[name][g] = verdict
+            for name, measure in j.measures.items():
+                self.measures[name][g] = measure
+            taken.add(g)
+        if not taken:
+            return []
+        self.summaries.update({name: summary for name, summary in summaries.items() if name in population})
+        self._dirty -= taken
+        self.revision += 1
+        return self._changes(taken)
+
+    def _reference_key(self, g: int) -> np.ndarray:
+        return np.array([e.row["pmi_idx"] for e in self._reference_of(g)], dtype=np.int64)
 
     @property
     def settle_due(self) -> bool:

@@ -197,6 +197,11 @@ class DeviceStore:
         entry.update(name=name, seq=self.seq + 1, rows=data.num_rows, **meta)
         self._staged.setdefault(table, []).append(entry)
 
+    @property
+    def has_staged(self) -> bool:
+        """Is anything staged for the next commit?"""
+        return bool(self._staged or self._replaced)
+
     def commit(self, checkpoint: dict[str, Any], held: dict[str, Samples]) -> None:
         """Seal the held samples (by part) and a checkpoint listing every segment; clean up."""
         self._check_writable()
@@ -258,10 +263,16 @@ class DeviceStore:
         committed = [] if table in self._replaced else list(self.manifest.get(table, []))
         return committed + list(self._staged.get(table, []))
 
-    def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None) -> pa.Table:
+    def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None,
+             verify: bool = False) -> pa.Table:
         """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
-        their manifest entries)."""
-        parts = [read_table(self.dir / table / e["name"]) for e in self.segments(table) if where is None or where(e)]
+        their manifest entries). With ``verify``, a segment whose CRC-32 is not the one noted
+        raises ValueError (a load checks only the newest segments)."""
+        entries = [e for e in self.segments(table) if where is None or where(e)]
+        for e in entries if verify else ():
+            if crc32_file(self.dir / table / e["name"]) != e["crc32"]:
+                raise ValueError(f"segment {table}/{e['name']} is damaged")
+        parts = [read_table(self.dir / table / e["name"]) for e in entries]
         if not parts:
             if schema is None:
                 raise KeyError(table)

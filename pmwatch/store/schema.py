@@ -97,6 +97,12 @@ SCHEMAS: dict[str, pa.Schema] = {
 SCHEMAS["settled_anomalies"] = SCHEMAS["anomalies"].append(pa.field("reasons", pa.string()))
 SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"]
 
+# the verdicts of the PM_idx in memory at a commit, one row per array (pmwatch/store/judged.py)
+SCHEMAS["judged"] = pa.schema([
+    ("device", DEVICE), ("pm_idx", pa.int32()), ("detector", pa.string()), ("array", pa.string()), ("dtype", pa.string()),
+    ("shape", pa.list_(pa.int32())), ("values", pa.large_binary()), ("cut", pa.float64()),
+])
+
 # Columns that hold times in milliseconds in the indexer's rows (renamed on the way in).
 _TIME_COLUMNS = {"start_ms": "start_time", "end_ms": "end_time", "first_seen_ms": "first_seen", "t_ms": "time",
                  "window_start": "window_start", "window_end": "window_end"}
