@@ -21,15 +21,22 @@ from pmwatch.timebase import iso_utc
 DAY_MS = 86_400_000
 
 
-def theil_sen(t: np.ndarray, y: np.ndarray) -> float:
+def theil_sen(t: np.ndarray, y: np.ndarray) -> float | np.ndarray:
     """The median of the slopes between every pair of points with distinct t (NaN points skipped;
-    NaN when fewer than two remain)."""
-    keep = ~np.isnan(y)
-    t, y = t[keep], y[keep]
+    NaN when fewer than two remain); for a 2-D ``y``, of every column at once."""
+    y = np.asarray(y, dtype=np.float64)
+    columns = y[:, None] if y.ndim == 1 else y
     i, j = np.triu_indices(len(t), k=1)
     dt = t[j] - t[i]
     ok = dt != 0
-    return float(np.median((y[j] - y[i])[ok] / dt[ok])) if ok.any() else float("nan")
+    i, j, dt = i[ok], j[ok], dt[ok]
+    with np.errstate(invalid="ignore"):
+        slopes = (columns[j] - columns[i]) / dt[:, None]
+    valid = ~np.isnan(columns[j]) & ~np.isnan(columns[i])
+    with quiet_nan():
+        out = np.atleast_1d(nan_median(np.where(valid, slopes, np.nan)))
+    out[(np.isnan(slopes) & valid).any(axis=0)] = np.nan  # as np.median of them all: a NaN slope (inf - inf) makes it NaN
+    return float(out[0]) if y.ndim == 1 else out
 
 
 def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int = 3, min_change: float = 0.05,
@@ -55,10 +62,11 @@ def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int 
         first = identity[pm_id]
         program, version = engine.programs.get(first["program_id"], ("", ""))
         motion, command = engine.motions.get(first["motion_id"], ("", ""))
+        slopes = theil_sen(times, medians)  # per ms
         for ch in range(c):
             if (~np.isnan(medians[:, ch])).sum() < min_runs:
                 continue
-            slope = theil_sen(times, medians[:, ch])  # per ms
+            slope = float(slopes[ch])
             change = slope * span_ms / max(abs(level[ch]), floor[ch])
             if not np.isfinite(change) or abs(change) < min_change:
                 continue
