@@ -72,11 +72,14 @@ def to_json(doc: dict[str, Any]) -> str:
     lines = []
     for key, value in doc.items():
         name = json.dumps(key)
-        items = value.json_lines() if isinstance(value, TableRows) else [json.dumps(v) for v in value] if isinstance(value, list) else None
-        if items:
-            lines.append(f" {name}: [\n" + ",\n".join(f"  {item}" for item in items) + "\n ]")
+        if isinstance(value, TableRows):
+            items = value.json_text(",\n  ")
+        elif isinstance(value, list):
+            items = ",\n  ".join(json.dumps(v) for v in value)
         else:
-            lines.append(f" {name}: {json.dumps(value) if items is None else '[]'}")
+            lines.append(f" {name}: {json.dumps(value)}")
+            continue
+        lines.append(f" {name}: [\n  {items}\n ]" if items else f" {name}: []")
     return "{\n" + ",\n".join(lines) + "\n}"
 
 

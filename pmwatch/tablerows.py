@@ -42,16 +42,19 @@ class TableRows(Sequence):
     def __repr__(self) -> str:
         return f"TableRows({len(self)} rows: {', '.join(self.table.column_names)})"
 
-    def json_lines(self) -> list[str]:
-        """Each row as ``json.dumps`` writes its dictionary (same text, keys in column order)."""
+    def json_text(self, separator: str) -> str:
+        """The rows as ``json.dumps`` writes their dictionaries (the same text, keys in column
+        order), joined by ``separator``."""
         if not len(self):
-            return []
+            return ""
         parts: list[Any] = []
         for i, name in enumerate(self.table.column_names):
             parts.append(("{" if i == 0 else ", ") + json.dumps(name) + ": ")
             parts.append(_json_column(self.table.column(i)))
         parts.append("}")
-        return pc.binary_join_element_wise(*parts, "").to_pylist()
+        rows = pc.binary_join_element_wise(*parts, "").cast(pa.large_string())
+        whole = pa.LargeListArray.from_arrays(pa.array([0, len(rows)], pa.int64()), rows)
+        return pc.binary_join(whole, pa.scalar(separator, pa.large_string()))[0].as_py()
 
 
 #: how ``json.dumps`` writes the floats ``repr`` writes as these
