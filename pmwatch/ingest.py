@@ -147,10 +147,10 @@ class DevicePipeline:
             kept = pc.invert(pc.is_in(pmis["program_id"], value_set=pa.array(sorted(engine.superseded), pa.int32())))
             history = _history_tail(pmis.filter(pc.and_(old, kept)), engine.history_window)
             pmis = pmis.filter(pc.invert(old))
-        both = pa.concat_tables([history, pmis])
-        executions = executions_from_tables(both, self._features_of(both["pmi_idx"].to_numpy()), self.channels)
-        engine.add_history(executions[: history.num_rows])
-        engine.add_executions(executions[history.num_rows :])
+        executions = [Execution(row) for row in table_rows(pa.concat_tables([history, pmis]))]
+        engine.features_source = self._fill_features  # read when first needed: verdicts saved at the last commit may do
+        engine.add_history(executions[: history.num_rows], filled=False)
+        engine.add_executions(executions[history.num_rows :], filled=False)
         runs = read("program_runs")
         engine.add_runs([r for r in runs if r["program_idx"] in settled])
         self._runs_waiting = [_ms_row(r) for r in runs if r["program_idx"] not in settled]  # given on as their executions are released
@@ -189,6 +189,11 @@ class DevicePipeline:
             "channels": engine.channels, "history_window": engine.history_window, "settle_after": engine.settle_after,
         }))
 
+    def _fill_features(self, executions: list[Execution]) -> None:
+        """Give executions restored from the ``pmis`` table their features (the engine's
+        ``features_source``)."""
+        fill_features(executions, self._features_of(np.array([e.row["pmi_idx"] for e in executions], np.int64)), self.channels)
+
     def _features_of(self, pmi_idx: np.ndarray) -> pa.Table:
         """The features of these executions, read from the segments whose PMI range holds one."""
         wanted = np.unique(pmi_idx.astype(np.int64))
@@ -210,7 +215,8 @@ class DevicePipeline:
         keep = pa.array(sorted(runs), pa.int32())
         for kind, name in (("anomalies", "settled_anomalies"), ("variance", "settled_variance")):
             table = self.store.read(name, SCHEMAS[name])
-            engine.settled[kind] = RowLog(name, self.device, table.filter(pc.is_in(table["program_idx"], value_set=keep)))
+            ours = pc.is_in(table["program_idx"], value_set=keep)
+            engine.settled[kind] = RowLog(name, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
         table = self.store.read("settled", SCHEMAS["settled"])
         table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
         values = table["values"].combine_chunks()
@@ -756,12 +762,11 @@ def _ms_row(row: dict[str, Any]) -> dict[str, Any]:
 
 def _history_tail(pmis: pa.Table, window: int) -> pa.Table:
     """Per PM_id, the last ``window`` INFO-only executions of ``pmis`` (the history reference)."""
-    rows = pmis.select(["pm_id", "program_idx", "pmi_idx", "n_warn", "n_error", "truncated"]).to_pydict()
-    by_pm_id: dict[int, list[tuple[int, int]]] = {}
-    for pm_id, run, pmi, warn, error, cut in zip(*rows.values()):
-        if not (warn or error or cut):
-            by_pm_id.setdefault(pm_id, []).append((run, pmi))
-    keep = sorted(pmi for tail in by_pm_id.values() for _, pmi in sorted(tail)[-window:])
+    trusted = pmis.filter(pc.and_(pc.and_(pc.equal(pmis["n_warn"], 0), pc.equal(pmis["n_error"], 0)), pc.invert(pmis["truncated"])))
+    pm_id, run, pmi = (trusted[k].to_numpy().astype(np.int64) for k in ("pm_id", "program_idx", "pmi_idx"))
+    order = np.lexsort((pmi, run, pm_id))  # by PM_id, then in run order
+    ends = np.searchsorted(pm_id[order], pm_id[order], "right")  # where each one's PM_id ends
+    keep = np.sort(pmi[order][ends - np.arange(len(order)) <= window])
     return pmis.filter(pc.is_in(pmis["pmi_idx"], value_set=pa.array(keep, pa.int32())))
 
 
@@ -773,11 +778,11 @@ def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
     return pa.Table.from_pydict({f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}).cast(schema)
 
 
-def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channels) -> list[Execution]:
-    """Engine executions from the stored ``pmis`` and ``features`` tables (the figures of
-    :func:`execution`, computed for every row at once)."""
-    if pmis.num_rows == 0:
-        return []
+def fill_features(executions: list[Execution], features: pa.Table, channels: Channels) -> None:
+    """Fill in the features of executions restored from the ``pmis`` table from the stored
+    ``features`` table (the figures of :func:`execution`, computed for every row at once)."""
+    if not executions:
+        return
     order = np.argsort(features["pmi_idx"].to_numpy(), kind="stable")  # the rows of each PMI together, in stored order
     pmi = features["pmi_idx"].to_numpy()[order]
     ch = _channel_ids(features, channels)[order]
@@ -788,12 +793,12 @@ def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channel
     profiles = features.column("profile").combine_chunks()
     bins = int(profiles.value_lengths()[0].as_py()) if len(profiles) else PROFILE_BINS
     profile = profiles.flatten().to_numpy(zero_copy_only=False).reshape(len(profiles), bins)[order]
-    rows = table_rows(pmis)
-    wanted = np.array([r["pmi_idx"] for r in rows], np.int64)
+    wanted = np.array([e.row["pmi_idx"] for e in executions], np.int64)
     starts, stops = np.searchsorted(pmi, wanted, "left").tolist(), np.searchsorted(pmi, wanted, "right").tolist()
     # copies, so that an execution kept long (a history reference) does not keep the whole table alive
-    return [Execution(row, ch[a:b].copy(), count[a:b].copy(), mean[a:b].copy(), std[a:b].copy(), lo[a:b].copy(), hi[a:b].copy(),
-                      rough[a:b].copy(), profile[a:b].copy()) for row, a, b in zip(rows, starts, stops)]
+    for e, a, b in zip(executions, starts, stops):
+        e.channels, e.count, e.mean, e.std = ch[a:b].copy(), count[a:b].copy(), mean[a:b].copy(), std[a:b].copy()
+        e.minimum, e.maximum, e.rough, e.profile = lo[a:b].copy(), hi[a:b].copy(), rough[a:b].copy(), profile[a:b].copy()
 
 
 def _channel_ids(features: pa.Table, channels: Channels) -> np.ndarray:

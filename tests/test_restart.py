@@ -76,7 +76,7 @@ def test_a_restart_reports_what_the_first_run_did(logs, first, tmp_path):
         again.close()
 
 
-def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs(logs, first, monkeypatch):
+def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs_when_it_needs_them(logs, first, monkeypatch):
     store, _ = first
     entries = DeviceStore(store, "1")
     entries.load()
@@ -94,6 +94,8 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
     again = _ingest(logs, store)
     try:
         engine = again.pipelines["1"].engine
+        assert read == []  # the verdicts saved at the last commit need none
+        engine._fill()
         held = {e.row["pmi_idx"] for executions, _ in engine._by_pm_id.values() for e in executions}
         needed = {e["name"] for e in features if any(e["min_pmi"] <= p <= e["max_pmi"] for p in held)}
         assert set(read) == needed
@@ -179,7 +181,7 @@ def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
                       "x": pa.array([0.1, float("nan"), float("-inf")]), "y": pa.array([1e-7, 2.5, None], pa.float32()),
                       "ok": pa.array([True, False, None]), "k": pa.array(["a", "b", "a"]).dictionary_encode()})
     rows = TableRows(table)
-    assert rows.json_lines() == [json.dumps(r) for r in table.to_pylist()] and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
+    assert rows.json_text(",\n") == ",\n".join(json.dumps(r) for r in table.to_pylist()) and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
     assert to_json({"a": rows, "b": TableRows(table.slice(0, 0))}) == to_json({"a": table.to_pylist(), "b": []})
 
 
@@ -233,6 +235,14 @@ def test_older_versions_keep_no_history_once_a_newer_one_settled(edited, tmp_pat
 # --- the verdicts a commit saves (the ``judged`` table) -------------------------------------------
 
 
+@pytest.fixture(scope="module")
+def saved(logs, tmp_path_factory) -> Path:
+    """A store as one run left it (other tests' runs change the store of ``first``)."""
+    store = tmp_path_factory.mktemp("saved") / "store"
+    _once(logs, store)
+    return store
+
+
 def _copy(store: Path, to: Path) -> Path:
     import shutil
 
@@ -259,8 +269,8 @@ def _newest_checkpoint(store: Path) -> str:
     return sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1].name
 
 
-def test_a_restart_with_nothing_new_takes_the_saved_verdicts_and_writes_nothing(logs, first, tmp_path, monkeypatch):
-    store = _copy(first[0], tmp_path / "store")
+def test_a_restart_with_nothing_new_takes_the_saved_verdicts_and_writes_nothing(logs, first, saved, tmp_path, monkeypatch):
+    store = _copy(saved, tmp_path / "store")
     before = _newest_checkpoint(store)
     judged = _count_judging(monkeypatch)
     again = _ingest(logs, store)
@@ -274,8 +284,8 @@ def test_a_restart_with_nothing_new_takes_the_saved_verdicts_and_writes_nothing(
     assert _newest_checkpoint(store) == before
 
 
-def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs, first, tmp_path, monkeypatch):
-    store = _copy(first[0], tmp_path / "store")
+def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs, first, saved, tmp_path, monkeypatch):
+    store = _copy(saved, tmp_path / "store")
     judged = _count_judging(monkeypatch)
     config = load_config(Path("/dev/null"), {"detection.settle_after_runs": AFTER})
     other = Ingest(logs, Store(store, logs), config, build_detectors(config, None, 0.3))  # another threshold
@@ -289,7 +299,7 @@ def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs
     judged.clear()
     assert _once(logs, store) == first[1] and judged  # saved with the other threshold: the default judges again
     # damaged as a table saved by an earlier commit (not checked when the store loads) may be
-    damaged = _copy(first[0], tmp_path / "damaged")
+    damaged = _copy(saved, tmp_path / "damaged")
     checkpoint = damaged / "devices" / "1" / "checkpoints" / _newest_checkpoint(damaged)
     state = json.loads(checkpoint.read_text())
     for entry in state["segments"]["judged"]:
@@ -309,10 +319,10 @@ def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs
         opened.close()
 
 
-def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(logs, first, tmp_path):
+def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(logs, first, saved, tmp_path):
     from dataclasses import replace
 
-    store = _copy(first[0], tmp_path / "store")
+    store = _copy(saved, tmp_path / "store")
     saved = _ingest(logs, store)
     summaries, judged = saved.pipelines["1"].engine.judged()
     saved.close()

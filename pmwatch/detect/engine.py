@@ -56,19 +56,27 @@ def dependency_order(detectors: list[Detector]) -> list[Detector]:
     return order
 
 
+_NO_FEATURES = np.empty(0)  # of an execution whose features are not given yet (shared: it has nothing to change)
+
+
+def _unfilled() -> Any:
+    return field(default_factory=lambda: _NO_FEATURES)
+
+
 @dataclass
 class Execution:
-    """One completed PMI: its ``pmis`` row (times in ms) and its features per channel id."""
+    """One completed PMI: its ``pmis`` row (times in ms) and its features per channel id (given
+    later for one restored from the store: see ``DetectionEngine.features_source``)."""
 
     row: dict[str, Any]
-    channels: np.ndarray
-    count: np.ndarray
-    mean: np.ndarray
-    std: np.ndarray
-    minimum: np.ndarray
-    maximum: np.ndarray
-    rough: np.ndarray
-    profile: np.ndarray  # (channels, bins), float32 (as stored)
+    channels: np.ndarray = _unfilled()
+    count: np.ndarray = _unfilled()
+    mean: np.ndarray = _unfilled()
+    std: np.ndarray = _unfilled()
+    minimum: np.ndarray = _unfilled()
+    maximum: np.ndarray = _unfilled()
+    rough: np.ndarray = _unfilled()
+    profile: np.ndarray = _unfilled()  # (channels, bins), float32 (as stored)
 
 
 @dataclass
@@ -91,6 +99,7 @@ class Judged:
     reference: np.ndarray  # the PMI_idx of its history reference
     verdicts: dict[str, Verdicts]  # per detector
     measures: dict[str, np.ndarray]  # per population detector
+    level: tuple[int, np.ndarray] | None  # see DetectionEngine._level
 
 
 @dataclass
@@ -106,6 +115,9 @@ class DetectionEngine:
     settle_after: int = 0
     on_settle: Callable[[list[int]], None] | None = None
     level_runs: int = 50  # E_PMI levels kept per PM_id of settled runs (the drift window)
+    #: fills in the features of executions given without them (``filled=False``), all at once
+    #: when some are first needed: a restart whose verdicts were saved may need none
+    features_source: Callable[[list[Execution]], None] | None = None
 
     def __post_init__(self) -> None:
         self.detectors = dependency_order(self.detectors)
@@ -144,6 +156,8 @@ class DetectionEngine:
         #: counts changes of what the verdicts are made of or say: while it stays, what was
         #: saved of them (the store's snapshots) is still what they are
         self.revision = 0
+        self._unfilled: list[Execution] = []  # given without their features (see features_source)
+        self._levels_cache: dict[int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]] = {}  # per group: ((executions, channels), level)
 
     # --- input -----------------------------------------------------------------------------------
     def set_channels(self, channels: list[tuple[int, str]]) -> None:
@@ -180,22 +194,33 @@ class DetectionEngine:
                 if target not in self.settled_runs:
                     self._to_settle.append(target)
 
-    def add_history(self, executions: list[Execution]) -> None:
+    def add_history(self, executions: list[Execution], filled: bool = True) -> None:
         """Executions of settled runs that still serve as their PM_id's history reference."""
+        if not filled:
+            self._unfilled.extend(executions)
         for e in executions:
             self._file_by_pm_id(e)
 
     def add_events(self, events: list[dict]) -> None:
         self.events.extend(e for e in events if e["level"] >= 2)
 
-    def add_executions(self, executions: list[Execution]) -> None:
+    def add_executions(self, executions: list[Execution], filled: bool = True) -> None:
         if executions:
             self.revision += 1
+        if not filled:
+            self._unfilled.extend(executions)
         for e in executions:
             self.groups.setdefault(e.row["pm_idx"], []).append(e)
             self._dirty.add(e.row["pm_idx"])
             self._pm_idx_of[e.row["pmi_idx"]] = e.row["pm_idx"]
             self._file_by_pm_id(e)
+
+    def _fill(self) -> None:
+        """Have the features of every execution at hand."""
+        if self._unfilled:
+            assert self.features_source is not None, "executions were given without their features, and no features_source"
+            unfilled, self._unfilled = self._unfilled, []
+            self.features_source(unfilled)
 
     def _file_by_pm_id(self, e: Execution) -> None:
         same, runs = self._by_pm_id.setdefault(e.row["pm_id"], ([], []))
@@ -239,6 +264,7 @@ class DetectionEngine:
 
     # --- judging ---------------------------------------------------------------------------------
     def _build(self, g: int) -> PMGroup:
+        self._fill()
         execs = sorted(self.groups[g], key=lambda e: e.row["pmi_idx"])
         n, c = len(execs), len(self.channels)
         arrays = {k: np.full((n, c), np.nan) for k in ("mean", "std", "count", "minimum", "maximum", "rough")}
@@ -305,6 +331,7 @@ class DetectionEngine:
         reference = self._reference_of(g)
         if not reference:
             return None
+        self._fill()
         c = len(self.channels)
         cached = self._history_cache.get(g)
         if cached is not None and cached[0] == c:
@@ -414,7 +441,7 @@ class DetectionEngine:
                     self.verdicts.pop((det, pmi), None)
             for res in self.results.values():
                 res.pop(g, None)
-            for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines):
+            for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines, self._levels_cache):
                 cache.pop(g, None)
         self.settled_runs.add(run)
         self._supersede(run)
@@ -499,7 +526,7 @@ class DetectionEngine:
                 continue
             out[g] = Judged(self._row(g)["program_idx"] in self.closed_runs, self.outline(g)[0], self._reference_key(g),
                             {d.name: self.results[d.name][g] for d in self.detectors},
-                            {d.name: self.measures[d.name][g] for d in self.detectors if d.population})
+                            {d.name: self.measures[d.name][g] for d in self.detectors if d.population}, self._level(g))
         return dict(self.summaries), out
 
     def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged]) -> list[Change]:
@@ -520,6 +547,7 @@ class DetectionEngine:
                 self.results[name][g] = verdict
             for name, measure in j.measures.items():
                 self.measures[name][g] = measure
+            self._levels_cache[g] = ((len(self.groups[g]), len(self.channels)), j.level)
             taken.add(g)
         if not taken:
             return []
@@ -555,23 +583,37 @@ class DetectionEngine:
     def pm_idx_of(self, pmi_idx: int) -> int | None:
         return self._pm_idx_of.get(pmi_idx)
 
+    def _level(self, g: int) -> tuple[int, np.ndarray] | None:
+        """The first start (ms) and the median E_PMI per channel of the INFO-only executions of
+        group ``g`` (None: it has none)."""
+        executions = self.groups[g]
+        key = (len(executions), len(self.channels))  # executions are only ever added
+        cached = self._levels_cache.get(g)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        trusted = [e for e in executions if _info_only(e.row)]
+        level = None
+        if trusted:
+            self._fill()
+            means = np.full((len(trusted), key[1]), np.nan)
+            for i, e in enumerate(trusted):
+                means[i, e.channels] = e.mean
+            with quiet_nan():
+                level = (min(e.row["start_ms"] for e in trusted), nan_median(means))
+        self._levels_cache[g] = (key, level)
+        return level
+
     def run_levels(self) -> dict[int, list[tuple[int, int, np.ndarray]]]:
         """Per PM_id, in run order: (program_idx, first INFO-only start in ms, median E_PMI of its
         INFO-only executions per channel) for every program run, settled ones included."""
         c = len(self.channels)
         out = {pm_id: [(r, t, np.pad(level, (0, c - len(level)), constant_values=np.nan)) for r, t, level in kept]
                for pm_id, kept in self.levels.items()}
-        for pm_id, (executions, runs) in self._by_pm_id.items():
-            by_run: dict[int, list[Execution]] = {}
-            for e, r in zip(executions, runs):
-                if r not in self.settled_runs and _info_only(e.row):
-                    by_run.setdefault(r, []).append(e)
-            for r, execs in sorted(by_run.items()):
-                means = np.full((len(execs), c), np.nan)
-                for i, e in enumerate(execs):
-                    means[i, e.channels] = e.mean
-                with quiet_nan():
-                    out.setdefault(pm_id, []).append((r, min(e.row["start_ms"] for e in execs), nan_median(means)))
+        for g in self.groups:  # one PM_idx is one PM_id in one run
+            level = self._level(g)
+            if level is not None:
+                row = self._row(g)
+                out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
         return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
 
 

@@ -2,7 +2,8 @@
 takes them over instead of judging those groups again (docs/store.md).
 
 One row per array: of a group (``pm_idx``; ``detector`` empty) what its verdicts were made
-from — ``executions`` and ``reference`` (PMI_idx), ``closed`` — and per detector its
+from — ``executions`` and ``reference`` (PMI_idx), ``closed`` — and its E_PMI ``level`` (with
+``level_ms``, for drift; see ``DetectionEngine._level``), and per detector its
 ``score``, ``anomalous``, each ``detail:NAME`` in order and, for a population detector, its
 ``measure``; rows with ``pm_idx`` -1 hold the population ``summary`` of a detector. Arrays are
 kept as their bytes with their numpy dtype and shape: what is read back is exactly what was
@@ -47,6 +48,8 @@ def judged_table(engine: DetectionEngine) -> pa.Table:
     add([(-1, name, "summary", np.asarray(s), None) for name, s in summaries.items() if not np.asarray(s).dtype.hasobject])
     for g, j in judged.items():
         rows = [(g, "", "executions", j.pmi_idx, None), (g, "", "reference", j.reference, None), (g, "", "closed", np.array(j.closed), None)]
+        if j.level is not None:
+            rows += [(g, "", "level_ms", np.array(j.level[0], np.int64), None), (g, "", "level", np.asarray(j.level[1]), None)]
         for name, v in j.verdicts.items():
             rows.append((g, name, "score", np.asarray(v.score), None if v.cut is None else float(v.cut)))
             rows.append((g, name, "anomalous", np.asarray(v.anomalous), None))
@@ -84,7 +87,8 @@ def read_judged(table: pa.Table) -> tuple[dict[str, np.ndarray], dict[int, Judge
             verdicts = {name: Verdicts(a.pop("score"), a.pop("anomalous"), {k[7:]: v for k, v in a.items() if k.startswith("detail:")}, cuts[g, name])
                         for name, a in part.items()}
             groups[g] = Judged(bool(own["closed"]), own["executions"], own["reference"], verdicts,
-                               {name: a["measure"] for name, a in part.items() if "measure" in a})
+                               {name: a["measure"] for name, a in part.items() if "measure" in a},
+                               (int(own["level_ms"]), own["level"]) if "level" in own else None)
     except (KeyError, TypeError, ValueError) as exc:
         raise Unreadable(f"{type(exc).__name__}: {exc}") from None
     return summaries, groups
