@@ -155,9 +155,7 @@ class DevicePipeline:
         engine.add_runs([r for r in runs if r["program_idx"] in settled])
         self._runs_waiting = [_ms_row(r) for r in runs if r["program_idx"] not in settled]  # given on as their executions are released
         self._release_runs(self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms)
-        intervals = self.store.read("intervals", SCHEMAS["intervals"])
-        wanted = pc.is_in(intervals["detector"], value_set=pa.array(sorted(engine.stream_state), pa.string()))
-        engine.intervals = RowLog("intervals", self.device, intervals.filter(wanted))
+        engine.intervals = RowLog("intervals", self.device, first=self._stored_intervals)  # 280 k rows on the paper-scale store
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
                 engine.stream_state[name] = {int(c): st for c, st in per_channel.items()}
@@ -188,6 +186,12 @@ class DevicePipeline:
             "format": JUDGED_FORMAT, "pmwatch": __version__, "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
             "channels": engine.channels, "history_window": engine.history_window, "settle_after": engine.settle_after,
         }))
+
+    def _stored_intervals(self) -> pa.Table:
+        """The stored intervals of the stream detectors that run."""
+        assert self.engine is not None
+        intervals = self.store.read("intervals", SCHEMAS["intervals"])
+        return intervals.filter(pc.is_in(intervals["detector"], value_set=pa.array(sorted(self.engine.stream_state), pa.string())))
 
     def _fill_features(self, executions: list[Execution]) -> None:
         """Give executions restored from the ``pmis`` table their features (the engine's

@@ -201,6 +201,8 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
 def _intervals(engine: DetectionEngine, detectors: set[str] | None) -> list[dict[str, Any]]:
     """The stream detectors' intervals (of ``detectors`` only, if given) as rows, times in ms, in
     time order: the order they were found in depends on where the reads of the logs ended."""
+    if detectors is not None and not detectors & engine.stream_state.keys():
+        return []  # (without reading them)
     if detectors is None:
         rows = engine.intervals.rows()
     else:

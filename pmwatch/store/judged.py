@@ -68,13 +68,17 @@ def read_judged(table: pa.Table) -> tuple[dict[str, np.ndarray], dict[int, Judge
     Raises :class:`Unreadable` when the table is not what :func:`judged_table` wrote."""
     if not table.schema.equals(SCHEMA):
         raise Unreadable("another schema")
-    columns = table.drop_columns(["device"]).to_pydict()
+    values = table["values"].combine_chunks()
+    _, starts, data = values.buffers()  # the bytes of every array, without a copy of each
+    offsets = np.frombuffer(starts, np.int64)[values.offset : values.offset + len(values) + 1].tolist() if starts is not None else [0]
+    data = np.frombuffer(data, np.uint8) if data is not None else np.empty(0, np.uint8)
+    columns = table.select(["pm_idx", "detector", "array", "dtype", "shape", "cut"]).to_pydict()
     summaries: dict[str, np.ndarray] = {}
     parts: dict[int, dict[str, dict[str, Any]]] = {}  # per group, per detector ("" its own): arrays
     cuts: dict[tuple[int, str], float | None] = {}
     try:
-        for g, detector, array, dtype, shape, values, cut in zip(*columns.values()):
-            a = np.frombuffer(values, dtype=np.dtype(dtype)).reshape(shape).copy()
+        for at, (g, detector, array, dtype, shape, cut) in enumerate(zip(*columns.values())):
+            a = data[offsets[at] : offsets[at + 1]].view(np.dtype(dtype)).reshape(shape).copy()
             if g == -1:
                 summaries[detector] = a
             else:

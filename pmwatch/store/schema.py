@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import pyarrow as pa
 
 TS = pa.timestamp("ms", tz="UTC")
@@ -160,16 +162,27 @@ class RowLog:
 
     BATCH = 4096
 
-    def __init__(self, name: str, device: str, table: pa.Table | None = None) -> None:
+    def __init__(self, name: str, device: str, table: pa.Table | None = None, first: Callable[[], pa.Table] | None = None) -> None:
+        """``table``: the first rows; or ``first``, which gives them when they are first needed."""
         self.name, self.device = name, device
         self._parts: list[pa.Table] = [table] if table is not None and table.num_rows else []
         self._pending: list[dict] = []
         self._rows = sum(t.num_rows for t in self._parts)
+        self._first = first
+
+    def _load(self) -> None:
+        if self._first is not None:
+            table, self._first = self._first(), None
+            if table.num_rows:
+                self._parts.insert(0, table)
+                self._rows += table.num_rows
 
     def __len__(self) -> int:
+        self._load()
         return self._rows + len(self._pending)
 
     def extend(self, rows: list[dict]) -> None:
+        self._load()  # before anything is added (and stored): ``first`` gives what was there
         self._pending.extend(rows)
         if len(self._pending) >= self.BATCH:
             self._flush()
@@ -182,6 +195,7 @@ class RowLog:
             self._rows += table.num_rows
 
     def _flush(self) -> None:
+        self._load()
         if self._pending:
             self._parts.append(rows_to_table(self.name, self.device, self._pending))
             self._rows += len(self._pending)
