@@ -109,12 +109,12 @@ def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", gr
         if len(verdict.score) == 0 or (wanted is not None and g not in wanted):
             continue
         ctx = engine.context(g)
-        sigma, candidate = verdict.details["sigma"][0], verdict.anomalous[0]
-        for c, (joint, parameter) in enumerate(engine.channels[: len(sigma)]):
-            if np.isnan(sigma[c]):
+        sigma, candidate = verdict.details["sigma"][0].tolist(), verdict.anomalous[0].tolist()  # Python numbers: a row is made at a time
+        for (joint, parameter), s, a in zip(engine.channels, sigma, candidate):
+            if s != s:  # NaN
                 continue
             rows.append({"pm_idx": g, "pm_id": ctx.pm_id, "program_idx": ctx.program_idx, "joint": joint, "parameter": parameter,
-                         "sigma": float(sigma[c]), "candidate": bool(candidate[c]), "n_pmis": len(verdict.score)})
+                         "sigma": float(s), "candidate": bool(a), "n_pmis": len(verdict.score)})
     return rows
 
 
