@@ -8,6 +8,7 @@ indexer must hold while it waits for the slower one.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import sys
@@ -24,6 +25,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
+from pmwatch import __version__
 from pmwatch.channels import Channels
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet
@@ -41,6 +43,7 @@ from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, ProblemLog, skipped_record
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
+from pmwatch.store.judged import Unreadable, judged_table, read_judged
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import read_table, release_freed_memory
@@ -53,6 +56,7 @@ RAW_FLUSH_SAMPLES = 1_000_000
 WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
+JUDGED_FORMAT = 1  # of the ``judged`` table (pmwatch/store/judged.py)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 
 
@@ -101,6 +105,8 @@ class DevicePipeline:
         self._fed: dict[str, int] = {}
         self.changes: list[Change] = []  # verdicts first made or changed, for live output
         self._detected: dict[str, list] = {"intervals": [], "faults": [], "fault_records": [], "fault_samples": []}
+        self._staged_revision: int | None = None  # the engine's revision the store's detection snapshots hold
+        self._judged_settings: dict[str, Any] | None = None  # what the store's ``judged`` table was made with
 
     # --- state -------------------------------------------------------------------------------------
     def load(self) -> list[dict[str, Any]]:
@@ -142,20 +148,56 @@ class DevicePipeline:
             kept = pc.invert(pc.is_in(pmis["program_id"], value_set=pa.array(sorted(engine.superseded), pa.int32())))
             history = _history_tail(pmis.filter(pc.and_(old, kept)), engine.history_window)
             pmis = pmis.filter(pc.invert(old))
-        both = pa.concat_tables([history, pmis])
-        executions = executions_from_tables(both, self._features_of(both["pmi_idx"].to_numpy()), self.channels)
-        engine.add_history(executions[: history.num_rows])
-        engine.add_executions(executions[history.num_rows :])
+        executions = [Execution(row) for row in table_rows(pa.concat_tables([history, pmis]))]
+        engine.features_source = self._fill_features  # read when first needed: verdicts saved at the last commit may do
+        engine.add_history(executions[: history.num_rows], filled=False)
+        engine.add_executions(executions[history.num_rows :], filled=False)
         runs = read("program_runs")
         engine.add_runs([r for r in runs if r["program_idx"] in settled])
         self._runs_waiting = [_ms_row(r) for r in runs if r["program_idx"] not in settled]  # given on as their executions are released
         self._release_runs(self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms)
-        intervals = self.store.read("intervals", SCHEMAS["intervals"])
-        wanted = pc.is_in(intervals["detector"], value_set=pa.array(sorted(engine.stream_state), pa.string()))
-        engine.intervals = RowLog("intervals", self.device, intervals.filter(wanted))
+        engine.intervals = RowLog("intervals", self.device, first=self._stored_intervals)  # 280 k rows on the paper-scale store
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
                 engine.stream_state[name] = {int(c): st for c, st in per_channel.items()}
+        self._take_judged(state.get("judged"))
+
+    def _take_judged(self, settings: dict[str, Any] | None) -> None:
+        """Take over the verdicts the last commit saved (the ``judged`` table), if they were made
+        by the same detectors with the same settings; groups they do not cover are judged as usual."""
+        engine = self.engine
+        assert engine is not None
+        self._judged_settings = settings
+        if settings != self._settings_now():
+            return
+        try:
+            summaries, judged = read_judged(self.store.read("judged", SCHEMAS["judged"], verify=True))
+        except (Unreadable, OSError, ValueError) as exc:
+            self.notes.append(f"the verdicts saved at the last commit cannot be used ({exc}); the PM_idx in memory are judged again")
+            return
+        self.changes.extend(engine.take_judged(summaries, judged))
+        self._staged_revision = engine.revision  # the store's snapshots hold these verdicts
+
+    def _settings_now(self) -> dict[str, Any]:
+        """What verdicts depend on besides the data: the detectors and their parameters, the
+        channels, the history window and settling (as JSON reads them back)."""
+        engine = self.engine
+        assert engine is not None
+        return json.loads(json.dumps({
+            "format": JUDGED_FORMAT, "pmwatch": __version__, "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
+            "channels": engine.channels, "history_window": engine.history_window, "settle_after": engine.settle_after,
+        }))
+
+    def _stored_intervals(self) -> pa.Table:
+        """The stored intervals of the stream detectors that run."""
+        assert self.engine is not None
+        intervals = self.store.read("intervals", SCHEMAS["intervals"])
+        return intervals.filter(pc.is_in(intervals["detector"], value_set=pa.array(sorted(self.engine.stream_state), pa.string())))
+
+    def _fill_features(self, executions: list[Execution]) -> None:
+        """Give executions restored from the ``pmis`` table their features (the engine's
+        ``features_source``)."""
+        fill_features(executions, self._features_of(np.array([e.row["pmi_idx"] for e in executions], np.int64)), self.channels)
 
     def _features_of(self, pmi_idx: np.ndarray) -> pa.Table:
         """The features of these executions, read from the segments whose PMI range holds one."""
@@ -178,7 +220,8 @@ class DevicePipeline:
         keep = pa.array(sorted(runs), pa.int32())
         for kind, name in (("anomalies", "settled_anomalies"), ("variance", "settled_variance")):
             table = self.store.read(name, SCHEMAS[name])
-            engine.settled[kind] = RowLog(name, self.device, table.filter(pc.is_in(table["program_idx"], value_set=keep)))
+            ours = pc.is_in(table["program_idx"], value_set=keep)
+            engine.settled[kind] = RowLog(name, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
         table = self.store.read("settled", SCHEMAS["settled"])
         table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
         values = table["values"].combine_chunks()
@@ -518,7 +561,8 @@ class DevicePipeline:
                                   min_ms=int(parts[0].t[0]), max_ms=int(parts[-1].t[-1]))
 
     def commit(self, follower: Follower, raw_days: int) -> None:
-        """Seal everything indexed since the last commit, then the checkpoint."""
+        """Seal everything indexed since the last commit, then the checkpoint (nothing, when the
+        checkpoint in force already says all of it: a restart that found nothing new)."""
         out = self.indexer.out
         self.drain()
         self._hand_on()
@@ -526,6 +570,8 @@ class DevicePipeline:
             # settled groups leave memory before the checkpoint records them; the rest is
             # judged by the next judge() (a live round, or the end of a --once run)
             self.changes.extend(self.engine.run(settle_only=True))
+        if self._unchanged():
+            return
         self._stage_raw()
         self._stage_detection()
         for name in _ROW_TABLES:
@@ -544,6 +590,15 @@ class DevicePipeline:
         self.store.compact()
         for s in self.streams:
             follower.seal(s)
+        checkpoint, held = self._checkpoint()
+        self.store.commit(checkpoint, held)
+        self.indexer.out = Outbox()
+        self._fed = {}
+        self.bytes_since_commit = 0
+        release_freed_memory()
+
+    def _checkpoint(self) -> tuple[dict[str, Any], dict[str, Samples]]:
+        """The checkpoint of the state now (without its segments) and the samples it holds."""
         state, held = self.indexer.state()
         fault_state, fault_held = self.faults.state()
         checkpoint = {
@@ -555,13 +610,23 @@ class DevicePipeline:
             "problem_counts": dict(self.problems.counts),
             "faults": fault_state,
             "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in self.engine.stream_state.items()},
-                          "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded)} if self.engine else {},
+                          "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded),
+                          "judged": self._judged_settings} if self.engine else {},
         }
-        self.store.commit(checkpoint, {"join": held, **fault_held})
-        self.indexer.out = Outbox()
-        self._fed = {}
-        self.bytes_since_commit = 0
-        release_freed_memory()
+        return checkpoint, {"join": held, **fault_held}
+
+    def _unchanged(self) -> bool:
+        """Would a commit write nothing new? Nothing read, found or staged since the one in force
+        (nor since the load), no verdict changed, and its checkpoint would say the same."""
+        if self.bytes_since_commit or not self.indexer.out.empty() or self.store.has_staged or self.problems.has_new:
+            return False
+        if any(self._detected.values()) or self._settled_rows or self._settled_tables:
+            return False
+        if self.engine is not None and self.engine.revision != self._staged_revision:
+            return False
+        checkpoint, _ = self._checkpoint()  # held samples change only with what is read
+        in_force = self.store.extra
+        return bool(in_force) and json.loads(json.dumps(checkpoint)) == json.loads(json.dumps({k: in_force.get(k) for k in checkpoint}))
 
     def _stage_detection(self) -> None:
         """Seal detection output: current anomalies and PM_idx variances (snapshots), and the
@@ -582,11 +647,13 @@ class DevicePipeline:
         for name, tables in self._settled_tables.items():
             self.store.stage(name, pa.concat_tables(tables).combine_chunks())
         self._settled_tables = {}
-        if self.engine is not None:
+        if self.engine is not None and self.engine.revision != self._staged_revision:
             from pmwatch.traceback import anomaly_table, variance_table
 
             self.store.stage("anomalies", anomaly_table(self.engine), replace=True)
             self.store.stage("pm_variance", variance_table(self.engine), replace=True)
+            self.store.stage("judged", judged_table(self.engine), replace=True)
+            self._judged_settings, self._staged_revision = self._settings_now(), self.engine.revision
 
     def _retention(self, raw_days: int) -> None:
         days = sorted({e["name"].split("/", 1)[0][5:] for e in self.store.segments("raw")})
@@ -711,12 +778,11 @@ def _ms_row(row: dict[str, Any]) -> dict[str, Any]:
 
 def _history_tail(pmis: pa.Table, window: int) -> pa.Table:
     """Per PM_id, the last ``window`` INFO-only executions of ``pmis`` (the history reference)."""
-    rows = pmis.select(["pm_id", "program_idx", "pmi_idx", "n_warn", "n_error", "truncated"]).to_pydict()
-    by_pm_id: dict[int, list[tuple[int, int]]] = {}
-    for pm_id, run, pmi, warn, error, cut in zip(*rows.values()):
-        if not (warn or error or cut):
-            by_pm_id.setdefault(pm_id, []).append((run, pmi))
-    keep = sorted(pmi for tail in by_pm_id.values() for _, pmi in sorted(tail)[-window:])
+    trusted = pmis.filter(pc.and_(pc.and_(pc.equal(pmis["n_warn"], 0), pc.equal(pmis["n_error"], 0)), pc.invert(pmis["truncated"])))
+    pm_id, run, pmi = (trusted[k].to_numpy().astype(np.int64) for k in ("pm_id", "program_idx", "pmi_idx"))
+    order = np.lexsort((pmi, run, pm_id))  # by PM_id, then in run order
+    ends = np.searchsorted(pm_id[order], pm_id[order], "right")  # where each one's PM_id ends
+    keep = np.sort(pmi[order][ends - np.arange(len(order)) <= window])
     return pmis.filter(pc.is_in(pmis["pmi_idx"], value_set=pa.array(keep, pa.int32())))
 
 
@@ -728,11 +794,11 @@ def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
     return pa.Table.from_pydict({f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}).cast(schema)
 
 
-def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channels) -> list[Execution]:
-    """Engine executions from the stored ``pmis`` and ``features`` tables (the figures of
-    :func:`execution`, computed for every row at once)."""
-    if pmis.num_rows == 0:
-        return []
+def fill_features(executions: list[Execution], features: pa.Table, channels: Channels) -> None:
+    """Fill in the features of executions restored from the ``pmis`` table from the stored
+    ``features`` table (the figures of :func:`execution`, computed for every row at once)."""
+    if not executions:
+        return
     order = np.argsort(features["pmi_idx"].to_numpy(), kind="stable")  # the rows of each PMI together, in stored order
     pmi = features["pmi_idx"].to_numpy()[order]
     ch = _channel_ids(features, channels)[order]
@@ -743,12 +809,12 @@ def executions_from_tables(pmis: pa.Table, features: pa.Table, channels: Channel
     profiles = features.column("profile").combine_chunks()
     bins = int(profiles.value_lengths()[0].as_py()) if len(profiles) else PROFILE_BINS
     profile = profiles.flatten().to_numpy(zero_copy_only=False).reshape(len(profiles), bins)[order]
-    rows = table_rows(pmis)
-    wanted = np.array([r["pmi_idx"] for r in rows], np.int64)
+    wanted = np.array([e.row["pmi_idx"] for e in executions], np.int64)
     starts, stops = np.searchsorted(pmi, wanted, "left").tolist(), np.searchsorted(pmi, wanted, "right").tolist()
     # copies, so that an execution kept long (a history reference) does not keep the whole table alive
-    return [Execution(row, ch[a:b].copy(), count[a:b].copy(), mean[a:b].copy(), std[a:b].copy(), lo[a:b].copy(), hi[a:b].copy(),
-                      rough[a:b].copy(), profile[a:b].copy()) for row, a, b in zip(rows, starts, stops)]
+    for e, a, b in zip(executions, starts, stops):
+        e.channels, e.count, e.mean, e.std = ch[a:b].copy(), count[a:b].copy(), mean[a:b].copy(), std[a:b].copy()
+        e.minimum, e.maximum, e.rough, e.profile = lo[a:b].copy(), hi[a:b].copy(), rough[a:b].copy(), profile[a:b].copy()
 
 
 def _channel_ids(features: pa.Table, channels: Channels) -> np.ndarray:

@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
@@ -21,6 +23,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import seal_table
+from pmwatch.tablerows import TableRows
 
 AFTER = 2
 _V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
@@ -44,7 +47,7 @@ def _document(ingest: Ingest) -> dict:
     doc.pop("store")
     for d in doc["devices"]:
         d.pop("read_bytes"), d.pop("recovery"), d.pop("messages")  # problem messages are not kept across a restart
-    return json.loads(json.dumps(doc))
+    return json.loads(to_json(doc))
 
 
 def _once(logdir: Path, store: Path) -> dict:
@@ -73,7 +76,7 @@ def test_a_restart_reports_what_the_first_run_did(logs, first, tmp_path):
         again.close()
 
 
-def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs(logs, first, monkeypatch):
+def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs_when_it_needs_them(logs, first, monkeypatch):
     store, _ = first
     entries = DeviceStore(store, "1")
     entries.load()
@@ -82,15 +85,17 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
     read: list[str] = []
     real = DeviceStore.read
 
-    def spy(self, table, schema=None, where=None):
+    def spy(self, table, schema=None, where=None, **options):
         if table == "features":
             read.extend(e["name"] for e in self.segments(table) if where is None or where(e))
-        return real(self, table, schema, where)
+        return real(self, table, schema, where, **options)
 
     monkeypatch.setattr(DeviceStore, "read", spy)
     again = _ingest(logs, store)
     try:
         engine = again.pipelines["1"].engine
+        assert read == []  # the verdicts saved at the last commit need none
+        engine._fill()
         held = {e.row["pmi_idx"] for executions, _ in engine._by_pm_id.values() for e in executions}
         needed = {e["name"] for e in features if any(e["min_pmi"] <= p <= e["max_pmi"] for p in held)}
         assert set(read) == needed
@@ -171,6 +176,15 @@ def test_the_json_document_reads_back_as_it_was(first):
     assert json.loads(to_json(first[1])) == first[1]
 
 
+def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
+    table = pa.table({"device": pa.array(["1", "é\"", None]), "n": pa.array([1, None, -3], pa.int32()),
+                      "x": pa.array([0.1, float("nan"), float("-inf")]), "y": pa.array([1e-7, 2.5, None], pa.float32()),
+                      "ok": pa.array([True, False, None]), "k": pa.array(["a", "b", "a"]).dictionary_encode()})
+    rows = TableRows(table)
+    assert rows.json_text(",\n") == ",\n".join(json.dumps(r) for r in table.to_pylist()) and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
+    assert to_json({"a": rows, "b": TableRows(table.slice(0, 0))}) == to_json({"a": table.to_pylist(), "b": []})
+
+
 def test_once_json_on_a_restart_prints_the_same_document(logs, first):
     store, _ = first
     run = lambda: subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],  # noqa: E731
@@ -216,3 +230,140 @@ def test_older_versions_keep_no_history_once_a_newer_one_settled(edited, tmp_pat
         finally:
             step.close()
     assert _once(edited, store) == whole
+
+
+# --- the verdicts a commit saves (the ``judged`` table) -------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def saved(logs, tmp_path_factory) -> Path:
+    """A store as one run left it (other tests' runs change the store of ``first``)."""
+    store = tmp_path_factory.mktemp("saved") / "store"
+    _once(logs, store)
+    return store
+
+
+def _copy(store: Path, to: Path) -> Path:
+    import shutil
+
+    shutil.copytree(store, to)
+    return to
+
+
+def _count_judging(monkeypatch) -> list[int]:
+    """The PM_idx each call of the engine's judging got (settling included)."""
+    from pmwatch.detect.engine import DetectionEngine
+
+    judged: list[int] = []
+    real = DetectionEngine._judge
+
+    def spy(self, dirty, runs):
+        judged.extend(dirty)
+        return real(self, dirty, runs)
+
+    monkeypatch.setattr(DetectionEngine, "_judge", spy)
+    return judged
+
+
+def _newest_checkpoint(store: Path) -> str:
+    return sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1].name
+
+
+def test_a_restart_with_nothing_new_takes_the_saved_verdicts_and_writes_nothing(logs, first, saved, tmp_path, monkeypatch):
+    store = _copy(saved, tmp_path / "store")
+    before = _newest_checkpoint(store)
+    judged = _count_judging(monkeypatch)
+    again = _ingest(logs, store)
+    try:
+        engine = again.pipelines["1"].engine
+        assert engine.groups and not engine._dirty  # every group in memory taken over
+        again.run_once()
+        assert judged == [] and _document(again) == first[1]
+    finally:
+        again.close()
+    assert _newest_checkpoint(store) == before
+
+
+def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs, first, saved, tmp_path, monkeypatch):
+    store = _copy(saved, tmp_path / "store")
+    judged = _count_judging(monkeypatch)
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": AFTER})
+    other = Ingest(logs, Store(store, logs), config, build_detectors(config, None, 0.3))  # another threshold
+    try:
+        groups = set(other.pipelines["1"].engine.groups)
+        assert groups <= other.pipelines["1"].engine._dirty
+        other.run_once()
+        assert groups <= set(judged)
+    finally:
+        other.close()
+    judged.clear()
+    assert _once(logs, store) == first[1] and judged  # saved with the other threshold: the default judges again
+    # damaged as a table saved by an earlier commit (not checked when the store loads) may be
+    damaged = _copy(saved, tmp_path / "damaged")
+    checkpoint = damaged / "devices" / "1" / "checkpoints" / _newest_checkpoint(damaged)
+    state = json.loads(checkpoint.read_text())
+    for entry in state["segments"]["judged"]:
+        entry["seq"] -= 1
+        file = damaged / "devices" / "1" / "judged" / entry["name"]
+        data = bytearray(file.read_bytes())
+        data[len(data) // 2] ^= 0xFF
+        file.write_bytes(bytes(data))
+    checkpoint.write_text(json.dumps(state))
+    judged.clear()
+    opened = _ingest(logs, damaged)
+    try:
+        assert any("cannot be used" in n for n in opened.pipelines["1"].notes)
+        opened.run_once()
+        assert judged and _document(opened) == first[1]
+    finally:
+        opened.close()
+
+
+def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(logs, first, saved, tmp_path):
+    from dataclasses import replace
+
+    store = _copy(saved, tmp_path / "store")
+    saved = _ingest(logs, store)
+    summaries, judged = saved.pipelines["1"].engine.judged()
+    saved.close()
+    checkpoint = sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1]
+    state = json.loads(checkpoint.read_text())
+    state["detection"]["judged"] = None  # as a store written before verdicts were saved
+    checkpoint.write_text(json.dumps(state))
+    fresh = _ingest(logs, store)
+    try:
+        engine = fresh.pipelines["1"].engine
+        assert set(engine.groups) <= engine._dirty
+        grown, opened, other = sorted(judged)[:3]
+        judged[grown] = replace(judged[grown], pmi_idx=judged[grown].pmi_idx[:-1])  # an execution more since
+        judged[opened] = replace(judged[opened], closed=not judged[opened].closed)
+        judged[other] = replace(judged[other], reference=judged[other].reference[1:])  # another history reference
+        changes = engine.take_judged(summaries, judged)
+        assert engine._dirty == {grown, opened, other} and {c.pm_idx for c in changes} == set(engine.groups) - engine._dirty
+        fresh.run_once()
+        assert _document(fresh) == first[1]
+    finally:
+        fresh.close()
+
+
+@settings(max_examples=5, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.integers(100_000, 2_000_000), st.sampled_from(["go", "judge", "restart", "judge_restart", "crash"])), min_size=1, max_size=8))
+def test_restarts_anywhere_with_saved_verdicts_report_what_one_run_does(logs, first, tmp_path_factory, steps):
+    store = tmp_path_factory.mktemp("steps") / "store"
+    ingest = _ingest(logs, store)
+    ingest.scan()
+    try:
+        for budget, then in steps:
+            ingest.pump(budget=budget)
+            if then in ("judge", "judge_restart"):
+                ingest.judge()
+            if then in ("restart", "judge_restart"):
+                ingest.commit()
+            if then in ("restart", "judge_restart", "crash"):
+                ingest.close()
+                ingest = _ingest(logs, store)
+                ingest.scan()
+        ingest.run_once()
+        assert _document(ingest) == first[1]
+    finally:
+        ingest.close()

@@ -56,19 +56,27 @@ def dependency_order(detectors: list[Detector]) -> list[Detector]:
     return order
 
 
+_NO_FEATURES = np.empty(0)  # of an execution whose features are not given yet (shared: it has nothing to change)
+
+
+def _unfilled() -> Any:
+    return field(default_factory=lambda: _NO_FEATURES)
+
+
 @dataclass
 class Execution:
-    """One completed PMI: its ``pmis`` row (times in ms) and its features per channel id."""
+    """One completed PMI: its ``pmis`` row (times in ms) and its features per channel id (given
+    later for one restored from the store: see ``DetectionEngine.features_source``)."""
 
     row: dict[str, Any]
-    channels: np.ndarray
-    count: np.ndarray
-    mean: np.ndarray
-    std: np.ndarray
-    minimum: np.ndarray
-    maximum: np.ndarray
-    rough: np.ndarray
-    profile: np.ndarray  # (channels, bins), float32 (as stored)
+    channels: np.ndarray = _unfilled()
+    count: np.ndarray = _unfilled()
+    mean: np.ndarray = _unfilled()
+    std: np.ndarray = _unfilled()
+    minimum: np.ndarray = _unfilled()
+    maximum: np.ndarray = _unfilled()
+    rough: np.ndarray = _unfilled()
+    profile: np.ndarray = _unfilled()  # (channels, bins), float32 (as stored)
 
 
 @dataclass
@@ -80,6 +88,18 @@ class Change:
     pm_idx: int
     anomalous: bool
     score: float | None  # None: not judged
+
+
+@dataclass
+class Judged:
+    """The verdicts of one PM group and what they were made from (see :meth:`DetectionEngine.judged`)."""
+
+    closed: bool
+    pmi_idx: np.ndarray  # its executions
+    reference: np.ndarray  # the PMI_idx of its history reference
+    verdicts: dict[str, Verdicts]  # per detector
+    measures: dict[str, np.ndarray]  # per population detector
+    level: tuple[int, np.ndarray] | None  # see DetectionEngine._level
 
 
 @dataclass
@@ -95,6 +115,9 @@ class DetectionEngine:
     settle_after: int = 0
     on_settle: Callable[[list[int]], None] | None = None
     level_runs: int = 50  # E_PMI levels kept per PM_id of settled runs (the drift window)
+    #: fills in the features of executions given without them (``filled=False``), all at once
+    #: when some are first needed: a restart whose verdicts were saved may need none
+    features_source: Callable[[list[Execution]], None] | None = None
 
     def __post_init__(self) -> None:
         self.detectors = dependency_order(self.detectors)
@@ -112,6 +135,7 @@ class DetectionEngine:
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
+        self._event_index: tuple[np.ndarray, np.ndarray] = (np.empty(0, np.int64), np.empty(0, np.int64))
         self.results: dict[str, dict[int, Verdicts]] = {d.name: {} for d in self.detectors}
         self.measures: dict[str, dict[int, np.ndarray]] = {d.name: {} for d in self.detectors if d.population}
         self.summaries: dict[str, np.ndarray] = {}
@@ -128,14 +152,23 @@ class DetectionEngine:
         #: program_ids whose PM_ids keep no history of settled runs (a newer version settled)
         self.superseded: set[int] = set()
         self._history_cache: dict[int, tuple[int, History]] = {}  # per group: (channels, its history)
+        self._outlines: dict[int, tuple[int, np.ndarray, np.ndarray, np.ndarray]] = {}  # per group: (executions, its outline)
+        #: counts changes of what the verdicts are made of or say: while it stays, what was
+        #: saved of them (the store's snapshots) is still what they are
+        self.revision = 0
+        self._unfilled: list[Execution] = []  # given without their features (see features_source)
+        self._levels_cache: dict[int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]] = {}  # per group: ((executions, channels), level)
 
     # --- input -----------------------------------------------------------------------------------
     def set_channels(self, channels: list[tuple[int, str]]) -> None:
         if len(channels) != len(self.channels):
             self.channels = list(channels)
             self._dirty.update(self.groups)  # every group gains columns
+            self.revision += 1
 
     def add_identities(self, programs: list[dict], motions: list[dict], pm_idx: list[dict]) -> None:
+        if programs or motions or pm_idx:
+            self.revision += 1
         for p in programs:
             self.programs[p["program_id"]] = (p["name"], p["version"])
         for m in motions:
@@ -153,6 +186,7 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
+            self.revision += 1
             self._run_program[run] = r["program_id"]
             self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
             if self.settle_after and len(self.closed_order) > self.settle_after:
@@ -160,20 +194,33 @@ class DetectionEngine:
                 if target not in self.settled_runs:
                     self._to_settle.append(target)
 
-    def add_history(self, executions: list[Execution]) -> None:
+    def add_history(self, executions: list[Execution], filled: bool = True) -> None:
         """Executions of settled runs that still serve as their PM_id's history reference."""
+        if not filled:
+            self._unfilled.extend(executions)
         for e in executions:
             self._file_by_pm_id(e)
 
     def add_events(self, events: list[dict]) -> None:
         self.events.extend(e for e in events if e["level"] >= 2)
 
-    def add_executions(self, executions: list[Execution]) -> None:
+    def add_executions(self, executions: list[Execution], filled: bool = True) -> None:
+        if executions:
+            self.revision += 1
+        if not filled:
+            self._unfilled.extend(executions)
         for e in executions:
             self.groups.setdefault(e.row["pm_idx"], []).append(e)
             self._dirty.add(e.row["pm_idx"])
             self._pm_idx_of[e.row["pmi_idx"]] = e.row["pm_idx"]
             self._file_by_pm_id(e)
+
+    def _fill(self) -> None:
+        """Have the features of every execution at hand."""
+        if self._unfilled:
+            assert self.features_source is not None, "executions were given without their features, and no features_source"
+            unfilled, self._unfilled = self._unfilled, []
+            self.features_source(unfilled)
 
     def _file_by_pm_id(self, e: Execution) -> None:
         same, runs = self._by_pm_id.setdefault(e.row["pm_id"], ([], []))
@@ -213,9 +260,11 @@ class DetectionEngine:
         self.summaries = {}
         self.verdicts = {k: v for k, v in self.verdicts.items() if k[0] in self.results}
         self._dirty.update(self.groups)
+        self.revision += 1
 
     # --- judging ---------------------------------------------------------------------------------
     def _build(self, g: int) -> PMGroup:
+        self._fill()
         execs = sorted(self.groups[g], key=lambda e: e.row["pmi_idx"])
         n, c = len(execs), len(self.channels)
         arrays = {k: np.full((n, c), np.nan) for k in ("mean", "std", "count", "minimum", "maximum", "rough")}
@@ -226,10 +275,8 @@ class DetectionEngine:
                 arrays[name][i, e.channels] = getattr(e, name)
             if e.profile.size:
                 profile[i, e.channels] = e.profile
-        row = self.pm_rows.get(g) or execs[0].row
-        program, version = self.programs.get(row["program_id"], ("", ""))
-        motion, command = self.motions.get(row["motion_id"], ("", ""))
-        context = Context(self.device, g, row["pm_id"], row["motion_id"], row["program_id"], row["program_idx"], row["boot_idx"], program, version, motion, command)
+        row = self._row(g)
+        context = self.context(g)
 
         def col(key: str, dtype: Any = np.int64) -> np.ndarray:
             return np.array([e.row[key] for e in execs], dtype=dtype)
@@ -238,14 +285,35 @@ class DetectionEngine:
             context, self.channels, col("pmi_idx"), col("iteration"), col("start_ms"), col("end_ms"), col("duration_ms"),
             col("n_warn"), col("n_error"), col("truncated", bool), arrays["mean"], arrays["std"], arrays["count"],
             arrays["minimum"], arrays["maximum"], arrays["rough"], profile, closed=row["program_idx"] in self.closed_runs,
-            history=self._history(g, row), curve_source=self.curve_source,
+            history=self._history(g), curve_source=self.curve_source,
         )
 
-    def _history(self, g: int, row: dict[str, Any]) -> History | None:
-        """The PM_id's reference from runs before this group's (fixed once computed: earlier runs
-        are complete when a group first appears, so live and batch runs agree)."""
+    def _row(self, g: int) -> dict[str, Any]:
+        return self.pm_rows.get(g) or self.groups[g][0].row
+
+    def context(self, g: int) -> Context:
+        """Where the PM group ``g`` sits in the index, and the names of its program and motion."""
+        row = self._row(g)
+        program, version = self.programs.get(row["program_id"], ("", ""))
+        motion, command = self.motions.get(row["motion_id"], ("", ""))
+        return Context(self.device, g, row["pm_id"], row["motion_id"], row["program_id"], row["program_idx"], row["boot_idx"], program, version, motion, command)
+
+    def outline(self, g: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """PMI_idx, start and end (ms) of the executions of group ``g`` in PMI_idx order (the rows
+        of :meth:`group`, without building its features)."""
+        executions = self.groups[g]
+        cached = self._outlines.get(g)
+        if cached is None or cached[0] != len(executions):  # executions are only ever added
+            rows = sorted((e.row for e in executions), key=lambda r: r["pmi_idx"])
+            cached = self._outlines[g] = (len(rows), *(np.array([r[k] for r in rows], dtype=np.int64) for k in ("pmi_idx", "start_ms", "end_ms")))
+        return cached[1], cached[2], cached[3]
+
+    def _reference_of(self, g: int) -> list[Execution]:
+        """The executions of the PM_id's reference from runs before this group's (fixed once
+        computed: earlier runs are complete when a group first appears, so live and batch runs agree)."""
         reference = self._reference.get(g)
         if reference is None:
+            row = self._row(g)
             executions, runs = self._by_pm_id.get(row["pm_id"], ([], []))
             stop = bisect.bisect_left(runs, row["program_idx"])  # executions of earlier runs
             reference = []
@@ -256,8 +324,14 @@ class DetectionEngine:
                         break
             reference.reverse()
             self._reference[g] = reference
+        return reference
+
+    def _history(self, g: int) -> History | None:
+        """The robust reference of :meth:`_reference_of` (None for a PM_id's first run)."""
+        reference = self._reference_of(g)
         if not reference:
             return None
+        self._fill()
         c = len(self.channels)
         cached = self._history_cache.get(g)
         if cached is not None and cached[0] == c:
@@ -291,6 +365,8 @@ class DetectionEngine:
         """Settle what is due and judge what changed (``settle_only``: leave that for the next
         run); return every PMI verdict first made or changed."""
         changes: list[Change] = []
+        if self._to_settle or (self._dirty and not settle_only):
+            self.revision += 1
         while self._to_settle:
             run = self._to_settle.pop(0)
             members = self.settled_runs | {run}
@@ -365,7 +441,7 @@ class DetectionEngine:
                     self.verdicts.pop((det, pmi), None)
             for res in self.results.values():
                 res.pop(g, None)
-            for cache in (self.groups, self._built, self._reference, self._history_cache):
+            for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines, self._levels_cache):
                 cache.pop(g, None)
         self.settled_runs.add(run)
         self._supersede(run)
@@ -429,9 +505,8 @@ class DetectionEngine:
                 verdict = self.results[det.name].get(g)
                 if verdict is None:
                     continue
-                group = self._group(g)
                 scores, flags = verdict.pmi_score(), verdict.pmi_anomalous()
-                for pmi, s, a in zip(group.pmi_idx.tolist(), scores.tolist(), flags.tolist()):
+                for pmi, s, a in zip(self.outline(g)[0].tolist(), scores.tolist(), flags.tolist()):
                     key = (det.name, pmi)
                     now = (bool(a), None if s != s else float(s))  # None: not judged (a NaN never equals itself)
                     if self.verdicts.get(key) != now:
@@ -439,6 +514,50 @@ class DetectionEngine:
                         out.append(Change(det.name, pmi, g, now[0], now[1]))
         out.sort(key=lambda c: (c.pmi_idx, c.detector))
         return out
+
+    # --- restarts ---------------------------------------------------------------------------------
+    def judged(self) -> tuple[dict[str, np.ndarray], dict[int, Judged]]:
+        """The population summaries, and every group in memory that every detector has judged and
+        that is not waiting to be judged again: what a restart takes over with
+        :meth:`take_judged` instead of judging it again."""
+        out: dict[int, Judged] = {}
+        for g in sorted(self.groups):
+            if g in self._dirty or any(g not in self.results[d.name] or (d.population and g not in self.measures[d.name]) for d in self.detectors):
+                continue
+            out[g] = Judged(self._row(g)["program_idx"] in self.closed_runs, self.outline(g)[0], self._reference_key(g),
+                            {d.name: self.results[d.name][g] for d in self.detectors},
+                            {d.name: self.measures[d.name][g] for d in self.detectors if d.population}, self._level(g))
+        return dict(self.summaries), out
+
+    def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged]) -> list[Change]:
+        """Take over the verdicts of groups judged before a restart by the same detectors (see
+        :meth:`judged`) whose executions, closing and history reference are the same now; the
+        other groups are judged by the next :meth:`run` (which judges every group again if the
+        population's summary has moved, as it would have without the restart). Returns the
+        verdicts taken, as changes."""
+        names = {d.name for d in self.detectors}
+        population = {d.name for d in self.detectors if d.population}
+        taken = set()
+        for g, j in judged.items():
+            if (g not in self.groups or j.verdicts.keys() != names or j.measures.keys() != population
+                    or (self._row(g)["program_idx"] in self.closed_runs) != j.closed
+                    or not np.array_equal(self.outline(g)[0], j.pmi_idx) or not np.array_equal(self._reference_key(g), j.reference)):
+                continue
+            for name, verdict in j.verdicts.items():
+                self.results[name][g] = verdict
+            for name, measure in j.measures.items():
+                self.measures[name][g] = measure
+            self._levels_cache[g] = ((len(self.groups[g]), len(self.channels)), j.level)
+            taken.add(g)
+        if not taken:
+            return []
+        self.summaries.update({name: summary for name, summary in summaries.items() if name in population})
+        self._dirty -= taken
+        self.revision += 1
+        return self._changes(taken)
+
+    def _reference_key(self, g: int) -> np.ndarray:
+        return np.array([e.row["pmi_idx"] for e in self._reference_of(g)], dtype=np.int64)
 
     @property
     def settle_due(self) -> bool:
@@ -452,8 +571,37 @@ class DetectionEngine:
         group.results = {name: res[g] for name, res in self.results.items() if g in res}
         return group
 
+    def event_index(self) -> tuple[np.ndarray, np.ndarray]:
+        """The times (ms) and PMI_idx (-1: none) of :attr:`events`, in their order, as arrays."""
+        times, pmis = self._event_index
+        if len(times) != len(self.events):
+            new = self.events[len(times) :]
+            self._event_index = (np.concatenate([times, np.array([e["t_ms"] for e in new], np.int64)]),
+                                 np.concatenate([pmis, np.array([-1 if e.get("pmi_idx") is None else e["pmi_idx"] for e in new], np.int64)]))
+        return self._event_index
+
     def pm_idx_of(self, pmi_idx: int) -> int | None:
         return self._pm_idx_of.get(pmi_idx)
+
+    def _level(self, g: int) -> tuple[int, np.ndarray] | None:
+        """The first start (ms) and the median E_PMI per channel of the INFO-only executions of
+        group ``g`` (None: it has none)."""
+        executions = self.groups[g]
+        key = (len(executions), len(self.channels))  # executions are only ever added
+        cached = self._levels_cache.get(g)
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        trusted = [e for e in executions if _info_only(e.row)]
+        level = None
+        if trusted:
+            self._fill()
+            means = np.full((len(trusted), key[1]), np.nan)
+            for i, e in enumerate(trusted):
+                means[i, e.channels] = e.mean
+            with quiet_nan():
+                level = (min(e.row["start_ms"] for e in trusted), nan_median(means))
+        self._levels_cache[g] = (key, level)
+        return level
 
     def run_levels(self) -> dict[int, list[tuple[int, int, np.ndarray]]]:
         """Per PM_id, in run order: (program_idx, first INFO-only start in ms, median E_PMI of its
@@ -461,17 +609,11 @@ class DetectionEngine:
         c = len(self.channels)
         out = {pm_id: [(r, t, np.pad(level, (0, c - len(level)), constant_values=np.nan)) for r, t, level in kept]
                for pm_id, kept in self.levels.items()}
-        for pm_id, (executions, runs) in self._by_pm_id.items():
-            by_run: dict[int, list[Execution]] = {}
-            for e, r in zip(executions, runs):
-                if r not in self.settled_runs and _info_only(e.row):
-                    by_run.setdefault(r, []).append(e)
-            for r, execs in sorted(by_run.items()):
-                means = np.full((len(execs), c), np.nan)
-                for i, e in enumerate(execs):
-                    means[i, e.channels] = e.mean
-                with quiet_nan():
-                    out.setdefault(pm_id, []).append((r, min(e.row["start_ms"] for e in execs), nan_median(means)))
+        for g in self.groups:  # one PM_idx is one PM_id in one run
+            level = self._level(g)
+            if level is not None:
+                row = self._row(g)
+                out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
         return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
 
 
