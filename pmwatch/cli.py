@@ -547,7 +547,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # Arrow's default allocator (mimalloc) keeps freed pages: peak RSS of --once on a 277 MB log
     # is 354 MB with it and 293 MB with the system allocator, at the same speed (docs/performance.md)
     os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
-    from pmwatch.store.segments import tune_allocator
+    from pmwatch.allocator import tune_allocator
 
     tune_allocator()
     started = int(time.time() * 1000)

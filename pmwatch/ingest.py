@@ -23,6 +23,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
+from pmwatch.allocator import release_freed_memory
 from pmwatch.channels import Channels
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet

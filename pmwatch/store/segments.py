@@ -6,8 +6,6 @@ checkpoint with its size and CRC-32, so that a file cut short afterwards is noti
 
 from __future__ import annotations
 
-import ctypes
-import ctypes.util
 import os
 import zlib
 from pathlib import Path
@@ -68,35 +66,3 @@ def read_table(path: Path) -> pa.Table:
     """An Arrow IPC file as a table (memory-mapped)."""
     with pa.memory_map(str(path), "r") as source:
         return pa.ipc.open_file(source).read_all()
-
-
-def _libc() -> ctypes.CDLL | None:
-    """glibc, whose allocator keeps freed memory in its heap (None elsewhere: musl, macOS)."""
-    name = ctypes.util.find_library("c")
-    try:
-        libc = ctypes.CDLL(name) if name else None
-    except OSError:
-        return None
-    return libc if libc is not None and hasattr(libc, "malloc_trim") and hasattr(libc, "mallopt") else None
-
-
-_LIBC = _libc()
-_M_MMAP_THRESHOLD = -3
-MMAP_THRESHOLD = 1 << 20
-
-
-def tune_allocator() -> None:
-    """Serve blocks of 1 MiB and more from their own pages, returned when freed. glibc raises
-    this threshold up to 32 MiB as large blocks are freed; the decompressed and sealed segments
-    of each commit then land in its heap, where long-lived small objects pin them: peak RSS of
-    ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md). Not lower: at 256 KiB every
-    array of a read's samples is a fresh mapping, and the page faults cost a quarter of the
-    frame benchmark's time (9.8 s against 7.7 s; 276 against 310 MB)."""
-    if _LIBC is not None:
-        _LIBC.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)
-
-
-def release_freed_memory() -> None:
-    """Give the free pages of glibc's heap back to the system (after a commit)."""
-    if _LIBC is not None:
-        _LIBC.malloc_trim(0)
