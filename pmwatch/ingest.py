@@ -43,7 +43,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
-from pmwatch.store.segments import read_table, release_freed_memory
+from pmwatch.store.segments import read_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
 from pmwatch.tail.watch import Wakeup
@@ -306,6 +306,10 @@ class DevicePipeline:
         self.records += len(records)
         self._operation(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished
+        if reader.finished:
+            # a complete document: its parser (about 0.75 MB) goes; should the file grow after
+            # all, a new reader takes it up from the committed offset, as after a restart
+            del self._readers[s.key]
         self.indexer.advance(sensing_ended=self.sensing_ended())
         return len(data)
 

@@ -140,6 +140,34 @@ def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     assert not any(p["truncated"] for p in pmis)
 
 
+@pytest.mark.parametrize("tail", ["\n", "  <DataFrame>late</DataFrame>\n", "junk"])
+def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail):
+    """A finished operation document keeps no parser (memory grew with every day's file);
+    bytes written after its end are then read as a restart would read them."""
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    op = logs / "OperationData.xml"
+    op.write_text(op_log(fig8_records("A")))
+    going, restarted = make_ingest(logs, tmp_path / "going"), make_ingest(logs, tmp_path / "restarted")
+    for ingest in (going, restarted):
+        ingest.scan()
+        ingest.pump()
+        ingest.commit()
+    assert not going.pipelines["1"]._readers
+    restarted.close()
+    restarted = make_ingest(logs, tmp_path / "restarted")
+    with open(op, "a") as fh:
+        fh.write(tail)
+    for ingest in (going, restarted):
+        ingest.scan()
+        ingest.pump()
+        ingest.commit()
+        ingest.close()
+    problems = [table(tmp_path / name, "problems").drop_columns(["device"]).to_pylist() for name in ("going", "restarted")]
+    assert content(tmp_path / "going") == content(tmp_path / "restarted")
+    assert problems[0] == problems[1]
+
+
 def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
     """A writer as fast as the reader must not keep one round going (its verdicts wait for the
     round's end): a step reads what each file held when the device's turn came (at most the
