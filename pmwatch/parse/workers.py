@@ -29,7 +29,6 @@ from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any, Protocol
 
-from pmwatch.allocator import tune_allocator
 from pmwatch.channels import Channels
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
 
@@ -268,7 +267,6 @@ def receive(conn: Connection) -> Any:
 
 
 def _main(argv: list[str]) -> None:
-    tune_allocator()
     serve(Connection(int(argv[0]), writable=False), Connection(int(argv[1]), readable=False))
 
 
