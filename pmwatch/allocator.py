@@ -1,4 +1,4 @@
-"""glibc's allocator, tuned for flat memory (both pmwatch processes; nothing elsewhere: musl, macOS).
+"""glibc's allocator, tuned for flat memory in the main process (nothing elsewhere: musl, macOS).
 
 Freed memory stays in glibc's heap unless it is returned; long-lived small objects pin what lies
 around them, so a long backlog's peak memory grows with fragmentation (docs/performance.md)."""
