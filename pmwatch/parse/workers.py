@@ -105,7 +105,7 @@ class ProcessReaders:
     multiprocessing spawn: it imports only what reading needs, whatever the parent's main module
     is. Raises ``OSError`` if it cannot be started."""
 
-    depth = 2  # the next chunk is read while this one is indexed; four held 8 MB more, no faster
+    depth = 4
 
     def __init__(self) -> None:
         inbox, requests = os.pipe()
