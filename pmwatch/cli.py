@@ -548,7 +548,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # is 354 MB with it and 293 MB with the system allocator, at the same speed (docs/performance.md)
     os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")
     from pmwatch import arrow_without_pandas
-    from pmwatch.store.segments import tune_allocator
+    from pmwatch.allocator import tune_allocator
 
     arrow_without_pandas.install()
     tune_allocator()
