@@ -25,7 +25,7 @@ def simulate(out: Path, shape: str, seed: int, days: int, boots: str) -> None:
     arguments finished (a kept ``--workdir``: the simulator is deterministic) is used as it is."""
     cmd = [sys.executable, "-m", "pmwatch", "simulate", str(out), "--seed", str(seed), "--days", str(days), "--boots", boots, "--shape", shape]
     made = out.with_name(out.name + ".simulated")  # beside the logs, not in them
-    if made.is_file() and made.read_text() == " ".join(cmd[3:]):
+    if out.is_dir() and made.is_file() and made.read_text() == " ".join(cmd[3:]):
         return
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     made.write_text(" ".join(cmd[3:]))
