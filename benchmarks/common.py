@@ -46,7 +46,14 @@ def ticks(logdir: Path, shape: str) -> int:
 
 
 def bare_expat(logdir: Path) -> float:
-    """Seconds for expat without handlers to parse every XML file of ``logdir``, fed in chunks."""
+    """Seconds for expat without handlers to parse every XML file of ``logdir``, fed in chunks.
+
+    The files are read once first, untimed: pmwatch, timed after it, finds them in the page
+    cache, and so must expat (a cold cache made a 7.7 GB parse 64.6 s instead of 53.4 s)."""
+    for path in xml_files(logdir):
+        with path.open("rb") as f:
+            while f.read(CHUNK):
+                pass
     started = time.perf_counter()
     for path in xml_files(logdir):
         parser = expat.ParserCreate()
