@@ -46,7 +46,9 @@ def test_segments_staged_in_the_background_keep_their_order_and_reach_the_checkp
             store.stage("numbers", pa.table({"x": pa.array([], pa.int64())}))
             assert store.read("numbers")["x"].to_pylist() == list(range(total))
     assert len(store._writing) <= store_device.WRITES_AHEAD
+    assert store.has_staged  # listed or still being sealed
     store.commit({}, {})
+    assert not store.has_staged
     assert all(name.startswith("pmwatch-store") for name in built_on)
     assert store.read("numbers")["x"].to_pylist() == list(range(total))
     reopened = DeviceStore(tmp_path, "1")

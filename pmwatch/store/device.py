@@ -239,8 +239,8 @@ class DeviceStore:
 
     @property
     def has_staged(self) -> bool:
-        """Is anything staged for the next commit?"""
-        return bool(self._staged or self._replaced)
+        """Is anything staged for the next commit (or being sealed in the background)?"""
+        return bool(self._staged or self._replaced or self._writing)
 
     def commit(self, checkpoint: dict[str, Any], held: dict[str, Samples]) -> None:
         """Seal the held samples (by part) and a checkpoint listing every segment; clean up."""
