@@ -13,7 +13,18 @@ from pathlib import Path
 
 import pyarrow as pa
 import pytest
-from helpers import T0, device_doc, fig8_records, follow_a_live_writer, frames, make_ingest, op_log, run_once, table
+from helpers import (
+    COPYTRUNCATE_RACE,
+    T0,
+    device_doc,
+    fig8_records,
+    follow_a_live_writer,
+    frames,
+    make_ingest,
+    op_log,
+    run_once,
+    table,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -230,9 +241,6 @@ def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path
     finally:
         ingest.close()
 
-
-COPYTRUNCATE_RACE = ("known race (docs/reliability.md): when the reader is behind at a copy-truncate, it can read the "
-                     "truncated file's new records before the old tail in the copy, and drops that tail as late samples")
 
 
 @pytest.mark.parametrize("rotation", ["rename", pytest.param("copytruncate", marks=pytest.mark.xfail(reason=COPYTRUNCATE_RACE, strict=False))])
