@@ -131,7 +131,3 @@ def follow_a_live_writer(logs: Path, store: Path, options: SimOptions, **live: A
     follower.join()
     return ingest
 
-
-COPYTRUNCATE_RACE = ("known race (docs/reliability.md): at a copy-truncate the follower can read the truncated file's new "
-                     "records before the copy's unread tail; that tail is then dropped as late samples, or the reorder "
-                     "window's frames are read twice")

@@ -14,7 +14,6 @@ from pathlib import Path
 import pyarrow as pa
 import pytest
 from helpers import (
-    COPYTRUNCATE_RACE,
     T0,
     device_doc,
     fig8_records,
@@ -243,7 +242,7 @@ def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path
 
 
 
-@pytest.mark.parametrize("rotation", ["rename", pytest.param("copytruncate", marks=pytest.mark.xfail(reason=COPYTRUNCATE_RACE, strict=False))])
+@pytest.mark.parametrize("rotation", ["rename", "copytruncate"])
 def test_rotation_while_writing_loses_and_repeats_nothing(tmp_path, rotation):
     logs, store = tmp_path / "logs", tmp_path / "store"
     options = SimOptions(seed=9, boots_per_day=(2, 2), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=0.0)

@@ -10,14 +10,18 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import time
 from pathlib import Path
 
 import pytest
 from faultkit import differences, store_content
-from helpers import COPYTRUNCATE_RACE, device_doc, follow_a_live_writer, make_ingest, run_once, table
+from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
 
+from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
+from pmwatch.tail import follower as follower_module
+from pmwatch.tail.follower import Follower
 
 OP, SENSE = "OperationData.xml", "SensingData.xml"
 
@@ -44,7 +48,7 @@ def day_clean(day, tmp_path_factory) -> dict:
     return store_content(store)
 
 
-@pytest.mark.parametrize("rotation", ["rename", pytest.param("copytruncate", marks=pytest.mark.xfail(reason=COPYTRUNCATE_RACE, strict=False))])
+@pytest.mark.parametrize("rotation", ["rename", "copytruncate"])
 def test_rotation_every_few_hundred_records_under_a_live_writer(tmp_path, rotation):
     """The simulator writes 100 frames a second of robot time, 100 times faster than real time,
     and rotates every 120 kB (a rotation about every 0.1 s); pmwatch follows."""
@@ -193,6 +197,88 @@ def test_a_copy_with_the_same_first_record_is_still_a_duplicate(day, tmp_path):
     (logs / "OperationData.xml.bak").write_bytes(op[: len(op) // 2])  # a partial copy of what was read
     doc = device_doc(run_once(logs, store))
     assert doc["problems"].get("duplicate_file") == 1
+
+
+def test_a_rotation_while_a_scan_opens_the_files_hides_none_of_them(day, tmp_path, monkeypatch):
+    """logrotate shifts ``x.1`` to ``x.2`` … while a scan is opening them: the listing said
+    ``x.1``, but that name now holds the file that was ``x``, and the oldest file is only at a
+    name the listing did not have. Read a scan later, its samples would come after newer ones
+    and be dropped as late; the scan must look again until it sees every file."""
+    op, sense = _pair(day)
+    cuts = [0] + [_split_by_time(op, sense, f)[1] for f in (0.25, 0.5, 0.75)] + [len(sense)]
+    head, foot = _header(sense), b"</SensingData>\n"
+    parts = [(b"" if i == 0 else head) + sense[a:b] + (b"" if i == 3 else foot) for i, (a, b) in enumerate(zip(cuts, cuts[1:]))]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / OP).write_bytes(op)
+    for i, part in enumerate(parts[:3]):
+        (logs / (SENSE + (f".{2 - i}" if i < 2 else ""))).write_bytes(part)
+    real_open, rotated = follower_module.open_regular, []
+
+    def open_during_a_rotation(path):
+        if path.name == f"{SENSE}.1" and not rotated:
+            rotated.append(path)
+            for k in (2, 1):
+                os.replace(logs / f"{SENSE}.{k}", logs / f"{SENSE}.{k + 1}")
+            os.replace(logs / SENSE, logs / f"{SENSE}.1")
+            (logs / SENSE).write_bytes(parts[3])
+        return real_open(path)
+
+    monkeypatch.setattr(follower_module, "open_regular", open_during_a_rotation)
+    doc = device_doc(run_once(logs, tmp_path / "store"))
+    assert rotated and "late_sample" not in doc["problems"], doc["messages"]
+    monkeypatch.undo()
+    run_once(logs, tmp_path / "clean")
+    got, want = store_content(tmp_path / "store", without=("file",)), store_content(tmp_path / "clean", without=("file",))
+    assert got == want, differences(got, want)
+
+
+def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day, tmp_path, monkeypatch):
+    """The scan finds the live file intact, then its copy ``x.1``; in between, logrotate has
+    truncated the live file and the writer has started it again. Comparing the copy with the
+    live file now shows a difference, which must not make the copy a new file read from its
+    start (its records twice, or dropped as late)."""
+    op, sense = _pair(day)
+    cut = _split_by_time(op, sense, 0.5)[1]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / OP).write_bytes(op)
+    (logs / SENSE).write_bytes(sense[:cut])
+    ingest = make_ingest(logs, tmp_path / "store")
+    try:
+        ingest.scan()
+        ingest.pump()
+        shutil.copy(logs / SENSE, logs / f"{SENSE}.1")
+        real_still_same, truncated = Follower._still_same, []
+
+        def still_same_then_truncated(self, s, c, st, fh):
+            same = real_still_same(self, s, c, st, fh)
+            if c.rel == SENSE and not truncated:
+                truncated.append(c.rel)
+                with open(logs / SENSE, "r+b") as f:
+                    f.truncate(0)
+                    f.write(_header(sense) + sense[cut:])
+            return same
+
+        monkeypatch.setattr(Follower, "_still_same", still_same_then_truncated)
+        ingest.scan()
+        monkeypatch.undo()
+        for _ in range(3):
+            ingest.scan()
+            ingest.pump()
+        ingest.commit()
+        doc = device_doc(summary(ingest))
+    finally:
+        ingest.close()
+    assert truncated and "late_sample" not in doc["problems"], doc["messages"]
+    clean = tmp_path / "clean"
+    clean.mkdir()
+    (clean / OP).write_bytes(op)
+    (clean / f"{SENSE}.1").write_bytes(sense[:cut])
+    (clean / SENSE).write_bytes(_header(sense) + sense[cut:])
+    run_once(clean, tmp_path / "cleanstore")
+    got, want = store_content(tmp_path / "store", without=("file",)), store_content(tmp_path / "cleanstore", without=("file",))
+    assert got == want, differences(got, want)
 
 
 def _cuts(data: bytes, n: int) -> list[int]:

@@ -28,6 +28,7 @@ from pmwatch.tail.discover import Candidate, scan
 from pmwatch.tail.head import MAX_HEAD, read_head
 
 TAIL_BYTES = 4096
+SNAPSHOT_TRIES = 8  # listings of LOGDIR tried for one consistent view (see Follower._open_snapshot)
 COMPARE_WINDOWS = 8  # windows of TAIL_BYTES compared to tell a copy from a file that starts alike
 
 
@@ -134,24 +135,12 @@ class Follower:
         Files in a sub-directory belong to the device it names; files directly in LOGDIR to the
         device their root element names (default "1").
         """
-        candidates, errors = scan(self.logdir)
+        opened, errors = self._open_snapshot()
         by_inode = {(s.dev, s.ino): s for s in self.streams.values()}
         seen: set[str] = set()
         new: list[Stream] = []
         duplicates: list[tuple[str, str]] = []
         waiting: list[str] = []
-        opened: list[tuple[Candidate, IO[bytes], os.stat_result]] = []
-        for c in candidates:
-            # Open once and look through that handle only: the name may be rotated under us.
-            try:
-                fh = open_regular(c.path)
-            except OSError as exc:
-                reason = exc.strerror or str(exc)
-                if (c.rel, reason) not in self._reported_errors:  # once per file and reason, not every scan
-                    self._reported_errors.add((c.rel, reason))
-                    errors.append((c.rel, reason))
-                continue
-            opened.append((c, fh, os.fstat(fh.fileno())))
         try:
             unknown = []
             for c, fh, st in opened:  # first the files of known streams (renamed, grown, truncated)
@@ -183,6 +172,41 @@ class Follower:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
         return ScanReport(new, errors, duplicates, waiting)
 
+    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]]]:
+        """Open every log file in LOGDIR, as one consistent view of it.
+
+        A file is opened once and looked at through that handle only, since its name may be
+        rotated under us. But a rotation *during* the listing and opening (logrotate renaming
+        ``x.1`` to ``x.2`` while we open ``x.1``) would show one file twice and another not at
+        all; that file's stream would be found a scan later, after newer streams had been read
+        past it. So the directory is listed again after opening, and the whole is retried
+        until both listings agree name by name and inode by inode (a few times at most: a
+        directory that never settles is taken as it was last seen).
+        """
+        for attempt in range(SNAPSHOT_TRIES):
+            candidates, errors = scan(self.logdir)
+            opened: list[tuple[Candidate, IO[bytes], os.stat_result]] = []
+            failed: list[tuple[str, str]] = []
+            missing: list[Path] = []  # listed, but not there when opened (renamed away, or a dangling link)
+            for c in candidates:
+                try:
+                    fh = open_regular(c.path)
+                except OSError as exc:
+                    failed.append((c.rel, exc.strerror or str(exc)))
+                    if exc.errno == errno.ENOENT:
+                        missing.append(c.path)
+                    continue
+                opened.append((c, fh, os.fstat(fh.fileno())))
+            if attempt + 1 == SNAPSHOT_TRIES or _unchanged(self.logdir, candidates, opened, missing):
+                break
+            for _, fh, _ in opened:
+                fh.close()
+        for rel, reason in failed:
+            if (rel, reason) not in self._reported_errors:  # once per file and reason, not every scan
+                self._reported_errors.add((rel, reason))
+                errors.append((rel, reason))
+        return opened, errors
+
     def _close_if_idle(self, s: Stream) -> None:
         """Close the handle of a stream read to its end that has not grown for
         ``close_inactive_s`` (a rotated file): otherwise every rotation would keep a descriptor
@@ -202,10 +226,7 @@ class Follower:
             return c.compressed and st.st_size == s.size  # archives do not change
         if st.st_size < s.committed:
             return False
-        if s.refused:
-            return True
-        prefix = os.pread(fh.fileno(), s.first_end, 0)
-        return len(prefix) == s.first_end and hashlib.sha256(prefix).hexdigest() == s.fingerprint
+        return s.refused or self._holds(s, fh, s.first_end)
 
     def _detach(self, s: Stream, vanished: bool = False) -> None:
         """The stream's file is gone from LOGDIR, truncated or replaced.
@@ -283,14 +304,19 @@ class Follower:
             if hashlib.sha256(tail).hexdigest() != s.tail_hash:
                 return "distinct"
         if s.attached:
-            return "distinct" if self._differs(s, fh, st.st_size) else "duplicate"
+            differs = self._differs(s, fh, st.st_size)
+            if differs is None:  # its own file was truncated meanwhile (copy-truncate): this copy carries it on
+                return "continues"
+            return "distinct" if differs else "duplicate"
         return "continues"
 
-    def _differs(self, s: Stream, fh: IO[bytes], size: int) -> bool:
+    def _differs(self, s: Stream, fh: IO[bytes], size: int) -> bool | None:
         """Do the file open as ``fh`` (``size`` bytes) and ``s``'s own file differ after their
         common first record? Compared at a few windows spread over the bytes both have, so a
         file that merely starts with the same record is not taken for a copy. False when
-        ``s``'s file is no longer at hand (nothing to compare with)."""
+        ``s``'s file is no longer at hand (nothing to compare with); None when it no longer
+        holds ``s`` after the comparison (truncated and rewritten while we compared: a
+        difference then says nothing)."""
         try:
             own = s.fh if s.fh is not None else open_regular(s.path)
         except OSError:
@@ -307,13 +333,21 @@ class Follower:
                 at = s.first_end + max(0, span - TAIL_BYTES) * i // COMPARE_WINDOWS
                 n = min(TAIL_BYTES, end - at)
                 if os.pread(fh.fileno(), n, at) != os.pread(own.fileno(), n, at):
-                    return True
+                    return True if self._holds(s, own, end) else None
             return False
         except OSError:
             return False
         finally:
             if own is not s.fh:
                 own.close()
+
+    @staticmethod
+    def _holds(s: Stream, fh: IO[bytes], size: int) -> bool:
+        """Does the file open as ``fh`` still start with ``s``'s first record and reach ``size``?"""
+        if os.fstat(fh.fileno()).st_size < size:
+            return False
+        prefix = os.pread(fh.fileno(), s.first_end, 0)
+        return len(prefix) == s.first_end and hashlib.sha256(prefix).hexdigest() == s.fingerprint
 
     # --- reading ------------------------------------------------------------------------------
     def _open(self, s: Stream) -> IO[bytes] | None:
@@ -370,13 +404,9 @@ class Follower:
 
     def _intact(self, s: Stream, fh: IO[bytes]) -> bool:
         """Does the file still hold this stream? If not, let it go (a scan finds where it went)."""
-        if s.refused:
+        if s.refused or self._holds(s, fh, s.first_end):
             return True
-        prefix = os.pread(fh.fileno(), s.first_end, 0)
-        if len(prefix) == s.first_end and hashlib.sha256(prefix).hexdigest() == s.fingerprint:
-            return True
-        s.close()
-        s.attached = False
+        self._detach(s)  # newer streams wait until a scan has looked for the copy that holds its tail
         return False
 
     def has_unread(self, s: Stream) -> bool | None:
@@ -426,6 +456,23 @@ class Follower:
 
     def open_handles(self) -> int:
         return sum(1 for s in self.streams.values() if s.fh is not None)
+
+
+def _unchanged(logdir: Path, candidates: list[Candidate], opened: list[tuple[Candidate, IO[bytes], os.stat_result]],
+               missing: list[Path]) -> bool:
+    """Does LOGDIR still list the same log files, each name still on the inode opened for it,
+    and each name that could not be found still without a file?"""
+    again, _ = scan(logdir)
+    if [c.rel for c in again] != [c.rel for c in candidates] or any(p.exists() for p in missing):
+        return False
+    for c, _, st in opened:
+        try:
+            now = os.stat(c.path)
+        except OSError:
+            return False
+        if (now.st_dev, now.st_ino) != (st.st_dev, st.st_ino):
+            return False
+    return True
 
 
 def open_regular(path: Path) -> IO[bytes]:
