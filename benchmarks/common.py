@@ -7,6 +7,7 @@ import platform
 import re
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from datetime import UTC, datetime
@@ -17,6 +18,21 @@ from xml.parsers import expat
 import numpy as np
 
 CHUNK = 4 << 20  # as pmwatch reads (ingest.chunk_bytes)
+PYCACHE = Path(tempfile.gettempdir()) / "pmwatch-bench-pycache"
+
+
+def _bytecode_as_installed() -> None:
+    """Let the pmwatch children use compiled bytecode, as an installed pmwatch does (pip
+    compiles it at install time). An editable install under ``PYTHONDONTWRITEBYTECODE``, as
+    on the machines here, would otherwise compile pmwatch's 60 modules again in every child:
+    about 0.06 s of each run. The bytecode goes to a cache outside the source tree."""
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+    os.environ["PYTHONPYCACHEPREFIX"] = str(PYCACHE)
+    package = Path(__file__).resolve().parent.parent / "pmwatch"
+    subprocess.run([sys.executable, "-m", "compileall", "-q", str(package)], check=True, stdout=subprocess.DEVNULL)
+
+
+_bytecode_as_installed()
 _TICK = {"frame": re.compile(rb'<Frame tick="(-?\d+)"'), "value": re.compile(rb"<tickCount>(-?\d+)</tickCount>")}
 
 
