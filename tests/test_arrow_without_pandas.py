@@ -18,7 +18,7 @@ from pmwatch.store.schema import SCHEMAS, rows_to_table
 from pmwatch.store.segments import read_table, seal_table
 from pathlib import Path
 table = rows_to_table("problems", "1", [{"kind": "k", "file": "f", "offset": 1, "message": "m"}])
-seal_table(Path(sys.argv[1]), table)
+seal_table(Path(sys.argv[1]), table, "zstd")
 read_table(Path(sys.argv[1]))
 print("after pmwatch", "pandas" in sys.modules)
 import pyarrow as pa

@@ -128,7 +128,7 @@ def _downgrade(store: Path) -> None:
     extra = pa.table({f.name: pa.array([d.get(f.name, 0 if f.name in ("time_ms", "width") else [] if f.name == "values" else "1")
                                         for d in docs], f.type) for f in _V1_SETTLED}).cast(_V1_SETTLED)
     name = f"{checkpoint['seq']:08d}-9999.arrow"
-    entry = seal_table(device.dir / "settled" / name, pa.concat_tables([numbers.cast(_V1_SETTLED), extra]))
+    entry = seal_table(device.dir / "settled" / name, pa.concat_tables([numbers.cast(_V1_SETTLED), extra]), "zstd")
     entry.update(name=name, seq=checkpoint["seq"], rows=numbers.num_rows + extra.num_rows)
     segments = checkpoint["segments"]
     segments["settled"] = [entry]

@@ -32,3 +32,22 @@ def test_small_segments_merge_in_bounded_batches_and_keep_every_row(tmp_path, mo
     reopened = DeviceStore(tmp_path, "1")
     reopened.load()
     assert reopened.read("numbers")["x"].to_pylist() == list(range(total))
+
+
+def test_files_no_checkpoint_lists_are_removed_on_load_and_listed_ones_kept(tmp_path):
+    store = DeviceStore(tmp_path, "1")
+    store.load()
+    store.stage("numbers", _segment(0, 10), "date=2020-05-19")
+    store.stage("flat", _segment(10, 5))
+    store.commit({}, {})
+    stray = [store.dir / "numbers" / "date=2099-01-01" / "00000099-0001.arrow", store.dir / "flat" / "00000099-0001.arrow"]
+    for path in stray:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(b"left by a run killed before its checkpoint")
+    half = store.dir / "flat" / ".00000099-0002.arrow.tmp"
+    half.write_bytes(b"half")
+    reopened = DeviceStore(tmp_path, "1")
+    reopened.load()
+    assert not any(p.exists() for p in [*stray, half])
+    assert not (store.dir / "numbers" / "date=2099-01-01").exists()  # an emptied day folder goes too
+    assert reopened.read("numbers")["x"].to_pylist() == list(range(10)) and reopened.read("flat")["x"].to_pylist() == list(range(10, 15))

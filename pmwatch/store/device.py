@@ -11,6 +11,7 @@ short (a torn write) falls back to the one before, and reading resumes from its 
 from __future__ import annotations
 
 import json
+import os
 import re
 import shutil
 from collections.abc import Callable
@@ -24,7 +25,7 @@ import pyarrow as pa
 from pmwatch.errors import PmwatchError
 from pmwatch.parse.sensing import Samples
 from pmwatch.store.schema import SCHEMA_VERSION
-from pmwatch.store.segments import crc32_file, read_table, seal_bytes, seal_table
+from pmwatch.store.segments import compression_of, crc32_file, read_table, seal_bytes, seal_table
 
 KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
@@ -142,35 +143,36 @@ class DeviceStore:
                 child.unlink()
         self.seq, self.manifest, self.extra = 0, {}, {}
 
-    def _referenced(self) -> set[Path]:
-        """Files some kept checkpoint still needs."""
-        keep: set[Path] = set()
+    def _referenced(self) -> set[str]:
+        """Files some kept checkpoint still needs (paths relative to the device's directory)."""
+        keep: set[str] = set()
         for path in self._checkpoints()[:KEEP_CHECKPOINTS]:
             try:
                 checkpoint = json.loads(path.read_text(encoding="utf-8"))
             except (OSError, ValueError):
                 continue
             for table, entries in checkpoint.get("segments", {}).items():
-                keep.update(self.dir / table / e["name"] for e in entries)
+                keep.update(f"{table}/{e['name']}" for e in entries)
             for entry in (checkpoint.get("held") or {}).values():
-                keep.add(self.dir / "state" / entry["name"])
+                keep.add(f"state/{entry['name']}")
         for table, entries in self.manifest.items():
-            keep.update(self.dir / table / e["name"] for e in entries)
+            keep.update(f"{table}/{e['name']}" for e in entries)
         return keep
 
     def _collect_garbage(self) -> None:
-        """Delete segment files no kept checkpoint lists, and checkpoints beyond the last few."""
+        """Delete segment files no kept checkpoint lists, and checkpoints beyond the last few.
+        (Paths as strings: a paper-scale store has 5,000 files to check at every load.)"""
         for old in self._checkpoints()[KEEP_CHECKPOINTS:]:
             old.unlink()
         keep = self._referenced()
-        for file in self.dir.rglob("*.arrow"):
-            if file not in keep:
-                file.unlink()
-        for tmp in self.dir.rglob(".*.tmp"):
-            tmp.unlink()
-        for folder in sorted((p for p in self.dir.rglob("*") if p.is_dir()), key=lambda p: len(p.parts), reverse=True):
-            if folder.name.startswith("date=") and not any(folder.iterdir()):
-                folder.rmdir()
+        top = str(self.dir)
+        for folder, _, files in os.walk(top, topdown=False):
+            rel = os.path.relpath(folder, top).replace(os.sep, "/")
+            for name in files:
+                if (name.endswith(".arrow") and f"{rel}/{name}" not in keep) or (name.startswith(".") and name.endswith(".tmp")):
+                    os.unlink(os.path.join(folder, name))
+            if os.path.basename(folder).startswith("date=") and not os.listdir(folder):
+                os.rmdir(folder)
 
     # --- writing ---------------------------------------------------------------------------------
     def _write_failed(self, exc: OSError) -> PmwatchError:
@@ -223,7 +225,7 @@ class DeviceStore:
         if data.num_rows == 0:
             return None
         try:
-            entry = seal_table(self.dir / table / name, data)
+            entry = seal_table(self.dir / table / name, data, compression_of(table))
         except OSError as exc:
             raise self._write_failed(exc) from None
         entry.update(name=name, seq=self.seq + 1, rows=data.num_rows, **meta)
@@ -261,7 +263,7 @@ class DeviceStore:
             name = f"{seq:08d}-{part}.arrow"
             table = pa.Table.from_arrays([pa.array(samples.t), pa.array(samples.ch), pa.array(samples.val)], schema=_STATE_SCHEMA)
             try:
-                entry = seal_table(self.dir / "state" / name, table)
+                entry = seal_table(self.dir / "state" / name, table, compression_of("state"))
             except OSError as exc:
                 raise self._write_failed(exc) from None
             entry["name"] = name
@@ -314,7 +316,8 @@ class DeviceStore:
         for e in entries if verify else ():
             if crc32_file(self.dir / table / e["name"]) != e["crc32"]:
                 raise ValueError(f"segment {table}/{e['name']} is damaged")
-        parts = [read_table(self.dir / table / e["name"]) for e in entries]
+        folder = f"{self.dir}/{table}/"  # a string: a Path per segment costs 6 µs, and a store has thousands
+        parts = [read_table(folder + e["name"]) for e in entries]
         if not parts:
             if schema is None:
                 raise KeyError(table)

@@ -16,7 +16,7 @@ import pyarrow as pa
 
 from pmwatch.errors import PmwatchError
 from pmwatch.store.schema import TS
-from pmwatch.store.segments import read_table, seal_table
+from pmwatch.store.segments import compression_of, read_table, seal_table
 
 FILE = "reported.arrow"
 SCHEMA = pa.schema([
@@ -80,7 +80,7 @@ class ReportedLog:
 
     def save(self) -> None:
         try:
-            seal_table(self.path, pa.Table.from_pylist(self._rows, schema=SCHEMA))
+            seal_table(self.path, pa.Table.from_pylist(self._rows, schema=SCHEMA), compression_of("reported"))
         except OSError as exc:
             raise PmwatchError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         self.exists = True

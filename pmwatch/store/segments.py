@@ -12,7 +12,19 @@ from pathlib import Path
 
 import pyarrow as pa
 
-WRITE_OPTIONS = pa.ipc.IpcWriteOptions(compression="zstd")
+#: The bulk tables (samples and features: 95 % of a store) are zstd-compressed for their size on
+#: disk; the others, read whole at every start, with lz4, which reads 3-5 times faster (the
+#: settled anomalies of a paper-scale store: 51 ms with zstd, 10 ms with lz4, 1.6 times the bytes).
+BULK_TABLES = frozenset({"raw", "features", "fault_samples"})
+_WRITE_OPTIONS = {"zstd": pa.ipc.IpcWriteOptions(compression="zstd"), "lz4": pa.ipc.IpcWriteOptions(compression="lz4")}
+#: Arrow decodes a file's columns on its thread pool by default; on two cores, beside the reading
+#: process, one thread reads the same files 1.1-2.5 times faster.
+_READ_OPTIONS = pa.ipc.IpcReadOptions(use_threads=False)
+
+
+def compression_of(table: str) -> str:
+    """The codec segments of ``table`` are written with."""
+    return "zstd" if table in BULK_TABLES else "lz4"
 
 
 def fsync_dir(path: Path) -> None:
@@ -54,15 +66,16 @@ def seal_bytes(path: Path, data: bytes | pa.Buffer) -> dict:
     return {"size": len(data), "crc32": zlib.crc32(data)}
 
 
-def seal_table(path: Path, table: pa.Table) -> dict:
-    """Write ``table`` as an Arrow IPC file (zstd) at ``path``, sealed; return its manifest entry."""
+def seal_table(path: Path, table: pa.Table, compression: str) -> dict:
+    """Write ``table`` as an Arrow IPC file (``compression``: zstd or lz4) at ``path``, sealed;
+    return its manifest entry."""
     sink = pa.BufferOutputStream()
-    with pa.ipc.new_file(sink, table.schema, options=WRITE_OPTIONS) as writer:
+    with pa.ipc.new_file(sink, table.schema, options=_WRITE_OPTIONS[compression]) as writer:
         writer.write_table(table, max_chunksize=1 << 20)
     return seal_bytes(path, sink.getvalue())  # an Arrow buffer: written and checksummed without a copy
 
 
-def read_table(path: Path) -> pa.Table:
+def read_table(path: str | Path) -> pa.Table:
     """An Arrow IPC file as a table (memory-mapped)."""
     with pa.memory_map(str(path), "r") as source:
-        return pa.ipc.open_file(source).read_all()
+        return pa.ipc.open_file(source, options=_READ_OPTIONS).read_all()
