@@ -346,8 +346,13 @@ def _run_once(args: argparse.Namespace) -> int:
         from pmwatch.nagios import status_line
 
         print(status_line(result.doc))
+    elif args.json and hasattr(sys.stdout, "buffer"):
+        sys.stdout.flush()
+        report.write_json(result.doc, sys.stdout.buffer)
+    elif args.json:  # a text stream only (pmwatch called from Python with stdout redirected)
+        print(report.to_json(result.doc))
     else:
-        print(report.to_json(result.doc) if args.json else report.text(result.doc))
+        print(report.text(result.doc))
     sys.stdout.flush()
     result.remember()
     return result.status

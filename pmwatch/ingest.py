@@ -46,7 +46,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.judged import Unreadable, judged_table, read_judged
 from pmwatch.store.migrate import migrate
-from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, table_rows
+from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, settled_variance_table, table_rows
 from pmwatch.store.segments import read_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
@@ -219,10 +219,10 @@ class DevicePipeline:
         assert engine is not None
         engine.settled_runs = set(runs)
         keep = pa.array(sorted(runs), pa.int32())
-        for kind, name in (("anomalies", "settled_anomalies"), ("variance", "settled_variance")):
-            table = self.store.read(name, SCHEMAS[name])
+        for kind, name, schema in (("anomalies", "settled_anomalies", "settled_anomalies"), ("variance", "settled_variance", "pm_variance")):
+            table = self.store.read(name, SCHEMAS[name]).select(SCHEMAS[schema].names)  # a variance row's text is read by a report
             ours = pc.is_in(table["program_idx"], value_set=keep)
-            engine.settled[kind] = RowLog(name, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
+            engine.settled[kind] = RowLog(schema, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
         table = self.store.read("settled", SCHEMAS["settled"])
         table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
         values = table["values"].combine_chunks()
@@ -482,10 +482,9 @@ class DevicePipeline:
 
         engine = self.engine
         assert engine is not None
-        left = {"anomalies": settled_anomaly_table(engine, groups),
-                "variance": rows_to_table("settled_variance", self.device, variance_rows(engine, groups=groups))}
+        left = {"anomalies": settled_anomaly_table(engine, groups), "variance": settled_variance_table(self.device, variance_rows(engine, groups=groups))}
         for kind, table in left.items():
-            engine.settled[kind].add_table(table)
+            engine.settled[kind].add_table(table.drop_columns(["json"]) if kind == "variance" else table)  # the texts stay in the store
             self._settled_tables.setdefault(f"settled_{kind}", []).append(table)
         for g in groups:
             row = engine.pm_rows[g]

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from collections.abc import Iterator
+from typing import Any, BinaryIO
 
 import pyarrow as pa
 
@@ -13,7 +14,7 @@ from pmwatch.drift import drift_rows
 from pmwatch.ingest import Ingest
 from pmwatch.store.schema import SCHEMAS
 from pmwatch.tablerows import TableRows
-from pmwatch.traceback import anomaly_records, default_detectors, score_records, variance_table
+from pmwatch.traceback import anomaly_records, default_detectors, score_records, variance_table, variance_texts
 
 MESSAGES_PER_DEVICE = 50
 _VARIANCE = SCHEMAS["pm_variance"].set(0, pa.field("device", pa.string()))  # the rows of every device
@@ -25,6 +26,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     devices = []
     anomalies: list[dict[str, Any]] = []
     variances: list[pa.Table] = []
+    texts: list[pa.Array] = []
     drift: list[dict[str, Any]] = []
     all_scores: list[dict[str, Any]] = []
     before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
@@ -33,6 +35,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if p.engine is not None:
             anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
             variances.append(variance_table(p.engine))
+            texts.extend(variance_texts(p.engine, p.store.read("settled_variance", SCHEMAS["settled_variance"]), variances[-1]).chunks)
             drift.extend(drift_rows(p.engine, ingest.config.data.get("floors", {}), int(ingest.config.get("drift.min_runs")),
                                     float(ingest.config.get("drift.min_change")), int(ingest.config.get("drift.window"))))
             if scores:
@@ -57,7 +60,8 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     if ingest.detectors is not None:
         doc["detectors"] = [{"name": d.name, "parameters": d.params()} for d in [*ingest.detectors.pm, *ingest.detectors.stream]]
         doc["anomalies"] = anomalies
-        doc["pm_variance"] = TableRows(pa.concat_tables(variances).cast(_VARIANCE) if variances else _VARIANCE.empty_table())
+        doc["pm_variance"] = TableRows(pa.concat_tables(variances).cast(_VARIANCE) if variances else _VARIANCE.empty_table(),
+                                       pa.chunked_array(texts, pa.string()))
         doc["drift"] = drift
         if scores:
             doc["scores"] = all_scores
@@ -69,18 +73,32 @@ def to_json(doc: dict[str, Any]) -> str:
     of each list (the elements are written by json's C encoder: a backlog of 100 k rows takes
     a fraction of a second, where ``indent`` would take seconds; :class:`TableRows` column by
     column, faster still)."""
-    lines = []
-    for key, value in doc.items():
-        name = json.dumps(key)
+    return b"".join(json_parts(doc)).decode()
+
+
+def write_json(doc: dict[str, Any], out: BinaryIO) -> None:
+    """Write :func:`to_json`'s text to ``out``, encoded (a paper-scale report is 25 MB: written
+    as it is made, without a decoded and an encoded copy of it)."""
+    for part in json_parts(doc):
+        out.write(part)
+    out.write(b"\n")
+
+
+def json_parts(doc: dict[str, Any]) -> Iterator[bytes | memoryview]:
+    """:func:`to_json`'s text, UTF-8, in parts."""
+    yield b"{\n"
+    for n, (key, value) in enumerate(doc.items()):
+        head = (",\n" if n else "") + f" {json.dumps(key)}: "
         if isinstance(value, TableRows):
-            items = value.json_text(",\n  ")
+            yield f"{head}[\n  ".encode() if len(value) else f"{head}[]".encode()
+            if len(value):
+                yield from value.json_parts(",\n  ")
+                yield b"\n ]"
         elif isinstance(value, list):
-            items = ",\n  ".join(json.dumps(v) for v in value)
+            yield (f"{head}[\n  " + ",\n  ".join(json.dumps(v) for v in value) + "\n ]" if value else f"{head}[]").encode()
         else:
-            lines.append(f" {name}: {json.dumps(value)}")
-            continue
-        lines.append(f" {name}: [\n  {items}\n ]" if items else f" {name}: []")
-    return "{\n" + ",\n".join(lines) + "\n}"
+            yield f"{head}{json.dumps(value)}".encode()
+    yield b"\n}"
 
 
 def text(doc: dict[str, Any]) -> str:

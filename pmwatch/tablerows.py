@@ -1,6 +1,7 @@
 """Rows of a document kept as an Arrow table: a sequence of dictionaries for readers, and JSON
 written column by column (the 148 k PM_idx variance rows of a paper-scale store take 0.85 s as
-Python dictionaries through ``json.dumps``, about 0.05 s this way)."""
+Python dictionaries through ``json.dumps``, about 0.2 s this way, most of it formatting floats;
+rows whose text is kept, as settled PM_idx keep theirs in the store, are not formatted again)."""
 
 from __future__ import annotations
 
@@ -14,10 +15,14 @@ import pyarrow.compute as pc
 
 
 class TableRows(Sequence):
-    """The rows of ``table`` as dictionaries (its column names as keys, in order)."""
+    """The rows of ``table`` as dictionaries (its column names as keys, in order).
 
-    def __init__(self, table: pa.Table) -> None:
+    ``texts``, if given, holds for each row its JSON text as :meth:`json_text` would write it
+    (null where it is not known): such a row is written as it is, not formatted again."""
+
+    def __init__(self, table: pa.Table, texts: pa.ChunkedArray | pa.Array | None = None) -> None:
         self.table = table
+        self.texts = texts
 
     def __len__(self) -> int:
         return self.table.num_rows
@@ -45,16 +50,57 @@ class TableRows(Sequence):
     def json_text(self, separator: str) -> str:
         """The rows as ``json.dumps`` writes their dictionaries (the same text, keys in column
         order), joined by ``separator``."""
-        if not len(self):
-            return ""
-        parts: list[Any] = []
-        for i, name in enumerate(self.table.column_names):
-            parts.append(("{" if i == 0 else ", ") + json.dumps(name) + ": ")
-            parts.append(_json_column(self.table.column(i)))
-        parts.append("}")
-        rows = pc.binary_join_element_wise(*parts, "").cast(pa.large_string())
-        whole = pa.LargeListArray.from_arrays(pa.array([0, len(rows)], pa.int64()), rows)
-        return pc.binary_join(whole, pa.scalar(separator, pa.large_string()))[0].as_py()
+        return b"".join(self.json_parts(separator)).decode()
+
+    def json_parts(self, separator: str) -> Iterator[memoryview]:
+        """:meth:`json_text`, UTF-8, in parts (Arrow's buffers, not copied again)."""
+        glue = memoryview(separator.encode())
+        first = True
+        for texts in self._text_chunks():
+            if len(texts):
+                if not first:
+                    yield glue
+                yield _joined(texts, separator)
+                first = False
+
+    def _text_chunks(self) -> Iterator[pa.Array]:
+        """Each row as ``json.dumps`` writes its dictionary, in order, a chunk at a time (kept
+        texts as they are; the rows without one formatted)."""
+        if self.texts is None:
+            yield row_texts(self.table)
+            return
+        at = 0
+        chunks = self.texts.chunks if isinstance(self.texts, pa.ChunkedArray) else [self.texts]
+        for known in chunks:
+            n = len(known)
+            if known.null_count == 0:
+                yield known
+            elif known.null_count == n:
+                yield row_texts(self.table.slice(at, n))
+            else:
+                missing = known.is_null()
+                yield pc.replace_with_mask(known, missing, row_texts(self.table.slice(at, n).filter(missing)))
+            at += n
+
+
+def _joined(texts: pa.Array, separator: str) -> memoryview:
+    """``texts`` joined by ``separator``: the bytes of one Arrow string, without a copy."""
+    texts = texts.cast(pa.large_string())
+    whole = pa.LargeListArray.from_arrays(pa.array([0, len(texts)], pa.int64()), texts)
+    joined = pc.binary_join(whole, pa.scalar(separator, pa.large_string()))
+    _, offsets, data = joined.buffers()
+    start, end = np.frombuffer(offsets, np.int64)[joined.offset : joined.offset + 2].tolist()
+    return memoryview(data)[start:end]
+
+
+def row_texts(table: pa.Table) -> pa.Array:
+    """Each row of ``table`` as ``json.dumps`` writes its dictionary (keys in column order)."""
+    parts: list[Any] = []
+    for i, name in enumerate(table.column_names):
+        parts.append(("{" if i == 0 else ", ") + json.dumps(name) + ": ")
+        parts.append(_json_column(table.column(i)))
+    parts.append("}")
+    return pc.binary_join_element_wise(*parts, "")
 
 
 #: how ``json.dumps`` writes the floats ``repr`` writes as these

@@ -69,6 +69,22 @@ def variance_table(engine: DetectionEngine) -> pa.Table:
     return pa.concat_tables([engine.settled["variance"].table(), live]).combine_chunks()
 
 
+def variance_texts(engine: DetectionEngine, stored: pa.Table, table: pa.Table) -> pa.ChunkedArray:
+    """The report texts of ``table``'s rows (a :func:`variance_table`) that ``stored``, the
+    store's ``settled_variance`` table, holds; null for the rest (the groups in memory, rows
+    settled since the last commit), and for all if the store does not hold them in this order."""
+    unknown = pa.chunked_array([pa.nulls(table.num_rows, pa.string())])
+    if "json" not in stored.column_names:
+        return unknown  # written before texts were kept
+    ours = pc.is_in(stored["program_idx"], value_set=pa.array(sorted(engine.settled_runs), pa.int32()))
+    if pc.all(ours).as_py() is False:
+        stored = stored.filter(ours)  # as the engine took them at its load (all, but after a crash)
+    n = stored.num_rows
+    if n > table.num_rows or any(not stored[k].equals(table[k].slice(0, n)) for k in ("pm_idx", "joint", "parameter")):
+        return unknown
+    return pa.chunked_array([*stored["json"].chunks, pa.nulls(table.num_rows - n, pa.string())], pa.string())
+
+
 def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None) -> list[dict[str, Any]]:
     """Every current anomaly of the PM detectors as a row of the ``anomalies`` table (times in
     ms): of settled groups, then of the groups in memory (or only of ``groups``)."""

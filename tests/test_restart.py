@@ -23,7 +23,7 @@ from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import seal_table
-from pmwatch.tablerows import TableRows
+from pmwatch.tablerows import TableRows, row_texts
 
 AFTER = 2
 _V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
@@ -107,6 +107,22 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
         again.close()
 
 
+def test_a_restart_writes_the_variance_rows_of_settled_pm_idx_from_their_kept_text(logs, first, tmp_path):
+    """Settled PM_idx keep each variance row's report text in the store; a report writes them as
+    they are, the same text as formatting every row again, and formats only the rest."""
+    again = _ingest(logs, first[0])
+    try:
+        again.run_once()
+        rows = summary(again)["pm_variance"]
+    finally:
+        again.close()
+    known = rows.texts.combine_chunks()
+    settled = len(again.pipelines["1"].engine.settled["variance"])
+    assert 0 < known.null_count < len(rows) and len(rows) - known.null_count == settled
+    assert known.drop_null().equals(row_texts(rows.table.filter(known.is_valid())))
+    assert rows.json_text(",\n") == TableRows(rows.table).json_text(",\n")
+
+
 def _downgrade(store: Path) -> None:
     """Rewrite a device store as schema 1 wrote it: settled anomalies and variances as JSON
     documents in the ``settled`` table, features segments without their PMI range."""
@@ -116,7 +132,7 @@ def _downgrade(store: Path) -> None:
     checkpoint = json.loads(newest.read_text())
     docs = []
     for kind, name in (("anomaly", "settled_anomalies"), ("variance", "settled_variance")):
-        for row in table_rows(device.read(name, SCHEMAS[name])):
+        for row in table_rows(device.read(name, SCHEMAS[name]).select(SCHEMAS["pm_variance" if kind == "variance" else name].names)):
             if kind == "anomaly":
                 reasons = row.pop("reasons")
                 row = {"row": row, "reasons": None if reasons is None else json.loads(reasons)}
@@ -183,6 +199,11 @@ def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
     rows = TableRows(table)
     assert rows.json_text(",\n") == ",\n".join(json.dumps(r) for r in table.to_pylist()) and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
     assert to_json({"a": rows, "b": TableRows(table.slice(0, 0))}) == to_json({"a": table.to_pylist(), "b": []})
+    texts = [json.dumps(r) for r in table.to_pylist()]
+    for known in ([texts[0], None, texts[2]], [None, None, None], texts):  # kept texts are written as they are
+        for chunks in ([known], [known[:1], known[1:]]):
+            kept = TableRows(table, pa.chunked_array([pa.array(c, pa.string()) for c in chunks], pa.string()))
+            assert kept.json_text(",\n") == rows.json_text(",\n")
 
 
 def test_once_json_on_a_restart_prints_the_same_document(logs, first):

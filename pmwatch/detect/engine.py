@@ -21,6 +21,7 @@ from __future__ import annotations
 import bisect
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from operator import attrgetter
 from typing import Any
 
 import numpy as np
@@ -131,7 +132,7 @@ class DetectionEngine:
         self.settled_runs: set[int] = set()
         #: what settled groups leave for reports (filled by ``on_settle``), columnar: "anomalies"
         #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances)
-        self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("settled_variance", self.device)}
+        self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("pm_variance", self.device)}
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
@@ -500,19 +501,21 @@ class DetectionEngine:
 
     def _changes(self, groups: set[int]) -> list[Change]:
         out = []
+        verdicts = self.verdicts
         for det in self.detectors:
+            name, results = det.name, self.results[det.name]
             for g in sorted(groups):
-                verdict = self.results[det.name].get(g)
+                verdict = results.get(g)
                 if verdict is None:
                     continue
-                scores, flags = verdict.pmi_score(), verdict.pmi_anomalous()
-                for pmi, s, a in zip(self.outline(g)[0].tolist(), scores.tolist(), flags.tolist()):
-                    key = (det.name, pmi)
-                    now = (bool(a), None if s != s else float(s))  # None: not judged (a NaN never equals itself)
-                    if self.verdicts.get(key) != now:
-                        self.verdicts[key] = now
-                        out.append(Change(det.name, pmi, g, now[0], now[1]))
-        out.sort(key=lambda c: (c.pmi_idx, c.detector))
+                scores = np.asarray(verdict.pmi_score(), np.float64).tolist()  # Python floats and bools, whatever a plugin gave
+                flags = np.asarray(verdict.pmi_anomalous(), bool).tolist()
+                for pmi, s, a in zip(self.outline(g)[0].tolist(), scores, flags):
+                    now = (a, None if s != s else s)  # None: not judged (a NaN never equals itself)
+                    if verdicts.get((name, pmi)) != now:
+                        verdicts[name, pmi] = now
+                        out.append(Change(name, pmi, g, a, now[1]))
+        out.sort(key=attrgetter("pmi_idx", "detector"))
         return out
 
     # --- restarts ---------------------------------------------------------------------------------
@@ -607,14 +610,22 @@ class DetectionEngine:
         """Per PM_id, in run order: (program_idx, first INFO-only start in ms, median E_PMI of its
         INFO-only executions per channel) for every program run, settled ones included."""
         c = len(self.channels)
-        out = {pm_id: [(r, t, np.pad(level, (0, c - len(level)), constant_values=np.nan)) for r, t, level in kept]
-               for pm_id, kept in self.levels.items()}
+        out = {pm_id: [(r, t, _padded(level, c)) for r, t, level in kept] for pm_id, kept in self.levels.items()}
         for g in self.groups:  # one PM_idx is one PM_id in one run
             level = self._level(g)
             if level is not None:
                 row = self._row(g)
                 out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
         return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
+
+
+def _padded(level: np.ndarray, width: int) -> np.ndarray:
+    """``level`` with NaN for channels found after it was kept (np.pad costs 18 µs a call)."""
+    if len(level) == width:
+        return level
+    out = np.full(width, np.nan)
+    out[: len(level)] = level
+    return out
 
 
 def _info_only(row: dict[str, Any]) -> bool:

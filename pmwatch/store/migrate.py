@@ -17,7 +17,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from pmwatch.store.device import DeviceStore
-from pmwatch.store.schema import SCHEMAS, rows_to_table
+from pmwatch.store.schema import SCHEMAS, rows_to_table, settled_variance_table
 from pmwatch.store.segments import read_table
 
 
@@ -56,5 +56,5 @@ def _settled_columnar(store: DeviceStore) -> int:
     numbers = old.filter(pc.invert(pc.is_in(kind, value_set=pa.array(["anomaly", "variance"])))).select(SCHEMAS["settled"].names)
     store.stage("settled", numbers.cast(SCHEMAS["settled"]), replace=True)
     store.stage("settled_anomalies", rows_to_table("settled_anomalies", store.device, anomalies))
-    store.stage("settled_variance", rows_to_table("settled_variance", store.device, variance))
+    store.stage("settled_variance", settled_variance_table(store.device, variance))
     return len(anomalies) + len(variance)

@@ -6,6 +6,8 @@ from collections.abc import Callable
 
 import pyarrow as pa
 
+from pmwatch.tablerows import row_texts
+
 TS = pa.timestamp("ms", tz="UTC")
 DEVICE = pa.dictionary(pa.int8(), pa.string())
 PARAMETER = pa.dictionary(pa.int16(), pa.string())
@@ -97,7 +99,8 @@ SCHEMAS: dict[str, pa.Schema] = {
 
 # the final anomalies (with a combined verdict's reasons, JSON) and variance rows of settled PM_idx
 SCHEMAS["settled_anomalies"] = SCHEMAS["anomalies"].append(pa.field("reasons", pa.string()))
-SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"]
+# (with each row's text in the JSON report, not formatted again at every report; see TableRows)
+SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"].append(pa.field("json", pa.string()))
 
 # the verdicts of the PM_idx in memory at a commit, one row per array (pmwatch/store/judged.py)
 SCHEMAS["judged"] = pa.schema([
@@ -131,6 +134,13 @@ def rows_to_table(name: str, device: str, rows: list[dict]) -> pa.Table:
         else:
             arrays.append(pa.array(values, f.type))
     return pa.Table.from_arrays(arrays, schema=schema)
+
+
+def settled_variance_table(device: str, rows: list[dict]) -> pa.Table:
+    """What the variance ``rows`` of settling PM_idx leave in the store: the rows, each with
+    its text in the JSON report (written as it is by every later report)."""
+    table = rows_to_table("pm_variance", device, rows)
+    return table.append_column("json", row_texts(table))
 
 
 def dictionary(values: list[str], indices, type_: pa.DataType) -> pa.Array:
