@@ -46,7 +46,8 @@ def main() -> None:
                 shutil.rmtree(store)
                 wall.append(elapsed)
                 rss.append(peak)
-            shutil.rmtree(logs)
+            if not args.keep:
+                shutil.rmtree(logs)  # before the next, larger one is written
             results.append({"factor": factor, "days": args.base_days * factor, "mb": size / 1e6, "ticks": n_ticks, "runs": args.runs,
                             "wall_s": statistics.median(wall), "s_per_100mb": statistics.median(wall) / size * 1e8,
                             "peak_rss_mb": statistics.median(rss), "peak_rss_max_mb": max(rss), "wall_runs_s": wall, "rss_runs_mb": rss})
