@@ -53,7 +53,11 @@ from pmwatch.tail.follower import Follower, Stream
 from pmwatch.tail.watch import Wakeup
 from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
-RAW_FLUSH_SAMPLES = 1_000_000
+#: Raw samples are handed to the store's writer this many at a time. The batch is held several
+#: times over while it is partitioned, built and compressed beside the next one: on a 4-day log
+#: (549 MB) the main process peaks at 254 MB with 1 M samples, 229 MB with 500 k (1-day log: 216
+#: and 188 MB), for the same CPU time and store size (the writer's segments are compacted later).
+RAW_FLUSH_SAMPLES = 500_000
 WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
