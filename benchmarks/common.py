@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import platform
 import re
@@ -12,7 +13,6 @@ import threading
 import time
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import IO
 from xml.parsers import expat
 
 import numpy as np
@@ -79,25 +79,53 @@ def bare_expat(logdir: Path) -> float:
     return time.perf_counter() - started
 
 
-def run_child(cmd: list[str], stdout: IO | int = subprocess.DEVNULL) -> tuple[float, float, int]:
-    """Run ``cmd``; return its wall time (s), its peak memory (MB) and its exit status.
+#: The process that starts the timed children (see run_child): it reads a JSON request a line
+#: (the command, and where its stdout goes), answers with the child's pid, then with its wall
+#: time, peak RSS (KiB) and wait status.
+_LAUNCHER = """
+import json, os, subprocess, sys, time
+for line in sys.stdin:
+    request = json.loads(line)
+    out = open(request["stdout"], "wb") if request["stdout"] else subprocess.DEVNULL
+    started = time.perf_counter()
+    child = subprocess.Popen(request["cmd"], stdout=out)
+    print(json.dumps({"pid": child.pid}), flush=True)
+    _, status, usage = os.wait4(child.pid, 0)
+    print(json.dumps({"elapsed": time.perf_counter() - started, "maxrss_kb": usage.ru_maxrss, "status": status}), flush=True)
+    if out is not subprocess.DEVNULL:
+        out.close()
+"""
+_launcher: subprocess.Popen | None = None
+
+
+def run_child(cmd: list[str], stdout: Path | None = None) -> tuple[float, float, int]:
+    """Run ``cmd`` (its stdout to the file ``stdout``, or nowhere); return its wall time (s),
+    its peak memory (MB) and its exit status.
 
     The peak memory is the child's peak RSS (exact, from the kernel), or, if larger, the peak of
     the proportional set size of the child and its own children together, sampled every 0.25 s:
     pmwatch may read in a second process, whose private memory counts, while the library pages
-    the two share count once."""
-    started = time.perf_counter()
-    child = subprocess.Popen(cmd, stdout=stdout)
+    the two share count once.
+
+    The children are started by a small launcher process, not by this script: Python starts
+    a child with vfork, so until its exec the child runs in this script's address space, and
+    the kernel counts that space's peak (the script's own peak, e.g. a whole log read to count
+    its ticks) into the child's peak RSS. That made a 128 MB run show as 317 MB."""
+    global _launcher
+    if _launcher is None:
+        _launcher = subprocess.Popen([sys.executable, "-c", _LAUNCHER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    assert _launcher.stdin is not None and _launcher.stdout is not None
+    _launcher.stdin.write(json.dumps({"cmd": cmd, "stdout": str(stdout) if stdout else None}) + "\n")
+    _launcher.stdin.flush()
+    pid = json.loads(_launcher.stdout.readline())["pid"]
     peak = [0.0]
     done = threading.Event()
-    sampler = threading.Thread(target=_sample_tree_pss, args=(child.pid, peak, done), daemon=True)
+    sampler = threading.Thread(target=_sample_tree_pss, args=(pid, peak, done), daemon=True)
     sampler.start()
-    _, status, usage = os.wait4(child.pid, 0)
-    elapsed = time.perf_counter() - started
+    result = json.loads(_launcher.stdout.readline())
     done.set()
     sampler.join()
-    child.returncode = os.waitstatus_to_exitcode(status)
-    return elapsed, max(usage.ru_maxrss / 1024, peak[0]), child.returncode  # ru_maxrss is in KiB on Linux
+    return result["elapsed"], max(result["maxrss_kb"] / 1024, peak[0]), os.waitstatus_to_exitcode(result["status"])  # KiB on Linux
 
 
 def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event) -> None:

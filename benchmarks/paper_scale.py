@@ -32,8 +32,7 @@ from common import bare_expat, log_bytes, machine, run_child
 def once_json(logdir: Path, store: Path) -> tuple[float, float, dict]:
     """``pmwatch LOGDIR --once --json`` (every anomaly): wall time (s), peak RSS (MB), the summary."""
     out = store.with_suffix(".json")
-    with out.open("w") as fh:
-        elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--json", "--all", "--store", str(store)], fh)
+    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--json", "--all", "--store", str(store)], out)
     if code not in (0, 1, 2):
         raise SystemExit(f"pmwatch --once failed with exit status {code}")
     return elapsed, rss, json.loads(out.read_text())
