@@ -10,12 +10,12 @@ from __future__ import annotations
 import hashlib
 import re
 from dataclasses import dataclass
-from xml.sax.saxutils import unescape
 
 from pmwatch.tail.discover import OPERATION
 
 MAX_HEAD = 1 << 20
-_ENTITIES = {"&quot;": '"', "&apos;": "'"}
+#: the predefined entities, ``&amp;`` last (xml.sax.saxutils.unescape, whose import costs 30 ms)
+_ENTITIES = (("&lt;", "<"), ("&gt;", ">"), ("&quot;", '"'), ("&apos;", "'"), ("&amp;", "&"))
 _RECORD_END = {
     OPERATION: re.compile(rb"</\s*dataframe\s*>", re.IGNORECASE),
     "sensing": re.compile(rb"</\s*(?:frame|dataframe)\s*>|<frame\b[^>]*/>", re.IGNORECASE),
@@ -107,9 +107,16 @@ def read_head(data: bytes, kind: str) -> Head | None:
         stamp_text = next(g for g in stamp.groups() if g is not None).decode("latin-1")
     return Head(
         header,
-        unescape((device.group(1) or device.group(2) or b"").decode("utf-8", "replace"), _ENTITIES) if device else None,
+        _unescape((device.group(1) or device.group(2) or b"").decode("utf-8", "replace")) if device else None,
         (unit.group(1) or unit.group(2) or b"").decode("latin-1") if unit else None,
         hashlib.sha256(data[:first_end]).hexdigest(),
         first_end,
         stamp_text,
     )
+
+
+def _unescape(text: str) -> str:
+    """An attribute's text with the predefined entities replaced."""
+    for entity, char in _ENTITIES:
+        text = text.replace(entity, char)
+    return text
