@@ -21,6 +21,7 @@ from __future__ import annotations
 import bisect
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -263,7 +264,7 @@ class DetectionEngine:
         self.revision += 1
 
     # --- judging ---------------------------------------------------------------------------------
-    def _build(self, g: int) -> PMGroup:
+    def _build(self, g: int, history: History | None) -> PMGroup:
         self._fill()
         execs = sorted(self.groups[g], key=lambda e: e.row["pmi_idx"])
         n, c = len(execs), len(self.channels)
@@ -285,7 +286,7 @@ class DetectionEngine:
             context, self.channels, col("pmi_idx"), col("iteration"), col("start_ms"), col("end_ms"), col("duration_ms"),
             col("n_warn"), col("n_error"), col("truncated", bool), arrays["mean"], arrays["std"], arrays["count"],
             arrays["minimum"], arrays["maximum"], arrays["rough"], profile, closed=row["program_idx"] in self.closed_runs,
-            history=self._history(g), curve_source=self.curve_source,
+            history=history, curve_source=self.curve_source,
         )
 
     def _row(self, g: int) -> dict[str, Any]:
@@ -326,40 +327,43 @@ class DetectionEngine:
             self._reference[g] = reference
         return reference
 
-    def _history(self, g: int) -> History | None:
-        """The robust reference of :meth:`_reference_of` (None for a PM_id's first run)."""
-        reference = self._reference_of(g)
-        if not reference:
-            return None
-        self._fill()
+    def _histories(self, gs: Iterable[int]) -> dict[int, History | None]:
+        """The robust reference of :meth:`_reference_of` of each group (None for a PM_id's first
+        run). Those not cached are computed together, one median per statistic for all the
+        references of a length (the same sorts, row by row, as one at a time)."""
         c = len(self.channels)
-        cached = self._history_cache.get(g)
-        if cached is not None and cached[0] == c:
-            return cached[1]
-        bins = next((e.profile.shape[1] for e in reference if e.profile.size), 1)
-        means, spreads, roughs = (np.full((len(reference), c), np.nan) for _ in range(3))
-        profiles = np.full((len(reference), c, bins), np.nan)
-        for i, e in enumerate(reference):
-            means[i, e.channels], spreads[i, e.channels], roughs[i, e.channels] = e.mean, log_spread(e.std), e.rough
-            if e.profile.size:
-                profiles[i, e.channels] = e.profile
-        durations = np.array([e.row["duration_ms"] for e in reference], dtype=float)
-        with quiet_nan():  # all-NaN channels stay NaN
-            med, spread, prof = nan_median(means), nan_median(spreads), nan_median(profiles)
-            history = History(
-                len(reference), len({e.row["program_idx"] for e in reference}), med, nan_median(np.abs(means - med)),
-                spread, nan_median(np.abs(spreads - spread)),
-                nan_median(roughs), prof, nan_median(np.abs(profiles - prof)),
-                float(np.median(durations)), float(np.median(np.abs(durations - np.median(durations)))),
-            )
-        self._history_cache[g] = (c, history)
-        return history
+        out: dict[int, History | None] = {}
+        due: dict[tuple[int, int], list[int]] = {}  # (bins, length) -> groups
+        for g in gs:
+            reference = self._reference_of(g)
+            if not reference:
+                out[g] = None
+                continue
+            self._fill()
+            cached = self._history_cache.get(g)
+            if cached is not None and cached[0] == c:
+                out[g] = cached[1]
+                continue
+            bins = next((e.profile.shape[1] for e in reference if e.profile.size), 1)
+            due.setdefault((bins, len(reference)), []).append(g)
+        for (bins, _), members in due.items():
+            for g, history in zip(members, _robust([self._reference_of(g) for g in members], c, bins)):
+                self._history_cache[g] = (c, history)
+                out[g] = history
+        return out
 
     def _group(self, g: int) -> PMGroup:
-        group = self._built.get(g)
-        if group is None:
-            group = self._built[g] = self._build(g)
-        return group
+        return self._groups([g])[0]
+
+    def _groups(self, gs: Iterable[int]) -> list[PMGroup]:
+        """The PM groups ``gs``; those not built yet are built, their histories together."""
+        gs = list(gs)
+        missing = [g for g in gs if g not in self._built]
+        if missing:
+            histories = self._histories(missing)
+            for g in missing:
+                self._built[g] = self._build(g, histories[g])
+        return [self._built[g] for g in gs]
 
     def run(self, settle_only: bool = False) -> list[Change]:
         """Settle what is due and judge what changed (``settle_only``: leave that for the next
@@ -398,8 +402,9 @@ class DetectionEngine:
             population = None
             if det.population:
                 store = self.measures[det.name]
-                for g in targets:
-                    store[g] = self._measure(det, g)
+                for g, group in zip(targets, self._groups(targets)):
+                    self._attach_requirements(det, group)
+                    store[g] = det.measure(group)
                 population = Population(self._stack(v for g, v in store.items() if runs is None or self.pm_rows[g]["program_idx"] in runs))
                 summary = det.summary(population)
                 before = self.summaries.get(det.name)
@@ -407,8 +412,7 @@ class DetectionEngine:
                     targets = set(self.groups)  # every group may be judged differently now
                     self.summaries[det.name] = summary
             mine: set[int] = set()
-            for g in targets:
-                group = self._group(g)
+            for g, group in zip(targets, self._groups(targets)):
                 self._attach_requirements(det, group)
                 verdict = det.judge(group, population)
                 before = self.results[det.name].get(g)
@@ -477,11 +481,6 @@ class DetectionEngine:
                 for cache in (self._built, self._reference, self._history_cache):
                     cache.pop(g, None)
                 self._dirty.add(g)
-
-    def _measure(self, det: Detector, g: int) -> np.ndarray:
-        group = self._group(g)
-        self._attach_requirements(det, group)
-        return det.measure(group)
 
     def _attach_requirements(self, det: Detector, group: PMGroup) -> None:
         g = group.context.pm_idx
@@ -615,6 +614,40 @@ class DetectionEngine:
                 row = self._row(g)
                 out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
         return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
+
+
+def _robust(references: list[list[Execution]], c: int, bins: int) -> list[History]:
+    """The :class:`History` of each reference, all of one length, on ``c`` channels and ``bins``
+    profile bins (those of the profile computed when first read)."""
+    executions = list({id(e): e for ref in references for e in ref}.values())  # shared by references
+    at = {id(e): i for i, e in enumerate(executions)}
+    rows = np.array([[at[id(e)] for e in ref] for ref in references], dtype=np.intp)  # (groups, length)
+    means, spreads, roughs = (np.full((len(executions), c), np.nan) for _ in range(3))
+    for i, e in enumerate(executions):
+        means[i, e.channels], spreads[i, e.channels], roughs[i, e.channels] = e.mean, log_spread(e.std), e.rough
+    durations = np.array([[e.row["duration_ms"]] for e in executions], dtype=float)
+    with quiet_nan():  # all-NaN channels stay NaN
+        (med, mad), (spread, spread_mad), (duration, duration_mad) = (_median_mad(x[rows]) for x in (means, spreads, durations))
+        rough = nan_median(roughs[rows], axis=1)
+    return [History(len(ref), len({e.row["program_idx"] for e in ref}), med[k], mad[k], spread[k], spread_mad[k], rough[k], None, None,
+                    float(duration[k, 0]), float(duration_mad[k, 0]), partial(_profile_stats, ref, c, bins)) for k, ref in enumerate(references)]
+
+
+def _profile_stats(reference: list[Execution], c: int, bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """The median and MAD of each profile bin over the executions of ``reference``."""
+    profiles = np.full((1, len(reference), c, bins), np.nan)
+    for i, e in enumerate(reference):
+        if e.profile.size:
+            profiles[0, i, e.channels] = e.profile
+    with quiet_nan():
+        median, mad = _median_mad(profiles)
+    return median[0], mad[0]
+
+
+def _median_mad(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The median and the MAD of ``x`` along axis 1, ignoring NaN."""
+    median = nan_median(x, axis=1)
+    return median, nan_median(np.abs(x - median[:, None]), axis=1)
 
 
 def _info_only(row: dict[str, Any]) -> bool:

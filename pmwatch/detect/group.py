@@ -37,24 +37,41 @@ def log_spread(std: np.ndarray) -> np.ndarray:
     return np.log(np.maximum(std, SPREAD_FLOOR))
 
 
-@dataclass(eq=False)
 class History:
     """The robust reference of a PM_id from earlier program runs: over its last ``n`` executions
     that saw only INFO records (at most the configured window), per channel the median and MAD of
     E_PMI, of the log spread (see :func:`log_spread`), of the roughness and of each profile bin,
-    and of the duration."""
+    and of the duration.
 
-    n: int
-    runs: int
-    mean_median: np.ndarray
-    mean_mad: np.ndarray
-    spread_median: np.ndarray
-    spread_mad: np.ndarray
-    rough_median: np.ndarray
-    profile_median: np.ndarray  # (C, bins)
-    profile_mad: np.ndarray
-    duration_median: float
-    duration_mad: float
+    The profile's median and MAD, the costliest and the least used (a run with executions enough
+    of its own does not need them), may be left None and given as ``profiles``: a function that
+    computes both when they are first read."""
+
+    def __init__(self, n: int, runs: int, mean_median: np.ndarray, mean_mad: np.ndarray, spread_median: np.ndarray,
+                 spread_mad: np.ndarray, rough_median: np.ndarray, profile_median: np.ndarray | None,
+                 profile_mad: np.ndarray | None, duration_median: float, duration_mad: float,
+                 profiles: Callable[[], tuple[np.ndarray, np.ndarray]] | None = None) -> None:
+        self.n, self.runs = n, runs
+        self.mean_median, self.mean_mad, self.spread_median, self.spread_mad = mean_median, mean_mad, spread_median, spread_mad
+        self.rough_median, self.duration_median, self.duration_mad = rough_median, duration_median, duration_mad
+        self._profile = None if profile_median is None or profile_mad is None else (profile_median, profile_mad)
+        self._profiles = profiles
+
+    def _profile_stats(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._profile is None:
+            assert self._profiles is not None, "a History needs its profile statistics or a function computing them"
+            self._profile, self._profiles = self._profiles(), None
+        return self._profile
+
+    @property
+    def profile_median(self) -> np.ndarray:
+        """(C, bins)."""
+        return self._profile_stats()[0]
+
+    @property
+    def profile_mad(self) -> np.ndarray:
+        """(C, bins)."""
+        return self._profile_stats()[1]
 
 
 @dataclass(eq=False)
