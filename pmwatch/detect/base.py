@@ -23,6 +23,7 @@ import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any, ClassVar
 
 import numpy as np
@@ -77,21 +78,32 @@ class Verdicts:
     anomalous: np.ndarray
     details: dict[str, np.ndarray] = field(default_factory=dict)
     cut: float | None = None
+    _per_pmi: dict[str, np.ndarray] = field(default_factory=dict, init=False, repr=False)  # pmi_score and pmi_anomalous, once made
 
     @property
     def per_channel(self) -> bool:
         return self.score.ndim == 2
 
     def pmi_score(self) -> np.ndarray:
-        """One score per execution: the largest over channels."""
+        """One score per execution: the largest over channels (read-only)."""
         if not self.per_channel:
             return self.score
-        nan = np.isnan(self.score)
-        return np.where(nan.all(axis=1), np.nan, np.where(nan, -np.inf, self.score).max(axis=1, initial=-np.inf))
+        out = self._per_pmi.get("score")
+        if out is None:
+            nan = np.isnan(self.score)
+            out = self._per_pmi["score"] = np.where(nan.all(axis=1), np.nan, np.where(nan, -np.inf, self.score).max(axis=1, initial=-np.inf))
+            out.flags.writeable = False
+        return out
 
     def pmi_anomalous(self) -> np.ndarray:
-        """One verdict per execution: anomalous on any channel."""
-        return self.anomalous.any(axis=1) if self.per_channel else self.anomalous
+        """One verdict per execution: anomalous on any channel (read-only)."""
+        if not self.per_channel:
+            return self.anomalous
+        out = self._per_pmi.get("anomalous")
+        if out is None:
+            out = self._per_pmi["anomalous"] = self.anomalous.any(axis=1)
+            out.flags.writeable = False
+        return out
 
 
 class Detector(_Parameters):
@@ -170,8 +182,33 @@ class StreamDetector(_Parameters):
 
 def floor_vector(floors: dict[str, float], channels: list[tuple[int, str]]) -> np.ndarray:
     """Per-channel floors from a parameter → floor table (``default`` for others)."""
-    default = float(floors.get("default", 0.01))
-    return np.array([float(floors.get(p, floors.get(p.rsplit(".", 1)[-1], default))) for _, p in channels], dtype=float)
+    return _floor_vector(tuple(floors.items()), tuple(channels)).copy()
+
+
+@lru_cache(maxsize=64)
+def _floor_vector(floors: tuple[tuple[str, float], ...], channels: tuple[tuple[int, str], ...]) -> np.ndarray:
+    table = dict(floors)
+    default = float(table.get("default", 0.01))
+    out = np.array([float(table.get(p, table.get(p.rsplit(".", 1)[-1], default))) for _, p in channels], dtype=float)
+    out.flags.writeable = False
+    return out
+
+
+def floors_of(floors: dict[str, float], channels: list[tuple[int, str]]) -> np.ndarray:
+    """:func:`floor_vector`, read-only: made once for the same floors and channels."""
+    return _floor_vector(tuple(floors.items()), tuple(channels))
+
+
+def parameter_mask(parameters: list[str] | tuple[str, ...], channels: list[tuple[int, str]]) -> np.ndarray:
+    """Per channel: whether its parameter is one of ``parameters`` (read-only)."""
+    return _parameter_mask(tuple(parameters), tuple(channels))
+
+
+@lru_cache(maxsize=64)
+def _parameter_mask(parameters: tuple[str, ...], channels: tuple[tuple[int, str], ...]) -> np.ndarray:
+    out = np.array([p in parameters for _, p in channels], dtype=bool)
+    out.flags.writeable = False
+    return out
 
 
 @contextmanager
@@ -187,13 +224,16 @@ def nan_median(a: np.ndarray, axis: int = 0) -> np.ndarray:
     """The median along ``axis`` ignoring NaN (NaN where a slice has no number): ``np.nanmedian``'s
     result, without its per-slice cost on the many short columns detection reduces."""
     a = np.asarray(a, dtype=np.float64)
-    if a.shape[axis] == 0:
+    length = a.shape[axis]
+    if length == 0:
         return np.full(np.delete(a.shape, axis), np.nan)
     ordered = np.moveaxis(a, axis, -1).copy()  # the reduced axis last and contiguous sorts faster
     ordered.sort(axis=-1)  # NaN sort last
-    n = np.count_nonzero(~np.isnan(ordered), axis=-1)[..., None]
-    lo = np.take_along_axis(ordered, np.maximum((n - 1) // 2, 0), axis=-1)
-    hi = np.take_along_axis(ordered, np.maximum(n // 2, 0).clip(max=a.shape[axis] - 1), axis=-1)
+    n = length - np.isnan(ordered).sum(axis=-1)
+    if np.all((n == length) | (n == 0)):  # usually: a channel has a number everywhere or nowhere
+        lo, hi = ordered[..., (length - 1) // 2], ordered[..., length // 2]
+    else:
+        lo = np.take_along_axis(ordered, np.maximum((n - 1) // 2, 0)[..., None], axis=-1)[..., 0]
+        hi = np.take_along_axis(ordered, np.minimum(n // 2, length - 1)[..., None], axis=-1)[..., 0]
     with np.errstate(invalid="ignore"):
-        out = np.where(n > 0, (lo + hi) / 2, np.nan)
-    return out[..., 0]
+        return np.where(n > 0, (lo + hi) / 2, np.nan)

@@ -621,14 +621,17 @@ def _robust(references: list[list[Execution]], c: int, bins: int) -> list[Histor
     profile bins (those of the profile computed when first read)."""
     executions = list({id(e): e for ref in references for e in ref}.values())  # shared by references
     at = {id(e): i for i, e in enumerate(executions)}
-    rows = np.array([[at[id(e)] for e in ref] for ref in references], dtype=np.intp)  # (groups, length)
+    picks = np.array([[at[id(e)] for e in ref] for ref in references], dtype=np.intp)  # (groups, length)
     means, spreads, roughs = (np.full((len(executions), c), np.nan) for _ in range(3))
-    for i, e in enumerate(executions):
-        means[i, e.channels], spreads[i, e.channels], roughs[i, e.channels] = e.mean, log_spread(e.std), e.rough
+    rows = np.repeat(np.arange(len(executions)), [len(e.channels) for e in executions])
+    cols = np.concatenate([e.channels for e in executions])
+    means[rows, cols] = np.concatenate([e.mean for e in executions])
+    spreads[rows, cols] = np.concatenate([log_spread(e.std) for e in executions])  # each in its own dtype, as before
+    roughs[rows, cols] = np.concatenate([e.rough for e in executions])
     durations = np.array([[e.row["duration_ms"]] for e in executions], dtype=float)
     with quiet_nan():  # all-NaN channels stay NaN
-        (med, mad), (spread, spread_mad), (duration, duration_mad) = (_median_mad(x[rows]) for x in (means, spreads, durations))
-        rough = nan_median(roughs[rows], axis=1)
+        (med, mad), (spread, spread_mad), (duration, duration_mad) = (_median_mad(x[picks]) for x in (means, spreads, durations))
+        rough = nan_median(roughs[picks], axis=1)
     return [History(len(ref), len({e.row["program_idx"] for e in ref}), med[k], mad[k], spread[k], spread_mad[k], rough[k], None, None,
                     float(duration[k, 0]), float(duration_mad[k, 0]), partial(_profile_stats, ref, c, bins)) for k, ref in enumerate(references)]
 

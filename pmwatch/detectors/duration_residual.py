@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -40,7 +40,7 @@ class DurationResidual(Detector):
             reference = np.nan
         with quiet_nan():
             samples = np.nanmax(group.count, axis=1) if group.count.size else np.full(len(d), np.nan)
-            period = np.nanmedian(d / samples) if np.isfinite(samples).any() else 0.0
+            period = nan_median(d / samples) if np.isfinite(samples).any() else 0.0
             excess = np.maximum(np.abs(d - reference) - np.nan_to_num(period), 0.0)
             relative = excess / reference if reference and reference > 0 else np.full(len(d), np.nan)
         relative = np.where(group.truncated, np.nan, relative)  # a cut-off execution has no duration to judge

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floor_vector
+from pmwatch.detect.base import Detector, Population, Verdicts, floors_of, parameter_mask
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -38,12 +38,12 @@ class HistoryResidual(Detector):
             nan = np.full((n, c), np.nan)
             return Verdicts(nan, np.zeros((n, c), bool), {"drift": nan}, cut=self.threshold)
         median, mad = h.mean_median[:c], h.mean_mad[:c]
-        level = np.maximum(np.abs(median), floor_vector(self.floors, group.channels))
+        level = np.maximum(np.abs(median), floors_of(self.floors, group.channels))
         scale = np.maximum(MAD_TO_SIGMA * mad, self.min_spread * level)
         with np.errstate(invalid="ignore", divide="ignore"):
             drift = (group.mean - median) / scale
         score = np.abs(drift)
-        score[:, np.array([p in self.ignore for _, p in group.channels], dtype=bool)] = np.nan
+        score[:, parameter_mask(self.ignore, group.channels)] = np.nan
         return Verdicts(score, np.nan_to_num(score) > self.threshold,
                         {"e_pmi": group.mean, "history_median": np.broadcast_to(median, (n, c)), "drift": drift}, cut=self.threshold)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floor_vector
+from pmwatch.detect.base import Detector, Population, Verdicts, floors_of
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -40,7 +40,7 @@ class MedianResidual(Detector):
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
         rows, e_rep = representative(group)
         residual = group.mean - e_rep[None, :]
-        scale = np.maximum(np.abs(e_rep), floor_vector(self.floors, group.channels))
+        scale = np.maximum(np.abs(e_rep), floors_of(self.floors, group.channels))
         with np.errstate(invalid="ignore", divide="ignore"):
             relative = np.abs(residual) / scale[None, :]
         anomalous = np.nan_to_num(relative, nan=0.0) > self.threshold

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floor_vector, nan_median, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, floors_of, nan_median, parameter_mask, quiet_nan
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -77,14 +77,14 @@ class ShapeResidual(Detector):
             diff = profile - ref_profile[None]
             diff = diff - np.nanmean(diff, axis=2, keepdims=True)
             rms = np.sqrt(np.nanmean(diff * diff, axis=2))
-            scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floor_vector(self.floors, group.channels))
+            scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floors_of(self.floors, group.channels))
             relative = rms / scale[None]
             sigma = np.sqrt(np.square(group.rough / WHITE_NOISE_ROUGHNESS) + np.square(ref_rough[None] / WHITE_NOISE_ROUGHNESS))
             per_bin = np.maximum(1.0, counts / bins)
             z = rms / np.maximum(sigma / np.sqrt(per_bin), 1e-12)
             profile_score = np.where(sparse, np.nan, np.fmin(z / self.z_threshold, relative / self.threshold))
             rough = group.rough / ref_rough[None]
-            ignored = np.array([p in self.rough_ignore for _, p in group.channels], dtype=bool)
+            ignored = parameter_mask(self.rough_ignore, group.channels)
             rough[:, ignored] = np.nan
             rough[rate_hz < self.min_rate_hz] = np.nan
             score = np.fmax(profile_score, rough / self.rough_factor)
@@ -93,10 +93,14 @@ class ShapeResidual(Detector):
 
 
 def _halve(profile: np.ndarray) -> np.ndarray:
-    """Merge neighbouring bins in pairs (the mean of the two, NaN only where both are)."""
-    shape = profile.shape[:-1] + (profile.shape[-1] // 2, 2)
-    with quiet_nan():
-        return np.nanmean(profile.reshape(shape), axis=-1)
+    """Merge neighbouring bins in pairs (the mean of the two, NaN only where both are): the
+    ``np.nanmean`` of each pair, bit for bit (its sum of two zeros is +0), without its overhead."""
+    a, b = profile[..., 0::2], profile[..., 1::2]
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    total = np.where(nan_a, 0.0, a) + np.where(nan_b, 0.0, b)
+    total += 0.0
+    with np.errstate(invalid="ignore"):
+        return total / (2 - nan_a.astype(np.intp) - nan_b)
 
 
 @hookimpl

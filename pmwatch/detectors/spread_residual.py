@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, nan_median, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, nan_median, parameter_mask, quiet_nan
 from pmwatch.detect.group import PMGroup, log_spread
 from pmwatch.hookspecs import hookimpl
 
@@ -57,7 +57,7 @@ class SpreadResidual(Detector):
         median, mad = self._reference(group, spreads)
         with quiet_nan():
             z = np.abs(spreads - median) / np.maximum(MAD_TO_SIGMA * mad, self.min_spread)
-            z[:, np.array([p in self.ignore for _, p in group.channels], dtype=bool)] = np.nan
+            z[:, parameter_mask(self.ignore, group.channels)] = np.nan
             judged = ~np.isnan(z).all(axis=1)
             score = np.where(judged, np.sqrt(np.nanmean(z * z, axis=1)), np.nan)
             strongest = np.where(judged, np.argmax(np.nan_to_num(z, nan=-1.0), axis=1), -1)
