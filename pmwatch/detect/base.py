@@ -211,6 +211,17 @@ def _parameter_mask(parameters: tuple[str, ...], channels: tuple[tuple[int, str]
     return out
 
 
+_LARGEST = float(np.finfo(np.float64).max)
+
+
+def above(score: np.ndarray, cut: float) -> np.ndarray:
+    """``np.nan_to_num(score) > cut`` for a positive ``cut`` (NaN is not above), without its copies."""
+    out = np.asarray(score > cut)
+    if cut == _LARGEST:  # nan_to_num makes +inf the largest float, which is not above itself
+        out &= score != np.inf
+    return out
+
+
 @contextmanager
 def quiet_nan() -> Iterator[None]:
     """Silence numpy's warnings about empty or all-NaN slices and divisions by zero: channels a
@@ -224,13 +235,14 @@ def nan_median(a: np.ndarray, axis: int = 0) -> np.ndarray:
     """The median along ``axis`` ignoring NaN (NaN where a slice has no number): ``np.nanmedian``'s
     result, without its per-slice cost on the many short columns detection reduces."""
     a = np.asarray(a, dtype=np.float64)
+    axis %= max(a.ndim, 1)
     length = a.shape[axis]
     if length == 0:
         return np.full(np.delete(a.shape, axis), np.nan)
-    ordered = np.moveaxis(a, axis, -1).copy()  # the reduced axis last and contiguous sorts faster
+    n = length - np.isnan(a).sum(axis=axis)  # counted across the axis, not along many short rows
+    ordered = a.transpose([d for d in range(a.ndim) if d != axis] + [axis]).copy()  # the axis last and contiguous sorts faster
     ordered.sort(axis=-1)  # NaN sort last
-    n = length - np.isnan(ordered).sum(axis=-1)
-    if np.all((n == length) | (n == 0)):  # usually: a channel has a number everywhere or nowhere
+    if ((n == length) | (n == 0)).all():  # usually: a channel has a number everywhere or nowhere
         lo, hi = ordered[..., (length - 1) // 2], ordered[..., length // 2]
     else:
         lo = np.take_along_axis(ordered, np.maximum((n - 1) // 2, 0)[..., None], axis=-1)[..., 0]

@@ -629,28 +629,26 @@ def _robust(references: list[list[Execution]], c: int, bins: int) -> list[Histor
     spreads[rows, cols] = np.concatenate([log_spread(e.std) for e in executions])  # each in its own dtype, as before
     roughs[rows, cols] = np.concatenate([e.rough for e in executions])
     durations = np.array([[e.row["duration_ms"]] for e in executions], dtype=float)
+    # one column per channel and statistic: each column is sorted on its own, as one at a time
+    stats = np.concatenate([means, spreads, durations, roughs], axis=1)[picks]
     with quiet_nan():  # all-NaN channels stay NaN
-        (med, mad), (spread, spread_mad), (duration, duration_mad) = (_median_mad(x[picks]) for x in (means, spreads, durations))
-        rough = nan_median(roughs[picks], axis=1)
-    return [History(len(ref), len({e.row["program_idx"] for e in ref}), med[k], mad[k], spread[k], spread_mad[k], rough[k], None, None,
-                    float(duration[k, 0]), float(duration_mad[k, 0]), partial(_profile_stats, ref, c, bins)) for k, ref in enumerate(references)]
+        median = nan_median(stats, axis=1)
+        mad = nan_median(np.abs(stats[..., : 2 * c + 1] - median[:, None, : 2 * c + 1]), axis=1)  # not of the roughness
+    mean, spread, duration, rough = slice(0, c), slice(c, 2 * c), 2 * c, slice(2 * c + 1, 3 * c + 1)
+    return [History(len(ref), len({e.row["program_idx"] for e in ref}), median[k, mean], mad[k, mean], median[k, spread], mad[k, spread],
+                    median[k, rough], None, None, float(median[k, duration]), float(mad[k, duration]), partial(_profile_stats, ref, c, bins))
+            for k, ref in enumerate(references)]
 
 
 def _profile_stats(reference: list[Execution], c: int, bins: int) -> tuple[np.ndarray, np.ndarray]:
     """The median and MAD of each profile bin over the executions of ``reference``."""
-    profiles = np.full((1, len(reference), c, bins), np.nan)
+    profiles = np.full((len(reference), c, bins), np.nan)
     for i, e in enumerate(reference):
         if e.profile.size:
-            profiles[0, i, e.channels] = e.profile
+            profiles[i, e.channels] = e.profile
     with quiet_nan():
-        median, mad = _median_mad(profiles)
-    return median[0], mad[0]
-
-
-def _median_mad(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The median and the MAD of ``x`` along axis 1, ignoring NaN."""
-    median = nan_median(x, axis=1)
-    return median, nan_median(np.abs(x - median[:, None]), axis=1)
+        median = nan_median(profiles)
+        return median, nan_median(np.abs(profiles - median))
 
 
 def _info_only(row: dict[str, Any]) -> bool:

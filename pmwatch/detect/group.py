@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -115,11 +116,13 @@ class PMGroup:
     def __len__(self) -> int:
         return len(self.pmi_idx)
 
-    @property
+    @cached_property
     def info_only(self) -> np.ndarray:
         """Executions whose section saw only INFO records (and that ended properly): the only
-        ones that may serve as representative."""
-        return (self.n_warn == 0) & (self.n_error == 0) & ~self.truncated
+        ones that may serve as representative (made once: a group's arrays do not change)."""
+        out = (self.n_warn == 0) & (self.n_error == 0) & ~self.truncated
+        out.flags.writeable = False
+        return out
 
     def channel(self, joint: int, parameter: str) -> int:
         return self.channels.index((joint, parameter))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, nan_median, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, above, nan_median, quiet_nan
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -44,7 +44,7 @@ class DurationResidual(Detector):
             excess = np.maximum(np.abs(d - reference) - np.nan_to_num(period), 0.0)
             relative = excess / reference if reference and reference > 0 else np.full(len(d), np.nan)
         relative = np.where(group.truncated, np.nan, relative)  # a cut-off execution has no duration to judge
-        return Verdicts(relative, np.nan_to_num(relative) > self.threshold,
+        return Verdicts(relative, above(relative, self.threshold),
                         {"duration_ms": d, "reference_ms": np.full(len(d), reference)}, cut=self.threshold)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floors_of, parameter_mask
+from pmwatch.detect.base import Detector, Population, Verdicts, above, floors_of, parameter_mask
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -44,7 +44,7 @@ class HistoryResidual(Detector):
             drift = (group.mean - median) / scale
         score = np.abs(drift)
         score[:, parameter_mask(self.ignore, group.channels)] = np.nan
-        return Verdicts(score, np.nan_to_num(score) > self.threshold,
+        return Verdicts(score, above(score, self.threshold),
                         {"e_pmi": group.mean, "history_median": np.broadcast_to(median, (n, c)), "drift": drift}, cut=self.threshold)
 
 

@@ -67,7 +67,7 @@ class ShapeResidual(Detector):
         profile = group.profile
         # samples behind a bin: the fewer of the execution's and the reference's
         counts = np.fmin(group.count, np.where(np.isnan(ref_count), group.count, ref_count[None]))
-        fewest = np.nanmin(counts) if counts.size else 0
+        fewest = np.fmin.reduce(counts, axis=None) if counts.size else 0  # np.nanmin, without its all-NaN check
         while profile.shape[2] > MIN_BINS and profile.shape[2] % 2 == 0 and fewest / profile.shape[2] < MIN_PER_BIN:
             profile, ref_profile = _halve(profile), _halve(ref_profile)  # sparse curves: wider bins
         bins = profile.shape[2]
@@ -75,8 +75,8 @@ class ShapeResidual(Detector):
         with quiet_nan():
             rate_hz = group.count / np.maximum(group.duration_ms[:, None], 1) * 1000.0
             diff = profile - ref_profile[None]
-            diff = diff - np.nanmean(diff, axis=2, keepdims=True)
-            rms = np.sqrt(np.nanmean(diff * diff, axis=2))
+            diff = diff - _nanmean_bins(diff)[..., None]
+            rms = np.sqrt(_nanmean_bins(diff * diff))
             scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floors_of(self.floors, group.channels))
             relative = rms / scale[None]
             sigma = np.sqrt(np.square(group.rough / WHITE_NOISE_ROUGHNESS) + np.square(ref_rough[None] / WHITE_NOISE_ROUGHNESS))
@@ -88,8 +88,15 @@ class ShapeResidual(Detector):
             rough[:, ignored] = np.nan
             rough[rate_hz < self.min_rate_hz] = np.nan
             score = np.fmax(profile_score, rough / self.rough_factor)
-        return Verdicts(score, np.nan_to_num(score) > 1.0,
+        return Verdicts(score, score > 1.0,  # np.nan_to_num(score) > 1: NaN is not anomalous
                         {"profile_residual": relative, "profile_z": z, "rough_ratio": rough}, cut=1.0)
+
+
+def _nanmean_bins(x: np.ndarray) -> np.ndarray:
+    """``np.nanmean`` over the last axis, bit for bit (the same sums of the same contiguous
+    copy), without its overhead and warnings."""
+    nan = np.isnan(x)
+    return np.where(nan, 0.0, x).sum(axis=-1) / (~nan).sum(axis=-1, dtype=np.intp)
 
 
 def _halve(profile: np.ndarray) -> np.ndarray:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, nan_median, parameter_mask, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, above, nan_median, parameter_mask, quiet_nan
 from pmwatch.detect.group import PMGroup, log_spread
 from pmwatch.hookspecs import hookimpl
 
@@ -64,7 +64,7 @@ class SpreadResidual(Detector):
             rows = np.arange(len(z))
             ratio = np.where(judged, np.exp(spreads[rows, strongest] - median[strongest]), np.nan)
         details = {"channel": strongest.astype(float), "spread_ratio": ratio, "spread_z": np.where(judged, z[rows, strongest], np.nan)}
-        return Verdicts(score, np.nan_to_num(score) > self.threshold, details, cut=self.threshold)
+        return Verdicts(score, above(score, self.threshold), details, cut=self.threshold)
 
 
 @hookimpl

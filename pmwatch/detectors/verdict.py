@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, above, quiet_nan
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -73,12 +73,15 @@ class Verdict(Detector):
         else:
             cut = 1.0
         judged = ~np.isnan(scores).all(axis=1)
-        best = np.where(judged, np.nanmax(np.where(np.isnan(scores), -np.inf, scores), axis=1), np.nan)
-        reason = np.where(judged, np.nanargmax(np.where(np.isnan(scores), -np.inf, scores), axis=1), -1)
+        ranked = np.where(np.isnan(scores), -np.inf, scores)
+        best = np.where(judged, np.nanmax(ranked, axis=1), np.nan)
+        reason = np.where(judged, np.argmax(ranked, axis=1), -1)  # np.nanargmax's, as nothing is NaN
         if self.mode == "any":
-            flags = np.column_stack([group.results[name].pmi_anomalous() for name in self.components]).any(axis=1)
+            flags = np.zeros(len(group), dtype=bool)
+            for name in self.components:
+                flags |= group.results[name].pmi_anomalous()
         else:
-            flags = np.nan_to_num(best) > cut
+            flags = above(best, cut)
         details: dict[str, Any] = {"reason": reason.astype(float)}
         for k, name in enumerate(self.components):
             details[f"{name}_score"] = scores[:, k]
