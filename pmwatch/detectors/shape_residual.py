@@ -104,9 +104,9 @@ def _halve(profile: np.ndarray) -> np.ndarray:
     ``np.nanmean`` of each pair, bit for bit (its sum of two zeros is +0), without its overhead."""
     a, b = profile[..., 0::2], profile[..., 1::2]
     nan_a, nan_b = np.isnan(a), np.isnan(b)
-    total = np.where(nan_a, 0.0, a) + np.where(nan_b, 0.0, b)
-    total += 0.0
-    with np.errstate(invalid="ignore"):
+    with np.errstate(all="ignore"):  # silent, as np.nanmean was in quiet_nan
+        total = np.where(nan_a, 0.0, a) + np.where(nan_b, 0.0, b)
+        total += 0.0
         return total / (2 - nan_a.astype(np.intp) - nan_b)
 
 
