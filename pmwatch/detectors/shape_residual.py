@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floor_vector, nan_median, quiet_nan
+from pmwatch.detect.base import Detector, Population, Verdicts, floors_of, nan_median, parameter_mask, quiet_nan
 from pmwatch.detect.group import PMGroup
 from pmwatch.hookspecs import hookimpl
 
@@ -67,7 +67,7 @@ class ShapeResidual(Detector):
         profile = group.profile
         # samples behind a bin: the fewer of the execution's and the reference's
         counts = np.fmin(group.count, np.where(np.isnan(ref_count), group.count, ref_count[None]))
-        fewest = np.nanmin(counts) if counts.size else 0
+        fewest = np.fmin.reduce(counts, axis=None) if counts.size else 0  # np.nanmin, without its all-NaN check
         while profile.shape[2] > MIN_BINS and profile.shape[2] % 2 == 0 and fewest / profile.shape[2] < MIN_PER_BIN:
             profile, ref_profile = _halve(profile), _halve(ref_profile)  # sparse curves: wider bins
         bins = profile.shape[2]
@@ -75,28 +75,39 @@ class ShapeResidual(Detector):
         with quiet_nan():
             rate_hz = group.count / np.maximum(group.duration_ms[:, None], 1) * 1000.0
             diff = profile - ref_profile[None]
-            diff = diff - np.nanmean(diff, axis=2, keepdims=True)
-            rms = np.sqrt(np.nanmean(diff * diff, axis=2))
-            scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floor_vector(self.floors, group.channels))
+            diff = diff - _nanmean_bins(diff)[..., None]
+            rms = np.sqrt(_nanmean_bins(diff * diff))
+            scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floors_of(self.floors, group.channels))
             relative = rms / scale[None]
             sigma = np.sqrt(np.square(group.rough / WHITE_NOISE_ROUGHNESS) + np.square(ref_rough[None] / WHITE_NOISE_ROUGHNESS))
             per_bin = np.maximum(1.0, counts / bins)
             z = rms / np.maximum(sigma / np.sqrt(per_bin), 1e-12)
             profile_score = np.where(sparse, np.nan, np.fmin(z / self.z_threshold, relative / self.threshold))
             rough = group.rough / ref_rough[None]
-            ignored = np.array([p in self.rough_ignore for _, p in group.channels], dtype=bool)
+            ignored = parameter_mask(self.rough_ignore, group.channels)
             rough[:, ignored] = np.nan
             rough[rate_hz < self.min_rate_hz] = np.nan
             score = np.fmax(profile_score, rough / self.rough_factor)
-        return Verdicts(score, np.nan_to_num(score) > 1.0,
+        return Verdicts(score, score > 1.0,  # np.nan_to_num(score) > 1: NaN is not anomalous
                         {"profile_residual": relative, "profile_z": z, "rough_ratio": rough}, cut=1.0)
 
 
+def _nanmean_bins(x: np.ndarray) -> np.ndarray:
+    """``np.nanmean`` over the last axis, bit for bit (the same sums of the same contiguous
+    copy), without its overhead and warnings."""
+    nan = np.isnan(x)
+    return np.where(nan, 0.0, x).sum(axis=-1) / (~nan).sum(axis=-1, dtype=np.intp)
+
+
 def _halve(profile: np.ndarray) -> np.ndarray:
-    """Merge neighbouring bins in pairs (the mean of the two, NaN only where both are)."""
-    shape = profile.shape[:-1] + (profile.shape[-1] // 2, 2)
-    with quiet_nan():
-        return np.nanmean(profile.reshape(shape), axis=-1)
+    """Merge neighbouring bins in pairs (the mean of the two, NaN only where both are): the
+    ``np.nanmean`` of each pair, bit for bit (its sum of two zeros is +0), without its overhead."""
+    a, b = profile[..., 0::2], profile[..., 1::2]
+    nan_a, nan_b = np.isnan(a), np.isnan(b)
+    with np.errstate(all="ignore"):  # silent, as np.nanmean was in quiet_nan
+        total = np.where(nan_a, 0.0, a) + np.where(nan_b, 0.0, b)
+        total += 0.0
+        return total / (2 - nan_a.astype(np.intp) - nan_b)
 
 
 @hookimpl
