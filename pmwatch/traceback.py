@@ -60,13 +60,13 @@ def anomaly_table(engine: DetectionEngine) -> pa.Table:
     """The ``anomalies`` table: the rows settled groups left, then those of the groups in memory."""
     settled = engine.settled["anomalies"].table().drop_columns(["reasons"])
     live = rows_to_table("anomalies", engine.device, anomaly_rows(engine, sorted(engine.groups)))
-    return pa.concat_tables([settled, live]).combine_chunks()
+    return pa.concat_tables([settled, live])
 
 
 def variance_table(engine: DetectionEngine) -> pa.Table:
     """The ``pm_variance`` table: settled PM_idx first, then those in memory."""
     live = rows_to_table("pm_variance", engine.device, variance_rows(engine, groups=sorted(engine.groups)))
-    return pa.concat_tables([engine.settled["variance"].table(), live]).combine_chunks()
+    return pa.concat_tables([engine.settled["variance"].table(), live])
 
 
 def variance_texts(engine: DetectionEngine, stored: pa.Table, table: pa.Table) -> pa.ChunkedArray:

@@ -171,6 +171,7 @@ class RowLog:
     given as the indexer's dictionaries are converted a batch at a time."""
 
     BATCH = 4096
+    MAX_PARTS = 64  # then the parts are copied into one table (a table of many tiny chunks is slow to use)
 
     def __init__(self, name: str, device: str, table: pa.Table | None = None, first: Callable[[], pa.Table] | None = None) -> None:
         """``table``: the first rows; or ``first``, which gives them when they are first needed."""
@@ -212,11 +213,14 @@ class RowLog:
             self._pending = []
 
     def table(self) -> pa.Table:
-        """Every row, as one table of the schema."""
+        """Every row, as one table of the schema (its parts as chunks: not copied into one at
+        every call, which at paper scale copied 23 MB of settled anomalies at every commit)."""
         self._flush()
-        if len(self._parts) > 1:
+        if len(self._parts) > self.MAX_PARTS:
             self._parts = [pa.concat_tables(self._parts).combine_chunks()]
-        return self._parts[0] if self._parts else SCHEMAS[self.name].empty_table()
+        if not self._parts:
+            return SCHEMAS[self.name].empty_table()
+        return pa.concat_tables(self._parts) if len(self._parts) > 1 else self._parts[0]
 
     def rows(self, start: int = 0) -> list[dict]:
         """Rows from ``start`` on (see :func:`table_rows`)."""

@@ -69,6 +69,7 @@ def seal_bytes(path: Path, data: bytes | pa.Buffer) -> dict:
 def seal_table(path: Path, table: pa.Table, compression: str) -> dict:
     """Write ``table`` as an Arrow IPC file (``compression``: zstd or lz4) at ``path``, sealed;
     return its manifest entry."""
+    table = table.unify_dictionaries()  # an IPC file has one dictionary per column; chunks may each have theirs
     sink = pa.BufferOutputStream()
     with pa.ipc.new_file(sink, table.schema, options=_WRITE_OPTIONS[compression]) as writer:
         writer.write_table(table, max_chunksize=1 << 20)
