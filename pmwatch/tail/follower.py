@@ -226,7 +226,7 @@ class Follower:
             return c.compressed and st.st_size == s.size  # archives do not change
         if st.st_size < s.committed:
             return False
-        return s.refused or self._holds(s, fh, s.first_end)
+        return s.refused or self._holds(s, fh)
 
     def _detach(self, s: Stream, vanished: bool = False) -> None:
         """The stream's file is gone from LOGDIR, truncated or replaced.
@@ -333,7 +333,7 @@ class Follower:
                 at = s.first_end + max(0, span - TAIL_BYTES) * i // COMPARE_WINDOWS
                 n = min(TAIL_BYTES, end - at)
                 if os.pread(fh.fileno(), n, at) != os.pread(own.fileno(), n, at):
-                    return True if self._holds(s, own, end) else None
+                    return True if os.fstat(own.fileno()).st_size >= end and self._holds(s, own) else None
             return False
         except OSError:
             return False
@@ -342,10 +342,8 @@ class Follower:
                 own.close()
 
     @staticmethod
-    def _holds(s: Stream, fh: IO[bytes], size: int) -> bool:
-        """Does the file open as ``fh`` still start with ``s``'s first record and reach ``size``?"""
-        if os.fstat(fh.fileno()).st_size < size:
-            return False
+    def _holds(s: Stream, fh: IO[bytes]) -> bool:
+        """Does the file open as ``fh`` still start with ``s``'s first record?"""
         prefix = os.pread(fh.fileno(), s.first_end, 0)
         return len(prefix) == s.first_end and hashlib.sha256(prefix).hexdigest() == s.fingerprint
 
@@ -404,7 +402,7 @@ class Follower:
 
     def _intact(self, s: Stream, fh: IO[bytes]) -> bool:
         """Does the file still hold this stream? If not, let it go (a scan finds where it went)."""
-        if s.refused or self._holds(s, fh, s.first_end):
+        if s.refused or self._holds(s, fh):
             return True
         self._detach(s)  # newer streams wait until a scan has looked for the copy that holds its tail
         return False
