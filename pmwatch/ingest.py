@@ -224,7 +224,7 @@ class DevicePipeline:
         engine.settled_runs = set(runs)
         keep = pa.array(sorted(runs), pa.int32())
         for kind, name, schema in (("anomalies", "settled_anomalies", "settled_anomalies"), ("variance", "settled_variance", "pm_variance")):
-            table = self.store.read(name, SCHEMAS[name]).select(SCHEMAS[schema].names)  # a variance row's text is read by a report
+            table = self.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names)  # a variance row's text: read by a report
             ours = pc.is_in(table["program_idx"], value_set=keep)
             engine.settled[kind] = RowLog(schema, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
         table = self.store.read("settled", SCHEMAS["settled"])

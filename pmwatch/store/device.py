@@ -308,20 +308,20 @@ class DeviceStore:
         return committed + list(self._staged.get(table, []))
 
     def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None,
-             verify: bool = False) -> pa.Table:
+             verify: bool = False, columns: list[str] | None = None) -> pa.Table:
         """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
-        their manifest entries). With ``verify``, a segment whose CRC-32 is not the one noted
-        raises ValueError (a load checks only the newest segments)."""
+        their manifest entries; only ``columns``, if given). With ``verify``, a segment whose
+        CRC-32 is not the one noted raises ValueError (a load checks only the newest segments)."""
         entries = [e for e in self.segments(table) if where is None or where(e)]
         for e in entries if verify else ():
             if crc32_file(self.dir / table / e["name"]) != e["crc32"]:
                 raise ValueError(f"segment {table}/{e['name']} is damaged")
         folder = f"{self.dir}/{table}/"  # a string: a Path per segment costs 6 µs, and a store has thousands
-        parts = [read_table(folder + e["name"]) for e in entries]
+        parts = [read_table(folder + e["name"], columns) for e in entries]
         if not parts:
             if schema is None:
                 raise KeyError(table)
-            return schema.empty_table()
+            return schema.empty_table() if columns is None else schema.empty_table().select(columns)
         return pa.concat_tables(parts, promote_options="permissive") if len(parts) > 1 else parts[0]
 
     def raw_segments_between(self, start_ms: int, end_ms: int) -> list[Path]:

@@ -76,7 +76,12 @@ def seal_table(path: Path, table: pa.Table, compression: str) -> dict:
     return seal_bytes(path, sink.getvalue())  # an Arrow buffer: written and checksummed without a copy
 
 
-def read_table(path: str | Path) -> pa.Table:
-    """An Arrow IPC file as a table (memory-mapped)."""
+def read_table(path: str | Path, columns: list[str] | None = None) -> pa.Table:
+    """An Arrow IPC file as a table (memory-mapped); only ``columns``, of those it has, if
+    given (the others are not decompressed)."""
     with pa.memory_map(str(path), "r") as source:
-        return pa.ipc.open_file(source, options=_READ_OPTIONS).read_all()
+        options = _READ_OPTIONS
+        if columns is not None:
+            names = pa.ipc.open_file(source).schema.names  # the footer only
+            options = pa.ipc.IpcReadOptions(use_threads=False, included_fields=[names.index(c) for c in columns if c in names])
+        return pa.ipc.open_file(source, options=options).read_all()
