@@ -462,6 +462,11 @@ class DevicePipeline:
         self._release_runs(sense_upto)
         for part in released:
             self._detected["intervals"].extend(engine.add_samples(part.t, part.ch, part.val))
+        if engine.settle_due:
+            # runs settle as soon as they are due, while the reading goes on (not all at the next
+            # commit or at the end of a --once run), and leave memory; the rest is judged by the
+            # next judge() (a live round, or the end of a --once run)
+            self.changes.extend(engine.run(settle_only=True))
 
     def _release_runs(self, sense_upto: int) -> None:
         """Give the engine, in order, the ended runs whose executions are all released."""
@@ -574,10 +579,6 @@ class DevicePipeline:
         out = self.indexer.out
         self.drain()
         self._hand_on()
-        if self.engine is not None and self.engine.settle_due:
-            # settled groups leave memory before the checkpoint records them; the rest is
-            # judged by the next judge() (a live round, or the end of a --once run)
-            self.changes.extend(self.engine.run(settle_only=True))
         if self._unchanged():
             return
         self._stage_raw()
