@@ -260,3 +260,15 @@ def _one_execution(samples: Samples, start: int, end: int) -> dict[str, np.ndarr
     arrays = {k: np.array(v, dtype=float) if k not in ("channels", "count") else np.array(v, dtype=int) for k, v in out.items()}
     arrays["profile"] = arrays["profile"].reshape(-1, PROFILE_BINS)
     return arrays
+
+
+def test_the_checkpoint_state_of_a_motion_is_every_field_of_it():
+    """The state of the motions awaiting their samples is taken field by field, without
+    ``asdict``'s recursive copy: that stays right only while every field is a scalar."""
+    from dataclasses import asdict, fields
+
+    from pmwatch.index.indexer import OpenMotion, _flat
+
+    motion = OpenMotion(7, 2, 1, "pick", "MoveL", 1_000, "op.xml", 123, 1_500, "p1", "p2", 1, 2, 3, 4, 5, 6, 9)
+    assert _flat(motion) == asdict(motion)
+    assert all(isinstance(getattr(motion, f.name), (int, str, type(None))) for f in fields(motion))

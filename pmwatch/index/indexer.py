@@ -441,12 +441,12 @@ class DeviceIndexer:
             "motion_ids": [[k[0], k[1], k[2], v] for k, v in self.motion_ids.items()],
             "boot": asdict(self.boot) if self.boot else None,
             "run": _run_state(self.run),
-            "motion": asdict(self.motion) if self.motion else None,
+            "motion": _flat(self.motion) if self.motion else None,
             "ignored_motion": self.ignored_motion,
             "pending_info": asdict(self.pending_info) if self.pending_info else None,
             "boundary_ms": self.boundary_ms,
             "last_ms": self.last_ms,
-            "awaiting": [{"motion": asdict(c.motion), "end_ms": c.end_ms, "truncated": c.truncated} for c in self.awaiting],
+            "awaiting": [{"motion": _flat(c.motion), "end_ms": c.end_ms, "truncated": c.truncated} for c in self.awaiting],
             "has_sensing": self.has_sensing,
             "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released), "late": self.join.late},
         }
@@ -469,6 +469,12 @@ class DeviceIndexer:
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
         self.join.released = coalesce([held.take(slice(0, n))])
         self.join.pending = coalesce([held.take(slice(n, None))])
+
+
+def _flat(motion: OpenMotion) -> dict[str, Any]:
+    """The fields of ``motion`` (all scalars) as a dict: what ``asdict`` gives, without its
+    recursive copy (hundreds of motions await their samples at a commit of a backlog)."""
+    return dict(vars(motion))
 
 
 def _run_state(run: OpenRun | None) -> dict[str, Any] | None:
