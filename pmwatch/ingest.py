@@ -644,8 +644,9 @@ class DevicePipeline:
         if d["faults"]:
             self.store.stage("faults", rows_to_table("faults", self.device, d["faults"]))
             self.store.stage("fault_records", rows_to_table("fault_records", self.device, [dict(r, t_ms=r.pop("time")) for r in d["fault_records"]]))
-        for fault_id, samples in d["fault_samples"]:
-            self.store.stage("fault_samples", samples_table("fault_samples", self.device, self.channels, samples, fault_id=fault_id))
+        if d["fault_samples"]:  # one segment for all of them: a segment each cost a file, an fsync and a later merge
+            self.store.stage("fault_samples", pa.concat_tables(
+                [samples_table("fault_samples", self.device, self.channels, samples, fault_id=fault_id) for fault_id, samples in d["fault_samples"]]))
         if d["intervals"]:
             rows = [{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms, "score": i.score} for name, i in d["intervals"]]
             self.store.stage("intervals", rows_to_table("intervals", self.device, rows))
