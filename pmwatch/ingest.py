@@ -302,6 +302,7 @@ class DevicePipeline:
                 break
             read += got
         if read:
+            self._read_ahead(follower, chunk, now)
             self._hand_on()
             if self._raw_pending > RAW_FLUSH_SAMPLES:
                 self._stage_raw()
@@ -377,14 +378,27 @@ class DevicePipeline:
                 data = follower.read(s, chunk)
                 self._count_read(len(data))
                 return len(data)
+        self._hand_over(follower, s, chunk)
+        if not readers.pending(s.key):
+            return 0
+        return self._use_sensing(s, readers.take(s.key))
+
+    def _hand_over(self, follower: Follower, s: Stream, chunk: int) -> None:
+        """Hand the open reader of ``s`` chunks until it has its depth of them."""
+        readers = self.sensing
         while not s.moved and readers.pending(s.key) < readers.depth:
             data = follower.read(s, chunk)
             if not data:
                 break
             readers.submit(s.key, data)
-        if not readers.pending(s.key):
-            return 0
-        return self._use_sensing(s, readers.take(s.key))
+
+    def _read_ahead(self, follower: Follower, chunk: int, now: dict[str, int]) -> None:
+        """Before work that reads nothing (handing on, a commit): give the reading process the
+        next chunks of the sensing stream it reads, to read meanwhile. In a commit, only once the
+        checkpoint's view of the streams has been taken: nothing read ahead is used before."""
+        s = self._next(follower, SENSING, now)
+        if s is not None and self.sensing.concurrent and self.sensing.is_open(s.key) and not s.refused:
+            self._hand_over(follower, s, chunk)
 
     def _use_sensing(self, s: Stream, parsed: Parsed) -> int:
         """Index what a chunk of ``s`` gave; returns its bytes."""
@@ -573,16 +587,27 @@ class DevicePipeline:
             self.store.stage_soon("raw", partial(raw_table, self.device, channels, parts), f"date={day}",
                                   min_ms=int(parts[0].t[0]), max_ms=int(parts[-1].t[-1]))
 
-    def commit(self, follower: Follower, raw_days: int) -> None:
+    def commit(self, follower: Follower, raw_days: int, snapshots: bool = True, read_ahead: int = 0) -> None:
         """Seal everything indexed since the last commit, then the checkpoint (nothing, when the
-        checkpoint in force already says all of it: a restart that found nothing new)."""
+        checkpoint in force already says all of it: a restart that found nothing new).
+
+        Without ``snapshots`` the detection snapshots (current anomalies, PM_idx variances,
+        saved verdicts) wait for a later commit: the commits inside a ``--once`` backlog, whose
+        verdicts nobody reads before its last one, and which a restart judges again where they
+        differ from the saved ones. ``read_ahead``: the chunk size of a backlog's reading, whose
+        next chunks the reading process reads during the commit."""
         out = self.indexer.out
         self.drain()
         self._hand_on()
         if self._unchanged():
             return
+        for s in self.streams:
+            follower.seal(s)
+        streams = [s.persisted() for s in self.streams]  # as used: what is read ahead is not
+        if read_ahead:
+            self._read_ahead(follower, read_ahead, {})
         self._stage_raw()
-        self._stage_detection()
+        self._stage_detection(snapshots)
         for name in _ROW_TABLES:
             rows = getattr(out, name)
             if rows:
@@ -597,17 +622,16 @@ class DevicePipeline:
         if raw_days > 0:
             self._retention(raw_days)
         self.store.compact()
-        for s in self.streams:
-            follower.seal(s)
-        checkpoint, held = self._checkpoint()
+        checkpoint, held = self._checkpoint(streams)
         self.store.commit(checkpoint, held)
         self.indexer.out = Outbox()
         self._fed = {}
         self.bytes_since_commit = 0
         release_freed_memory()
 
-    def _checkpoint(self) -> tuple[dict[str, Any], dict[str, Samples]]:
-        """The checkpoint of the state now (without its segments) and the samples it holds."""
+    def _checkpoint(self, streams: list[dict[str, Any]] | None = None) -> tuple[dict[str, Any], dict[str, Samples]]:
+        """The checkpoint of the state now (without its segments; ``streams``: the streams'
+        persisted state, if not now) and the samples it holds."""
         state, held = self.indexer.state()
         fault_state, fault_held = self.faults.state()
         checkpoint = {
@@ -615,7 +639,7 @@ class DevicePipeline:
             "channels": [list(k) for k in self.channels.keys],
             "style": self.style,
             "tick_ms": self.tick_ms,
-            "streams": [s.persisted() for s in self.streams],
+            "streams": streams if streams is not None else [s.persisted() for s in self.streams],
             "problem_counts": dict(self.problems.counts),
             "faults": fault_state,
             "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in self.engine.stream_state.items()},
@@ -637,9 +661,10 @@ class DevicePipeline:
         in_force = self.store.extra
         return bool(in_force) and json.loads(json.dumps(checkpoint)) == json.loads(json.dumps({k: in_force.get(k) for k in checkpoint}))
 
-    def _stage_detection(self) -> None:
-        """Seal detection output: current anomalies and PM_idx variances (snapshots), and the
-        intervals and fault records found since the last commit."""
+    def _stage_detection(self, snapshots: bool) -> None:
+        """Seal detection output: the intervals and fault records found since the last commit,
+        what settled runs left, and (``snapshots``) the current anomalies, PM_idx variances and
+        saved verdicts if they changed."""
         d = self._detected
         if d["faults"]:
             self.store.stage("faults", rows_to_table("faults", self.device, d["faults"]))
@@ -657,7 +682,7 @@ class DevicePipeline:
         for name, tables in self._settled_tables.items():
             self.store.stage(name, pa.concat_tables(tables).combine_chunks())
         self._settled_tables = {}
-        if self.engine is not None and self.engine.revision != self._staged_revision:
+        if snapshots and self.engine is not None and self.engine.revision != self._staged_revision:
             from pmwatch.traceback import anomaly_table, variance_table
 
             self.store.stage("anomalies", anomaly_table(self.engine), replace=True)
@@ -925,7 +950,7 @@ class Ingest:
         for p in list(self.pipelines.values()):
             read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
             if p.bytes_since_commit >= self.commit_bytes:
-                p.commit(self.follower, self.raw_days)
+                p.commit(self.follower, self.raw_days, snapshots=self.following, read_ahead=self.chunk)
                 if not self.following:
                     p.changes.clear()  # nobody reads the verdict changes of a --once run
         return read

@@ -85,6 +85,31 @@ def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tm
     assert content(store) == one_pass
 
 
+def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_log, tmp_path, monkeypatch):
+    """The commits inside a --once backlog leave the snapshots (current anomalies, variances,
+    saved verdicts) to the last one: nobody reads them before, and they were rewritten whole."""
+    from pmwatch.config import load_config
+    from pmwatch.detect.configure import build_detectors
+    from pmwatch.ingest import Ingest
+    from pmwatch.store import Store
+    from pmwatch.store.device import DeviceStore
+
+    staged: list[tuple[str, int]] = []
+    stage = DeviceStore.stage
+    monkeypatch.setattr(DeviceStore, "stage", lambda self, table, *a, **k: (staged.append((table, self.seq)), stage(self, table, *a, **k))[1])
+    config = load_config(Path("/dev/null"))
+    ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None))
+    ingest.chunk, ingest.commit_bytes = 65536, 100_000  # below what the configuration allows: many commits
+    try:
+        ingest.run_once()
+    finally:
+        ingest.close()
+    commits = {seq for name, seq in staged if name == "pmis"}
+    assert len(commits) > 3
+    assert [name for name, _ in staged if name in ("anomalies", "pm_variance", "judged")] == ["anomalies", "pm_variance", "judged"]
+    assert {seq for name, seq in staged if name == "anomalies"} == {max(seq for _, seq in staged)}
+
+
 def test_store_tables_open_in_pyarrow_pandas_polars_and_duckdb(small_log, tmp_path):
     import duckdb
     import pandas as pd

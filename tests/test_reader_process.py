@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import gzip
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -101,6 +104,91 @@ def test_chunks_in_flight_across_commits_change_nothing(logs, here, tmp_path_fac
         assert verdict_view(summary(ingest)) == here[1]
     finally:
         ingest.close()
+
+
+@pytest.fixture(scope="module")
+def gz_logs(logs, tmp_path_factory) -> Path:
+    """The same logs with every sensing file but the newest rotated to gzip: reading an archive
+    to its end marks it finished, which a checkpoint must record only once it was used."""
+    out = tmp_path_factory.mktemp("gz") / "logs"
+    shutil.copytree(logs, out)
+    for f in sorted(out.glob("SensingData-*.xml"))[:-2]:  # the refused file stays plain, and the newest
+        with open(f, "rb") as src, gzip.open(f"{f}.gz", "wb") as dst:
+            shutil.copyfileobj(src, dst)
+        f.unlink()
+    assert list(out.glob("SensingData-*.xml.gz"))
+    return out
+
+
+@pytest.fixture(scope="module")
+def gz_here(gz_logs, tmp_path_factory) -> tuple[dict, dict]:
+    store = tmp_path_factory.mktemp("gz-here") / "store"
+    doc = run_once(gz_logs, store, ingest__reader_process_bytes=0)
+    return store_content(store), verdict_view(doc)
+
+
+class _Crash(Exception):
+    pass
+
+
+def _crash_after_commits(logs: Path, store: Path, chunk: int, commit_bytes: int, crash_after: int,
+                         until: Callable[[dict], bool] = lambda checkpoint: False) -> list[int]:
+    """Read ``crash_after`` bytes of the backlog in a second process (or until a checkpoint
+    satisfies ``until``), committing every ``commit_bytes`` as a backlog does, then stop as a
+    crash would: what was read since the last commit is lost. Returns, per commit, the chunks it
+    left in flight."""
+    ingest = make_ingest(logs, store)
+    ingest.scan()
+    ingest._read_sensing_with(ProcessReaders())
+    ingest.chunk, ingest.commit_bytes = chunk, commit_bytes
+    p = next(iter(ingest.pipelines.values()))
+    in_flight: list[int] = []
+    commit = p.commit
+
+    def spy(*args, **kwargs):
+        commit(*args, **kwargs)
+        in_flight.append(sum(ingest.sensing.pending(s.key) for s in p.streams))
+        recorded = {s["key"]: s["committed"] for s in p.store.extra["streams"]}
+        assert recorded == {s.key: s.committed for s in p.streams}  # as used: nothing read ahead
+        if until(p.store.extra):
+            raise _Crash
+
+    p.commit = spy
+    try:
+        ingest.pump(budget=crash_after)
+    except _Crash:
+        pass
+    finally:
+        ingest.close()
+    return in_flight
+
+
+@settings(max_examples=6, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.integers(4096, 400_000), st.integers(50_000, 2_000_000), st.integers(1, 6_000_000))
+def test_commits_with_chunks_read_ahead_checkpoint_what_was_used(logs, here, tmp_path_factory, chunk, commit_bytes, crash_after):
+    """A backlog's commit hands the reading process its next chunks before it seals (read
+    meanwhile); the checkpoint records the streams as far as they were used, and a restart after
+    a crash comes to the result of one run."""
+    store = tmp_path_factory.mktemp("ahead") / "store"
+    _crash_after_commits(logs, store, chunk, commit_bytes, crash_after)
+    doc = run_once(logs, store, ingest__reader_process_bytes=1)
+    assert differences(store_content(store), here[0]) == []
+    assert verdict_view(doc) == here[1]
+
+
+@pytest.mark.parametrize("chunk", [190_000, 250_000])
+def test_an_archive_read_to_its_end_ahead_of_a_commit_is_not_checkpointed_finished(gz_logs, gz_here, tmp_path, chunk):
+    """Reading ahead can reach an archive's end before its last chunks are used; a crash after
+    the first checkpoint that calls an archive finished must still lose none of it."""
+    def finished(checkpoint: dict) -> bool:
+        return any(s["compressed"] and s["finished"] for s in checkpoint["streams"])
+
+    store = tmp_path / "store"
+    in_flight = _crash_after_commits(gz_logs, store, chunk, 200_000, 1 << 40, until=finished)
+    assert max(in_flight) > 0
+    doc = run_once(gz_logs, store, ingest__reader_process_bytes=1)
+    assert differences(store_content(store), gz_here[0]) == []
+    assert verdict_view(doc) == gz_here[1]
 
 
 def test_a_killed_reader_process_is_replaced_by_reading_here(logs, here, tmp_path, capfd):

@@ -42,6 +42,7 @@ class SensingReaders(Protocol):
     """Readers of a set of sensing files, keyed by stream; results come back in order per key."""
 
     depth: int
+    concurrent: bool  # chunks handed over are read meanwhile (elsewhere), not when handed over
 
     def open(self, key: str, device: str, start: SensingFile) -> None: ...
 
@@ -74,6 +75,7 @@ class InlineReaders:
     """Reads each chunk in this process, at once."""
 
     depth = 1
+    concurrent = False
 
     def __init__(self) -> None:
         self._readers = _Readers()
@@ -110,6 +112,7 @@ class ProcessReaders:
     is. Raises ``OSError`` if it cannot be started."""
 
     depth = 4
+    concurrent = True
 
     def __init__(self) -> None:
         inbox, requests = os.pipe()
