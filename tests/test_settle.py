@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -119,3 +120,36 @@ def test_a_restart_loads_only_the_runs_that_have_not_settled(runs_log, settled_o
         assert _result(again) == settled_once[1]
     finally:
         again.close()
+
+
+def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monkeypatch):
+    """The measures of settled groups are kept stacked as runs settle, not gathered from every
+    group at each judgement: every population must still hold exactly the measures of its runs
+    (settling: the settled runs and the one settling; otherwise every group), across a restart."""
+    from pmwatch.detect.engine import DetectionEngine
+
+    seen = []
+    population = DetectionEngine._population
+
+    def checked(self, name, runs):
+        got = population(self, name, runs)
+        store = self.measures[name]
+        want = self._stack(v for g, v in store.items() if runs is None or self.pm_rows[g]["program_idx"] in runs)
+        assert got.shape == want.shape
+        order = lambda m: m[np.lexsort(np.nan_to_num(m, nan=np.inf).T[::-1])] if len(m) else m  # noqa: E731
+        np.testing.assert_array_equal(order(got), order(want))
+        seen.append(runs is None)
+        return got
+
+    monkeypatch.setattr(DetectionEngine, "_population", checked)
+    store = tmp_path / "store"
+    for budget in (400_000, None):  # a commit part way, then a restart that reads on
+        ingest = _ingest(runs_log, store)
+        try:
+            ingest.scan()
+            ingest.pump(budget=budget)
+            ingest.judge()
+            ingest.commit()
+        finally:
+            ingest.close()
+    assert seen.count(False) >= 8 and seen.count(True) >= 2

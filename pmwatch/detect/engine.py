@@ -160,6 +160,8 @@ class DetectionEngine:
         self.revision = 0
         self._unfilled: list[Execution] = []  # given without their features (see features_source)
         self._levels_cache: dict[int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]] = {}  # per group: ((executions, channels), level)
+        #: per population detector: (settled runs it holds, the measures of their groups as rows)
+        self._settled_rows: dict[str, tuple[int, _Rows]] = {}
 
     # --- input -----------------------------------------------------------------------------------
     def set_channels(self, channels: list[tuple[int, str]]) -> None:
@@ -260,6 +262,7 @@ class DetectionEngine:
         self.measures = {d.name: {g: m for g, m in self.measures.get(d.name, {}).items() if g not in self.groups}
                          for d in self.detectors if d.population}
         self.summaries = {}
+        self._settled_rows = {}
         self.verdicts = {k: v for k, v in self.verdicts.items() if k[0] in self.results}
         self._dirty.update(self.groups)
         self.revision += 1
@@ -406,7 +409,7 @@ class DetectionEngine:
                 for g, group in zip(targets, self._groups(targets)):
                     self._attach_requirements(det, group)
                     store[g] = det.measure(group)
-                population = Population(self._stack(v for g, v in store.items() if runs is None or self.pm_rows[g]["program_idx"] in runs))
+                population = Population(self._population(det.name, runs))
                 summary = det.summary(population)
                 before = self.summaries.get(det.name)
                 if runs is None and (before is None or before.shape != summary.shape or not np.array_equal(before, summary, equal_nan=True)):
@@ -448,6 +451,11 @@ class DetectionEngine:
                 res.pop(g, None)
             for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines, self._levels_cache):
                 cache.pop(g, None)
+        for name, (count, rows) in list(self._settled_rows.items()):
+            if count == len(self.settled_runs) and name in self.measures:
+                store = self.measures[name]
+                rows.extend(self._stack(store[g] for g in groups if g in store))
+                self._settled_rows[name] = (count + 1, rows)
         self.settled_runs.add(run)
         self._supersede(run)
         for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
@@ -486,6 +494,30 @@ class DetectionEngine:
     def _attach_requirements(self, det: Detector, group: PMGroup) -> None:
         g = group.context.pm_idx
         group.results = {req: self.results[req][g] for req in det.requires}
+
+    def _population(self, name: str, runs: set[int] | None) -> np.ndarray:
+        """The measures of detector ``name`` of the groups of program ``runs`` (None: of every
+        group) as rows, in no particular order: those of settled runs as they were stacked when
+        each settled (a population of a settling run holds every settled run), then the rest."""
+        store = self.measures[name]
+        if runs is not None and not self.settled_runs <= runs:
+            return self._stack(v for g, v in store.items() if self.pm_rows[g]["program_idx"] in runs)
+        if runs is None:
+            rest = [g for g in self.groups if g in store]
+        else:
+            rest = [g for r in sorted(runs - self.settled_runs) for g in self._run_groups.get(r, ()) if g in store and g in self.groups]
+        return self._settled_measures(name).joined(self._stack(store[g] for g in rest))
+
+    def _settled_measures(self, name: str) -> _Rows:
+        """The stacked measures of detector ``name`` of every settled group (kept up to date by
+        :meth:`_settle`; stacked afresh if the settled runs changed otherwise, as on a restart)."""
+        kept = self._settled_rows.get(name)
+        if kept is None or kept[0] != len(self.settled_runs):
+            rows = _Rows()
+            if self.settled_runs:
+                rows.extend(self._stack(v for g, v in self.measures[name].items() if self.pm_rows[g]["program_idx"] in self.settled_runs))
+            kept = self._settled_rows[name] = (len(self.settled_runs), rows)
+        return kept[1]
 
     def _stack(self, measures: Iterable[np.ndarray]) -> np.ndarray:
         """Groups' measures as rows: a (C,) measure is one row, an (m, k) one m rows."""
@@ -616,6 +648,40 @@ class DetectionEngine:
                 row = self._row(g)
                 out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
         return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
+
+
+class _Rows:
+    """Rows appended block by block to a buffer that doubles as it fills: the measures of
+    settled groups, which only grow (a block wider than the rows so far widens them, NaN)."""
+
+    def __init__(self) -> None:
+        self._buf = np.full((0, 0), np.nan)
+        self._n = 0
+
+    def extend(self, block: np.ndarray) -> None:
+        n, width = block.shape
+        if n == 0:
+            return
+        need = self._n + n
+        if need > len(self._buf) or width > self._buf.shape[1]:
+            buf = np.full((max(need, 2 * len(self._buf)), max(width, self._buf.shape[1])), np.nan)
+            buf[: self._n, : self._buf.shape[1]] = self._buf[: self._n]
+            self._buf = buf
+        self._buf[self._n : need, :width] = block
+        self._n = need
+
+    def joined(self, more: np.ndarray) -> np.ndarray:
+        """These rows followed by ``more`` (the width of the wider; ``more`` as it is if there
+        are no rows here, these if it has none)."""
+        if self._n == 0:
+            return more
+        mine = self._buf[: self._n]
+        if len(more) == 0:
+            return mine.copy()
+        out = np.full((self._n + len(more), max(mine.shape[1], more.shape[1])), np.nan)
+        out[: self._n, : mine.shape[1]] = mine
+        out[self._n :, : more.shape[1]] = more
+        return out
 
 
 def _padded(level: np.ndarray, width: int) -> np.ndarray:
