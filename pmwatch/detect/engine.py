@@ -238,15 +238,15 @@ class DetectionEngine:
         if not self.stream_detectors or len(t) == 0:
             return found
         order = by_channel(ch)
-        ch_sorted = ch[order]
+        ch_sorted, t_sorted, val_sorted = ch[order], t[order], val[order]  # each channel's samples one slice
+        t_sorted.flags.writeable = val_sorted.flags.writeable = False  # shared by the stream detectors
         edges = np.flatnonzero(np.diff(ch_sorted)) + 1
-        for lo, hi in zip(np.concatenate([[0], edges]), np.concatenate([edges, [len(ch_sorted)]])):
-            idx = order[lo:hi]
+        for lo, hi in zip(np.concatenate([[0], edges]).tolist(), np.concatenate([edges, [len(ch_sorted)]]).tolist()):
             c = int(ch_sorted[lo])
             joint, parameter = self.channels[c]
             for det in self.stream_detectors:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
-                for interval in det.feed(t[idx], val[idx], state, joint, parameter):
+                for interval in det.feed(t_sorted[lo:hi], val_sorted[lo:hi], state, joint, parameter):
                     found.append((det.name, interval))
         self.intervals.extend([{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms,
                                 "score": i.score} for name, i in found])

@@ -57,10 +57,11 @@ class FaultCollector:
         (events up to ``before_ms`` after the latest operation time ``op_ms``)."""
         if len(released) == 0:
             return
-        for p in self.pending:
-            sel = (released.t >= p.row["window_start"]) & (released.t < p.row["window_end"])
-            if sel.any():
-                p.samples.append(released.take(sel))
+        t = released.t
+        for p in self.pending:  # the samples are in time order: a window is a slice (a view)
+            lo, hi = np.searchsorted(t, [p.row["window_start"], p.row["window_end"]])
+            if hi > lo:
+                p.samples.append(released.take(slice(lo, hi)))
         recent = self._recent_samples
         recent.append(released)
         horizon = min(int(released.t[-1]), op_ms) - self.before_ms
@@ -71,7 +72,7 @@ class FaultCollector:
             gone += 1
         del recent[:gone]
         if recent and recent[0].t[0] < horizon:
-            recent[0] = recent[0].take(recent[0].t >= horizon)
+            recent[0] = recent[0].take(slice(int(np.searchsorted(recent[0].t, horizon)), None))
 
     def complete(self, op_wm: int, sense_wm: int) -> list[tuple[dict[str, Any], list[dict[str, Any]], Samples]]:
         """Fault records whose windows both logs have passed: (fault row, op records, samples)."""

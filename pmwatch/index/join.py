@@ -82,9 +82,13 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
         hi[k_sorted[firsts]] = np.maximum.reduceat(v_sorted, firsts)
     # a key of c samples has c - 2 second differences; those spanning two keys weigh +0.0, which
     # leaves every sum as it is (sums of absolute values start at +0.0 and never reach -0.0)
-    second = np.abs(v_sorted[2:] - 2 * v_sorted[1:-1] + v_sorted[:-2])
+    second = 2 * v_sorted[1:-1]  # |a - 2b + c|, in that order, in one array
+    np.subtract(v_sorted[2:], second, out=second)
+    second += v_sorted[:-2]
+    np.abs(second, out=second)
+    second[k_sorted[2:] != k_sorted[:-2]] = 0.0
     n_rough = np.maximum(count - 2, 0)
-    s_rough = np.bincount(k_sorted[2:], weights=np.where(k_sorted[2:] == k_sorted[:-2], second, 0.0), minlength=n * size).reshape(n, size)
+    s_rough = np.bincount(k_sorted[2:], weights=second, minlength=n * size).reshape(n, size)
     with np.errstate(invalid="ignore", divide="ignore"):
         rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
     # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins, that
