@@ -71,6 +71,10 @@ class SensingDecoder:
 
     def __init__(self, file: str, device: str, tick_ms: int, channels: Channels) -> None:
         self.file, self.device, self.tick_ms, self.channels = file, device, tick_ms, channels
+        #: per template (its skeleton): its samples' value tokens, joint tokens, fixed joints and
+        #: the distinct joint tokens; per template and joint ids: the samples' channel ids
+        self._tokens: dict[bytes, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._channel_rows: dict[tuple[bytes, bytes], list[int]] = {}
 
     def decode(self, items: list[Record | Block]) -> tuple[Samples, list[Problem]]:
         """The samples of records and blocks of records, in file order, and the problems found."""
@@ -107,17 +111,20 @@ class SensingDecoder:
             lay = templates[t].layout
             rows = np.flatnonzero(block.tid == t) if len(used) > 1 else np.arange(len(block))
             first = block.first[rows]
-            value_tok, joint_tok, fixed_joint = (np.array(c, np.int64) for c in list(zip(*lay.samples))[:3])
+            value_tok, joint_tok, fixed_joint, tokens = self._tokens_of(templates[t].key, lay)
             where = out_first[rows][:, None] + np.arange(len(lay.samples)) if len(used) > 1 else None
             ms = nums[first + lay.tick].astype(np.int64) * self.tick_ms
-            tokens = np.unique(joint_tok[joint_tok >= 0])  # the joint ids the samples refer to
             seen, inverse = _distinct_rows(nums[first[:, None] + tokens].astype(np.int64))
             parts[t] = (where, ms, nums[first[:, None] + value_tok], inverse, np.zeros((len(seen), len(lay.samples)), np.int32))
             for d, i in enumerate(seen.tolist()):
                 joints = np.where(joint_tok >= 0, nums[first[i] + np.maximum(joint_tok, 0)], fixed_joint).astype(np.int64)
                 new.append((int(rows[i]), t, d, joints))
-        for _, t, d, joints in sorted(new, key=lambda g: g[0]):
-            parts[t][4][d] = [self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)]
+        for _, t, d, joints in sorted(new, key=lambda g: g[0]):  # new channels numbered in record order
+            known = self._channel_rows.get((templates[t].key, joints.tobytes()))
+            if known is None:
+                known = self._channel_rows[templates[t].key, joints.tobytes()] = [
+                    self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)]
+            parts[t][4][d] = known
         if len(parts) == 1:
             _, ms, values, inverse, channels = parts[used[0]]
             return Samples(np.repeat(ms, values.shape[1]), channels[inverse].reshape(-1), values.reshape(-1))
@@ -125,6 +132,14 @@ class SensingDecoder:
         for where, ms, values, inverse, channels in parts.values():
             t_out[where], val_out[where], ch_out[where] = ms[:, None], values, channels[inverse]
         return Samples(t_out, ch_out, val_out)
+
+    def _tokens_of(self, key: bytes, lay: Layout) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The token arrays of the template ``key`` (with layout ``lay``), made once."""
+        found = self._tokens.get(key)
+        if found is None:
+            value_tok, joint_tok, fixed_joint = (np.array(c, np.int64) for c in list(zip(*lay.samples))[:3])
+            found = self._tokens[key] = (value_tok, joint_tok, fixed_joint, np.unique(joint_tok[joint_tok >= 0]))  # the joint ids the samples refer to
+        return found
 
     def _ms(self, tick: str) -> int:
         """Milliseconds since the epoch of a tick; ValueError if it is no integer or out of range."""
