@@ -61,8 +61,12 @@ def _once(logdir: Path, store: Path) -> dict:
 
 @pytest.fixture(scope="module")
 def first(logs, tmp_path_factory) -> tuple[Path, dict]:
+    """The first run; its features segments are not compacted, so that a restart has several to
+    choose from (how many compaction leaves depends on the number of commits)."""
     store = tmp_path_factory.mktemp("first") / "store"
-    return store, _once(logs, store)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr("pmwatch.store.device.COMPACT_AFTER", 1 << 30)
+        return store, _once(logs, store)
 
 
 def test_a_restart_reports_what_the_first_run_did(logs, first, tmp_path):
@@ -184,6 +188,17 @@ def test_row_log_keeps_rows_in_order_whatever_way_they_came():
     log.extend(rows[8:])
     assert len(log) == 10 and log.rows() == rows and log.rows(9) == rows[9:] and log.rows(4) == rows[4:]
     assert table_rows(log.table()) == rows and log.rows(10) == []
+
+
+def test_a_row_log_of_many_small_tables_keeps_few_parts():
+    """A part per settled run, with nothing asking for the table in between (a --once backlog),
+    must not pile up thousands of small tables."""
+    rows = [{"detector": "d", "joint": 1, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(500)]
+    log = RowLog("intervals", "1")
+    for j in range(0, 500, 2):
+        log.add_table(rows_to_table("intervals", "1", rows[j : j + 2]))
+        assert len(log._parts) <= RowLog.MAX_PARTS
+    assert table_rows(log.table()) == rows
 
 
 def test_the_json_document_reads_back_as_it_was(first):

@@ -204,6 +204,7 @@ class RowLog:
         if table.num_rows:
             self._parts.append(table)
             self._rows += table.num_rows
+            self._bound()
 
     def _flush(self) -> None:
         self._load()
@@ -211,13 +212,19 @@ class RowLog:
             self._parts.append(rows_to_table(self.name, self.device, self._pending))
             self._rows += len(self._pending)
             self._pending = []
+            self._bound()
+
+    def _bound(self) -> None:
+        """Copy the parts into one table once there are more than ``MAX_PARTS``: each small table
+        has buffers and dictionaries of its own (a part per settled run grew a paper-scale run's
+        memory by some 45 MB when nothing asked for the table between commits)."""
+        if len(self._parts) > self.MAX_PARTS:
+            self._parts = [pa.concat_tables(self._parts).combine_chunks()]
 
     def table(self) -> pa.Table:
         """Every row, as one table of the schema (its parts as chunks: not copied into one at
         every call, which at paper scale copied 23 MB of settled anomalies at every commit)."""
         self._flush()
-        if len(self._parts) > self.MAX_PARTS:
-            self._parts = [pa.concat_tables(self._parts).combine_chunks()]
         if not self._parts:
             return SCHEMAS[self.name].empty_table()
         return pa.concat_tables(self._parts) if len(self._parts) > 1 else self._parts[0]
