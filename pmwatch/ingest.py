@@ -396,8 +396,10 @@ class DevicePipeline:
         """Before work that reads nothing (handing on, a commit): give the reading process the
         next chunks of the sensing stream it reads, to read meanwhile. In a commit, only once the
         checkpoint's view of the streams has been taken: nothing read ahead is used before."""
+        if not self.sensing.concurrent:
+            return  # a chunk handed over here would be read at once
         s = self._next(follower, SENSING, now)
-        if s is not None and self.sensing.concurrent and self.sensing.is_open(s.key) and not s.refused:
+        if s is not None and self.sensing.is_open(s.key) and not s.refused:
             self._hand_over(follower, s, chunk)
 
     def _use_sensing(self, s: Stream, parsed: Parsed) -> int:

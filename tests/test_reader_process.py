@@ -46,12 +46,15 @@ def logs(tmp_path_factory) -> Path:
     return out
 
 
-@pytest.fixture(scope="module")
-def here(logs, tmp_path_factory) -> tuple[dict, dict]:
+def _read_here(logs: Path, store: Path) -> tuple[dict, dict]:
     """Store content and verdicts of reading everything in this process."""
-    store = tmp_path_factory.mktemp("here") / "store"
     doc = run_once(logs, store, ingest__reader_process_bytes=0)
     return store_content(store), verdict_view(doc)
+
+
+@pytest.fixture(scope="module")
+def here(logs, tmp_path_factory) -> tuple[dict, dict]:
+    return _read_here(logs, tmp_path_factory.mktemp("here") / "store")
 
 
 def _process_run(logs: Path, store: Path, chunk: int, steps: list[tuple[int, str]]) -> Ingest:
@@ -122,9 +125,7 @@ def gz_logs(logs, tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def gz_here(gz_logs, tmp_path_factory) -> tuple[dict, dict]:
-    store = tmp_path_factory.mktemp("gz-here") / "store"
-    doc = run_once(gz_logs, store, ingest__reader_process_bytes=0)
-    return store_content(store), verdict_view(doc)
+    return _read_here(gz_logs, tmp_path_factory.mktemp("gz-here") / "store")
 
 
 class _Crash(Exception):
