@@ -120,9 +120,10 @@ class SensingDecoder:
                 joints = np.where(joint_tok >= 0, nums[first[i] + np.maximum(joint_tok, 0)], fixed_joint).astype(np.int64)
                 new.append((int(rows[i]), t, d, joints))
         for _, t, d, joints in sorted(new, key=lambda g: g[0]):  # new channels numbered in record order
-            known = self._channel_rows.get((templates[t].key, joints.tobytes()))
+            key = (templates[t].key, joints.tobytes())
+            known = self._channel_rows.get(key)
             if known is None:
-                known = self._channel_rows[templates[t].key, joints.tobytes()] = [
+                known = self._channel_rows[key] = [
                     self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)]
             parts[t][4][d] = known
         if len(parts) == 1:
