@@ -3,6 +3,7 @@ regions, committed offsets, after every chunk, on regular and irregular logs."""
 
 from __future__ import annotations
 
+import re
 from functools import partial
 
 import numpy as np
@@ -179,6 +180,27 @@ def _regular_value(t: int) -> bytes:
     joint, sensor = [(1, "angle"), (2, "current"), (0, "yaw")][t % 3]
     return (f"  <DataFrame><tickCount>{t // 3}</tickCount><deviceId>1</deviceId><jointId>{joint}</jointId>"
             f"<sensorId>{sensor}</sensorId><unit>rad</unit><sensingValue>{t % 17}.25</sensingValue></DataFrame>\n").encode()
+
+
+def _frame_without(t: int, dropped: str) -> bytes:
+    """A regular frame whose joints lack the attribute ``dropped`` ("": none): another layout."""
+    return re.sub(f' {dropped}="[^"]*"'.encode(), b"", _regular_frame(t)) if dropped else _regular_frame(t)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.lists(st.tuples(st.sampled_from(["", "current", "voltage"]), st.integers(1, 70)), min_size=1, max_size=12),
+       st.sampled_from([[1 << 20], [5000], [777, 4096]]))
+def test_runs_of_layouts_equal_expat(runs, sizes):
+    """Runs of records of a few layouts, long and short, in any order: read in bulk (runs of one
+    layout compared as one, the rest looked up record by record) exactly as expat reads them."""
+    t, records = 158986922868, []
+    for dropped, count in runs:
+        records += [_frame_without(t + i, dropped) for i in range(count)]
+        t += count
+    doc = HEAD + b"".join(records) + b"</SensingData>\n"
+    assert _read(doc, sizes, set(), True, 1 << 20) == _read(doc, sizes, set(), False, 1 << 20)
+    if sizes == [1 << 20] and len(records) > 20:
+        assert sum(len(b) for b in _blocks(doc)) >= len(records) // 2
 
 
 FRAME_CHANGES = [

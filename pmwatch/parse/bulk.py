@@ -7,7 +7,8 @@ attributes, the same white space, only the numbers change. :class:`BulkReader` l
 byte-level passes over a window (``bytes.translate``, numpy) and one Arrow string-to-number cast:
 
 1. delete every numeric character (``-.0-9``): the rest of each record must be the skeleton of a
-   known template, byte for byte, separator white space included;
+   known template, byte for byte, separator white space included (a run of records of one
+   template is compared with that skeleton repeated, in one comparison);
 2. find the runs of numeric characters: each must start exactly where the template has a number
    (its place in the skeleton plus the lengths of the numbers before it) and hold 1 to
    ``MAX_TOKEN`` characters, and no other run may come before the record's end;
@@ -45,6 +46,7 @@ _POWERS = 10.0 ** np.arange(1, 16)
 MAX_TEMPLATES = 64
 _MAX_GAP = 256  # at most this many records between two attempts (to learn, to read in bulk)
 _MAX_SKELETON = 8192
+_LONG_RUN = 16  # records of one template in a row worth comparing as one
 
 
 class Kind(IntEnum):
@@ -108,6 +110,7 @@ class BulkReader:
         self.max_record = max_record
         self.templates: list[Template] = []
         self._index: dict[bytes, int] = {}
+        self._repeat: tuple[int, bytes] = (-1, b"")  # the template of the last run of records: skeleton and end tag, repeated
         self.marker = b""  # the end tag of every template's record
         # per template, as arrays: skeleton size, separator size, numbers, and where its numbers
         # start in the concatenations _place and _kinds
@@ -153,7 +156,7 @@ class BulkReader:
         if sep.strip(_WHITE) or len(raw) > _MAX_SKELETON:
             return False
         key = sep + raw.translate(None, NUMERIC)[: -len(marker)]
-        if key in self._index:
+        if key in self._index or marker in key:  # (a record holding the end tag is never read in bulk)
             return False
         layout = self.layout_of(rec)
         if layout is None:
@@ -194,9 +197,8 @@ class BulkReader:
         if not self.known(data):
             return None
         # 1. the skeletons (the bytes after the last end tag are an incomplete record: not read)
-        tids = list(map(self._index.get, data.translate(None, NUMERIC).split(self.marker)[:-1]))
-        n = tids.index(None) if None in tids else len(tids)
-        tid = np.array(tids[:n], np.int64)
+        tid = self._templates_of(data.translate(None, NUMERIC))
+        n = len(tid)
         # 2. the runs of numeric characters, where the numbers must be
         flags = np.frombuffer(data.translate(_NUMERIC_FLAGS), np.bool_)
         edges = np.flatnonzero(flags[1:] ^ flags[:-1]) + 1  # starts and ends of runs, alternately
@@ -237,6 +239,46 @@ class BulkReader:
         if n == 0:
             return None
         return Block(self.templates, tid[:n], t_start[:n], numbers, base + int(start[0]), base + int(start[n - 1]), base + int(end[n - 1]))
+
+    def _templates_of(self, skeleton: bytes) -> np.ndarray:
+        """The template of each complete record of ``skeleton`` (the window's bytes without their
+        numbers) up to the first that has none. A file mostly repeats one layout: runs of
+        records of one template are found by comparing with that template repeated, and only
+        where layouts alternate is each record looked up."""
+        marker, pos, parts, short = self.marker, 0, [], 0
+        while True:
+            end = skeleton.find(marker, pos)
+            t = self._index.get(skeleton[pos:end]) if end >= 0 else None
+            if t is None:
+                break
+            whole = self.templates[t].key + marker
+            count = 1 + self._repeats(t, whole, skeleton, pos + len(whole))
+            parts.append(np.full(count, t, np.int64))
+            pos += count * len(whole)
+            short += count < _LONG_RUN
+            if short > 2 and 2 * short > len(parts) + 1:  # mostly alternating layouts: look up each of the rest
+                tids = list(map(self._index.get, skeleton[pos:].split(marker)[:-1]))
+                parts.append(np.array(tids[: tids.index(None) if None in tids else len(tids)], np.int64))
+                break
+        return np.concatenate(parts) if parts else np.zeros(0, np.int64)
+
+    def _repeats(self, t: int, whole: bytes, skeleton: bytes, pos: int) -> int:
+        """How many records of template ``t`` (``whole``: its skeleton and end tag) follow each
+        other in ``skeleton`` from ``pos``."""
+        size = len(whole)
+        most = (len(skeleton) - pos) // size
+        if most == 0 or not skeleton.startswith(whole, pos):
+            return 0
+        if self._repeat[0] != t or len(self._repeat[1]) < most * size:
+            self._repeat = t, whole * most
+        repeat = memoryview(self._repeat[1])
+        if skeleton.startswith(repeat[: most * size], pos):
+            return most
+        lo, hi = 1, most  # lo records match, hi do not
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            lo, hi = (mid, hi) if skeleton.startswith(repeat[: mid * size], pos) else (lo, mid)
+        return lo
 
     def _per_number(self, flat: np.ndarray, tid: np.ndarray, count: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """``flat`` (one entry per number of each template, concatenated) for every number of
