@@ -309,7 +309,7 @@ def read_exact(conn: Connection, size: int) -> bytes:
 
     ``Connection.recv_bytes`` asks for all of it at each read: every read allocates (and the
     kernel faults in) the whole size again, to keep the 1 MiB the pipe held, and then copies it
-    twice; for a 4 MiB chunk that was most of the reading process's system time."""
+    twice; for a chunk of a few MiB that was most of the reading process's system time."""
     parts, got = [], 0
     while got < size:
         part = os.read(conn.fileno(), min(size - got, PIPE_BYTES))
