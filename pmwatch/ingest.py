@@ -421,6 +421,10 @@ class DevicePipeline:
             self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
                                       f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)
         s.committed, s.damaged, s.finished = parsed.committed, parsed.broken, parsed.finished
+        if s.finished and not self.sensing.pending(s.key):
+            # a complete document: its reader (parser, templates, buffers) goes, as an
+            # operation file's does; the reading process kept every day's until it ended
+            self.sensing.release(s.key)
         self.indexer.advance(sensing_ended=self.sensing_ended())
         return parsed.size
 

@@ -203,6 +203,36 @@ def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_
     assert problems[0] == problems[1]
 
 
+@pytest.mark.parametrize("process", [False, True])
+@pytest.mark.parametrize("tail", ["\n", '  <Frame tick="1">junk</Frame>\n'])
+def test_a_complete_sensing_file_lets_its_reader_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail, process):
+    """A finished sensing document keeps no reader, here or in the reading process (it kept
+    every day's file's until it ended); bytes written after its end are read as after a restart."""
+    logs = tmp_path / "logs"
+    simulate(logs, SimOptions(seed=5, days=2, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(2, 2)))
+    first = sorted(logs.glob("SensingData-*.xml"))[0]
+    options = {"ingest__reader_process_bytes": 1 if process else 0}
+    going, restarted = make_ingest(logs, tmp_path / "going", **options), make_ingest(logs, tmp_path / "restarted", **options)
+    for ingest in (going, restarted):
+        ingest.scan()
+        ingest.pump()
+        ingest.commit()
+    assert not going.sensing.pending(going.pipelines["1"].streams[0].key)
+    assert all(not going.sensing.is_open(s.key) for s in going.pipelines["1"].streams if s.kind == "sensing")
+    restarted.close()
+    restarted = make_ingest(logs, tmp_path / "restarted", **options)
+    with open(first, "a") as fh:
+        fh.write(tail)
+    for ingest in (going, restarted):
+        ingest.scan()
+        ingest.pump()
+        ingest.commit()
+        ingest.close()
+    problems = [table(tmp_path / name, "problems").drop_columns(["device"]).to_pylist() for name in ("going", "restarted")]
+    assert content(tmp_path / "going") == content(tmp_path / "restarted")
+    assert problems[0] == problems[1]
+
+
 def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
     """A writer as fast as the reader must not keep one round going (its verdicts wait for the
     round's end): a step reads what each file held when the device's turn came (at most the

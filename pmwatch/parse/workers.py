@@ -55,6 +55,10 @@ class SensingReaders(Protocol):
 
     def take(self, key: str) -> Parsed: ...
 
+    def release(self, key: str) -> None:
+        """Forget the reader of ``key``, which has nothing in flight (its file is complete);
+        should the file grow after all, it is opened again from its committed offset."""
+
     def close(self) -> None: ...
 
 
@@ -70,6 +74,9 @@ class _Readers:
 
     def feed(self, key: str, data: bytes) -> Parsed:
         return self.readers[key].feed(data)
+
+    def release(self, key: str) -> None:
+        self.readers.pop(key, None)
 
 
 class InlineReaders:
@@ -96,6 +103,9 @@ class InlineReaders:
 
     def take(self, key: str) -> Parsed:
         return self._done[key].popleft()
+
+    def release(self, key: str) -> None:
+        self._readers.release(key)
 
     def close(self) -> None:
         self._readers = _Readers()
@@ -170,6 +180,10 @@ class ProcessReaders:
         while not self._done[key]:
             self._receive()
         return self._done[key].popleft()
+
+    def release(self, key: str) -> None:
+        self._send(("close", key))
+        self._open.discard(key)
 
     def close(self) -> None:
         """End the worker; what it still had in flight is dropped (its sends fail at once)."""
@@ -248,6 +262,9 @@ def serve(inbox: Connection, outbox: Connection) -> None:
         try:
             if message[0] == "open":
                 readers.open(*message[1:])
+                continue
+            if message[0] == "close":
+                readers.release(message[1])
                 continue
             answers.put(("ok", readers.feed(message[1], message[2])))
         except Exception:  # noqa: BLE001 - the parent raises it as ReaderLost and reads on itself
