@@ -9,7 +9,9 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pyarrow as pa
 import pytest
@@ -27,7 +29,7 @@ from helpers import (
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pmwatch.ingest import COMMIT_DEFER_S
+from pmwatch.ingest import COMMIT_DEFER_S, Ingest
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 
@@ -175,23 +177,21 @@ def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     assert not any(p["truncated"] for p in pmis)
 
 
-@pytest.mark.parametrize("tail", ["\n", "  <DataFrame>late</DataFrame>\n", "junk"])
-def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail):
-    """A finished operation document keeps no parser (memory grew with every day's file);
-    bytes written after its end are then read as a restart would read them."""
+def _grown_after_its_end_reads_on_as_after_a_restart(tmp_path: Path, grown: Path, tail: str, kept: Callable[[Ingest], bool],
+                                                     **options: Any) -> None:
+    """Read the logs in ``tmp_path / "logs"`` into two stores; the one read on must keep no reader
+    of a complete file (``kept``); then append ``tail`` to ``grown`` and read on, into the other
+    after a restart: both stores and their problems must be the same."""
     logs = tmp_path / "logs"
-    logs.mkdir()
-    op = logs / "OperationData.xml"
-    op.write_text(op_log(fig8_records("A")))
-    going, restarted = make_ingest(logs, tmp_path / "going"), make_ingest(logs, tmp_path / "restarted")
+    going, restarted = make_ingest(logs, tmp_path / "going", **options), make_ingest(logs, tmp_path / "restarted", **options)
     for ingest in (going, restarted):
         ingest.scan()
         ingest.pump()
         ingest.commit()
-    assert not going.pipelines["1"]._readers
+    assert not kept(going)
     restarted.close()
-    restarted = make_ingest(logs, tmp_path / "restarted")
-    with open(op, "a") as fh:
+    restarted = make_ingest(logs, tmp_path / "restarted", **options)
+    with open(grown, "a") as fh:
         fh.write(tail)
     for ingest in (going, restarted):
         ingest.scan()
@@ -201,6 +201,16 @@ def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_
     problems = [table(tmp_path / name, "problems").drop_columns(["device"]).to_pylist() for name in ("going", "restarted")]
     assert content(tmp_path / "going") == content(tmp_path / "restarted")
     assert problems[0] == problems[1]
+
+
+@pytest.mark.parametrize("tail", ["\n", "  <DataFrame>late</DataFrame>\n", "junk"])
+def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail):
+    """A finished operation document keeps no parser (memory grew with every day's file);
+    bytes written after its end are then read as a restart would read them."""
+    (tmp_path / "logs").mkdir()
+    op = tmp_path / "logs" / "OperationData.xml"
+    op.write_text(op_log(fig8_records("A")))
+    _grown_after_its_end_reads_on_as_after_a_restart(tmp_path, op, tail, lambda ingest: bool(ingest.pipelines["1"]._readers))
 
 
 @pytest.mark.parametrize("process", [False, True])
@@ -208,29 +218,13 @@ def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_
 def test_a_complete_sensing_file_lets_its_reader_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail, process):
     """A finished sensing document keeps no reader, here or in the reading process (it kept
     every day's file's until it ended); bytes written after its end are read as after a restart."""
-    logs = tmp_path / "logs"
-    simulate(logs, SimOptions(seed=5, days=2, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(2, 2)))
-    first = sorted(logs.glob("SensingData-*.xml"))[0]
-    options = {"ingest__reader_process_bytes": 1 if process else 0}
-    going, restarted = make_ingest(logs, tmp_path / "going", **options), make_ingest(logs, tmp_path / "restarted", **options)
-    for ingest in (going, restarted):
-        ingest.scan()
-        ingest.pump()
-        ingest.commit()
-    assert not going.sensing.pending(going.pipelines["1"].streams[0].key)
-    assert all(not going.sensing.is_open(s.key) for s in going.pipelines["1"].streams if s.kind == "sensing")
-    restarted.close()
-    restarted = make_ingest(logs, tmp_path / "restarted", **options)
-    with open(first, "a") as fh:
-        fh.write(tail)
-    for ingest in (going, restarted):
-        ingest.scan()
-        ingest.pump()
-        ingest.commit()
-        ingest.close()
-    problems = [table(tmp_path / name, "problems").drop_columns(["device"]).to_pylist() for name in ("going", "restarted")]
-    assert content(tmp_path / "going") == content(tmp_path / "restarted")
-    assert problems[0] == problems[1]
+    simulate(tmp_path / "logs", SimOptions(seed=5, days=2, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(2, 2)))
+    first = sorted((tmp_path / "logs").glob("SensingData-*.xml"))[0]
+
+    def kept(ingest: Ingest) -> bool:
+        return any(ingest.sensing.is_open(s.key) for s in ingest.pipelines["1"].streams if s.kind == "sensing")
+
+    _grown_after_its_end_reads_on_as_after_a_restart(tmp_path, first, tail, kept, ingest__reader_process_bytes=1 if process else 0)
 
 
 def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):

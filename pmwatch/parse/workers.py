@@ -299,7 +299,7 @@ def receive(conn: Connection) -> Any:
 
     Large arrays get memory mapped for them, not taken from the heap: a chunk's samples live
     until they are indexed and stored, beside long-lived small objects allocated meanwhile, and
-    in the heap they left it fragmented (16-day log: the main process's peak 300 → 250 MB)."""
+    in the heap they left it fragmented (16-day log: the main process's peak 289–313 → 247–250 MB)."""
     head, sizes = conn.recv()
     buffers = []
     for size in sizes:
@@ -326,7 +326,7 @@ def read_exact(conn: Connection, size: int) -> bytes:
 
     ``Connection.recv_bytes`` asks for all of it at each read: every read allocates (and the
     kernel faults in) the whole size again, to keep the 1 MiB the pipe held, and then copies it
-    twice; for a chunk of a few MiB that was most of the reading process's system time."""
+    twice (the reading process's page faults on the frame benchmark: 115 k with it, 95 k now)."""
     parts, got = [], 0
     while got < size:
         part = os.read(conn.fileno(), min(size - got, PIPE_BYTES))
