@@ -253,6 +253,11 @@ def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_her
     def spy(self):
         original(self)
         started.append(self)
+        # the fixture's backlog is small: on a slow machine it would all be read here before
+        # the second process had started, and nothing would be left for it to read
+        deadline = time.monotonic() + 60
+        while not self.ready() and time.monotonic() < deadline:
+            time.sleep(0.01)
 
     monkeypatch.setattr(ProcessReaders, "__init__", spy)
     store = tmp_path / "store"
