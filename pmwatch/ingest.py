@@ -381,16 +381,37 @@ class DevicePipeline:
         self._hand_over(follower, s, chunk)
         if not readers.pending(s.key):
             return 0
-        return self._use_sensing(s, readers.take(s.key))
+        return self._take(s)
 
     def _hand_over(self, follower: Follower, s: Stream, chunk: int) -> None:
-        """Hand the open reader of ``s`` chunks until it has its depth of them."""
+        """Hand the open reader of ``s`` chunks until it has its depth of them: of a plain file,
+        where to read them (the reading process reads them itself); of an archive, its bytes."""
         readers = self.sensing
         while not s.moved and readers.pending(s.key) < readers.depth:
-            data = follower.read(s, chunk)
-            if not data:
-                break
-            readers.submit(s.key, data)
+            if s.compressed:
+                data = follower.read(s, chunk)
+                if not data:
+                    break
+                readers.submit(s.key, data)
+            else:
+                lent = follower.lend(s, chunk)
+                if lent is None:
+                    break
+                readers.lend(s.key, *lent)
+
+    def _take(self, s: Stream) -> int:
+        """Use the oldest chunk in flight of ``s``; returns its bytes. If its file no longer held
+        the stream when it was read (a copy-truncate), it is dropped with the chunks after it, and
+        the stream is read again from its committed offset by a new reader (from the copy, once
+        a scan has found it: the next look at the file lets it go)."""
+        parsed = self.sensing.take(s.key)
+        if parsed is not None:
+            return self._use_sensing(s, parsed)
+        while self.sensing.pending(s.key):
+            self.sensing.take(s.key)
+        s.rewind()
+        s.moved = True
+        return 0
 
     def _read_ahead(self, follower: Follower, chunk: int, now: dict[str, int]) -> None:
         """Before work that reads nothing (handing on, a commit): give the reading process the
@@ -432,7 +453,7 @@ class DevicePipeline:
         """Use every sensing chunk still in flight (before a commit, or before readers change)."""
         for s in self.streams:
             while self.sensing.pending(s.key):
-                self._use_sensing(s, self.sensing.take(s.key))
+                self._take(s)
 
     def _count_read(self, size: int) -> None:
         self.read_bytes += size

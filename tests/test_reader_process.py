@@ -24,6 +24,8 @@ from pmwatch.parse.sensing_reader import SensingFile
 from pmwatch.parse.workers import InlineReaders, ProcessReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
+from pmwatch.tail.follower import Lent
+from pmwatch.tail.head import read_head
 
 HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n'
 
@@ -231,6 +233,46 @@ def _alive(pid: int) -> bool:
     except (FileNotFoundError, ProcessLookupError):
         return False
     return state != "Z"
+
+
+def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_longer_holds_it(logs, tmp_path):
+    """The reading process reads a lent chunk through a descriptor of its own: what it reads is
+    what the bytes handed over give; a file shorter than lent, or truncated and written again
+    (its first record another), gives None and the reader reads nothing of it."""
+    data = sorted(logs.glob("SensingData-*.xml"))[0].read_bytes()
+    head = read_head(data, "sensing")
+    path = tmp_path / "SensingData.xml"
+    path.write_bytes(data)
+    start = SensingFile(path.name, "1", None, 0, False, 10, 1 << 20, ())
+    cut = len(data) // 2
+
+    def lent(offset: int, size: int) -> Lent:
+        return Lent(offset, size, head.first_end, head.fingerprint)
+
+    here, there = InlineReaders(), ProcessReaders()
+    try:
+        for readers in (here, there):
+            readers.open("a", "1", start)
+            readers.open("b", "1", start)
+        here.submit("a", data[:cut])
+        here.submit("a", data[cut:])
+        with open(path, "rb") as fh:
+            there.lend("a", fh.fileno(), lent(0, cut))
+            there.lend("a", fh.fileno(), lent(cut, len(data) - cut))
+            there.lend("b", fh.fileno(), lent(cut, len(data)))  # beyond its end
+        for _ in range(2):
+            want, got = here.take("a"), there.take("a")
+            assert (got.size, got.records, got.committed, got.problems) == (want.size, want.records, want.committed, want.problems)
+            assert got.samples.t.tolist() == want.samples.t.tolist() and got.samples.val.tolist() == want.samples.val.tolist()
+        assert there.take("b") is None
+        with open(path, "r+b") as fh:
+            fh.write(data[: head.first_end - 3] + b"999")  # another first record, as a new file's
+            fh.flush()
+            there.lend("b", fh.fileno(), lent(0, cut))
+            assert there.take("b") is None
+        assert there.pending("a") == there.pending("b") == 0
+    finally:
+        there.close()
 
 
 def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):

@@ -12,16 +12,18 @@ import os
 import re
 import shutil
 import time
+from collections import defaultdict, deque
 from pathlib import Path
 
 import pytest
 from faultkit import differences, store_content
 from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
 
+from pmwatch.parse.workers import InlineReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.tail import follower as follower_module
-from pmwatch.tail.follower import Follower
+from pmwatch.tail.follower import Follower, Lent
 
 OP, SENSE = "OperationData.xml", "SensingData.xml"
 
@@ -271,6 +273,79 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
     finally:
         ingest.close()
     assert truncated and "late_sample" not in doc["problems"], doc["messages"]
+    clean = tmp_path / "clean"
+    clean.mkdir()
+    (clean / OP).write_bytes(op)
+    (clean / f"{SENSE}.1").write_bytes(sense[:cut])
+    (clean / SENSE).write_bytes(_header(sense) + sense[cut:])
+    run_once(clean, tmp_path / "cleanstore")
+    got, want = store_content(tmp_path / "store", without=("file",)), store_content(tmp_path / "cleanstore", without=("file",))
+    assert got == want, differences(got, want)
+
+
+class _ReadWhenTaken(InlineReaders):
+    """Readers that read a lent chunk only when it is taken, as the reading process may: well
+    after it was lent, through a file descriptor of their own."""
+
+    depth = 4
+    concurrent = True
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._lent: dict[str, deque[tuple[int, Lent]]] = defaultdict(deque)
+
+    def lend(self, key: str, fd: int, lent: Lent) -> None:
+        self._lent[key].append((os.dup(fd), lent))
+
+    def pending(self, key: str) -> int:
+        return len(self._lent[key]) + super().pending(key)
+
+    def take(self, key: str):
+        if not super().pending(key):
+            fd, lent = self._lent[key].popleft()
+            try:
+                super().lend(key, fd, lent)
+            finally:
+                os.close(fd)
+        return super().take(key)
+
+    def close(self) -> None:
+        for fd, _ in (lent for queue in self._lent.values() for lent in queue):
+            os.close(fd)
+        self._lent.clear()
+        super().close()
+
+
+def test_chunks_read_after_a_copy_truncate_are_dropped_and_the_copy_read_on(day, tmp_path):
+    """Chunks lent to the reading process are read when it comes to them. If logrotate has
+    copied and truncated the file meanwhile, and the writer has filled it again, what they hold
+    is the middle of the new file: they are dropped, and the stream goes on in the copy from its
+    last record used (without the check, the new file's records come in twice)."""
+    op, sense = _pair(day)
+    cut = _split_by_time(op, sense, 0.5)[1]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / OP).write_bytes(op)
+    (logs / SENSE).write_bytes(sense[:cut])
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=1 << 15)
+    readers = _ReadWhenTaken()
+    try:
+        ingest.scan()
+        ingest._read_sensing_with(readers)
+        ingest.pump(budget=cut // 3)
+        assert any(readers._lent.values()), "no chunk was left in flight"
+        shutil.copy(logs / SENSE, logs / f"{SENSE}.1")
+        with open(logs / SENSE, "r+b") as f:
+            f.truncate(0)
+            f.write(_header(sense) + sense[cut:])
+        for _ in range(3):
+            ingest.scan()
+            ingest.pump()
+        ingest.commit()
+        doc = device_doc(summary(ingest))
+    finally:
+        ingest.close()
+    assert "late_sample" not in doc["problems"], doc["messages"]
     clean = tmp_path / "clean"
     clean.mkdir()
     (clean / OP).write_bytes(op)

@@ -7,11 +7,15 @@ so the second chunk is read while the first is indexed. :class:`InlineReaders` r
 when it is handed over, in this process. Both answer the same chunks with the same
 :class:`Parsed` results in the same order; only when the work is done differs.
 
-Chunks go to the worker over one pipe and results come back over another; threads in the worker
-take chunks off the one and put results on the other, so neither side ever waits on a full pipe
-while the other waits on it, and the worker reads on while a result waits for its turn. The worker ends when the pipe closes (this process exited or was killed).
-If it fails, :class:`ReaderLost` is raised before anything of the lost chunks was used: the
-caller reads them again from its committed offsets, in this process.
+Requests go to the worker over a Unix socket and results come back over a pipe; threads in the
+worker take requests off the one and put results on the other, so neither side ever waits on a
+full pipe while the other waits on it, and the worker reads on while a result waits for its turn.
+A chunk of a plain file is not sent: its file descriptor is (``SCM_RIGHTS``), with what to read
+(:class:`~pmwatch.tail.follower.Lent`), and the worker reads it itself (on the frame benchmark
+this process's reads and pipe writes took 0.3 s of its 3.9 s). The worker ends when the socket
+closes (this process exited or was killed). If it fails, :class:`ReaderLost` is raised before
+anything of the lost chunks was used: the caller reads them again from its committed offsets,
+in this process.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import os
 import pickle
 import queue
 import site
+import socket
 import subprocess
 import sys
 import threading
@@ -33,6 +38,7 @@ from typing import Any, Protocol
 from pmwatch import arrow_without_pandas
 from pmwatch.channels import Channels
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
+from pmwatch.tail.follower import Lent
 
 
 class ReaderLost(Exception):
@@ -51,9 +57,13 @@ class SensingReaders(Protocol):
 
     def submit(self, key: str, data: bytes) -> None: ...
 
+    def lend(self, key: str, fd: int, lent: Lent) -> None:
+        """Have the reader of ``key`` read ``lent`` of the file open as ``fd`` itself; if the file
+        no longer holds it by then (:meth:`Lent.read`), the result is None and nothing is read."""
+
     def pending(self, key: str) -> int: ...
 
-    def take(self, key: str) -> Parsed: ...
+    def take(self, key: str) -> Parsed | None: ...
 
     def release(self, key: str) -> None:
         """Forget the reader of ``key``, which has nothing in flight (its file is complete);
@@ -72,8 +82,8 @@ class _Readers:
     def open(self, key: str, device: str, start: SensingFile) -> None:
         self.readers[key] = SensingReader(start, self.channels.setdefault(device, Channels()))
 
-    def feed(self, key: str, data: bytes) -> Parsed:
-        return self.readers[key].feed(data)
+    def feed(self, key: str, data: bytes | None) -> Parsed | None:
+        return self.readers[key].feed(data) if data is not None else None
 
     def release(self, key: str) -> None:
         self.readers.pop(key, None)
@@ -87,7 +97,7 @@ class InlineReaders:
 
     def __init__(self) -> None:
         self._readers = _Readers()
-        self._done: dict[str, deque[Parsed]] = defaultdict(deque)
+        self._done: dict[str, deque[Parsed | None]] = defaultdict(deque)
 
     def open(self, key: str, device: str, start: SensingFile) -> None:
         self._readers.open(key, device, start)
@@ -98,10 +108,13 @@ class InlineReaders:
     def submit(self, key: str, data: bytes) -> None:
         self._done[key].append(self._readers.feed(key, data))
 
+    def lend(self, key: str, fd: int, lent: Lent) -> None:
+        self._done[key].append(self._readers.feed(key, _read(lent, fd)))
+
     def pending(self, key: str) -> int:
         return len(self._done[key])
 
-    def take(self, key: str) -> Parsed:
+    def take(self, key: str) -> Parsed | None:
         return self._done[key].popleft()
 
     def release(self, key: str) -> None:
@@ -127,25 +140,27 @@ class ProcessReaders:
     concurrent = True
 
     def __init__(self) -> None:
-        inbox, requests = os.pipe()
+        requests, inbox = socket.socketpair()
         results, outbox = os.pipe()
-        for fd in (requests, outbox):
-            _widen(fd)
+        _widen(outbox)
         try:
-            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox), str(outbox)], pass_fds=(inbox, outbox),
-                                             stdin=subprocess.DEVNULL, env=_same_pmwatch(), start_new_session=True)  # Ctrl-C is the parent's
+            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox.fileno()), str(outbox)],
+                                             pass_fds=(inbox.fileno(), outbox), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
+                                             start_new_session=True)  # Ctrl-C is the parent's
         except OSError:
-            for fd in (inbox, requests, results, outbox):
-                os.close(fd)
+            requests.close()
+            os.close(results)
             raise
-        os.close(inbox)
-        os.close(outbox)
-        self._requests, self._results = Connection(requests, readable=False), Connection(results, writable=False)
+        finally:
+            inbox.close()
+            os.close(outbox)
+        self._socket = requests  # file descriptors go this way; the messages beside them over:
+        self._requests, self._results = Connection(os.dup(requests.fileno()), readable=False), Connection(results, writable=False)
         self._ready = False  # the worker said it has started
         self._open: set[str] = set()
         self._sent: deque[str] = deque()  # keys of the chunks sent, oldest first
         self._in_flight: dict[str, int] = defaultdict(int)
-        self._done: dict[str, deque[Parsed]] = defaultdict(deque)
+        self._done: dict[str, deque[Parsed | None]] = defaultdict(deque)
 
     @property
     def pid(self) -> int:
@@ -173,10 +188,19 @@ class ProcessReaders:
         self._sent.append(key)
         self._in_flight[key] += 1
 
+    def lend(self, key: str, fd: int, lent: Lent) -> None:
+        self._send(("read", key, lent))
+        try:
+            socket.send_fds(self._socket, [b"f"], [fd])  # the worker gets a descriptor of its own
+        except OSError as exc:
+            raise self._lost("stopped") from exc
+        self._sent.append(key)
+        self._in_flight[key] += 1
+
     def pending(self, key: str) -> int:
         return self._in_flight[key] + len(self._done[key])
 
-    def take(self, key: str) -> Parsed:
+    def take(self, key: str) -> Parsed | None:
         while not self._done[key]:
             self._receive()
         return self._done[key].popleft()
@@ -188,6 +212,7 @@ class ProcessReaders:
     def close(self) -> None:
         """End the worker; what it still had in flight is dropped (its sends fail at once)."""
         self._requests.close()
+        self._socket.close()
         self._results.close()
         try:
             self._process.wait(timeout=5)
@@ -246,8 +271,9 @@ def _same_pmwatch() -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
 
 
-def serve(inbox: Connection, outbox: Connection) -> None:
-    """The worker: answer every chunk with its :class:`Parsed`, until ``inbox`` closes.
+def serve(inbox: socket.socket, outbox: Connection) -> None:
+    """The worker: answer every chunk with its :class:`Parsed` (None: its file no longer held
+    what was lent), until ``inbox`` closes.
 
     A thread takes requests off ``inbox`` and another sends results: a result waits in the pipe
     until the parent takes it, and meanwhile the next chunks are read."""
@@ -337,18 +363,37 @@ def read_exact(conn: Connection, size: int) -> bytes:
     return b"".join(parts)
 
 
+def _read(lent: Lent, fd: int) -> bytes | None:
+    """:meth:`Lent.read`; a file that cannot be read no longer holds the bytes either."""
+    try:
+        return lent.read(fd)
+    except OSError:
+        return None
+
+
 def _main(argv: list[str]) -> None:
     arrow_without_pandas.install()
-    serve(Connection(int(argv[0]), writable=False), Connection(int(argv[1]), readable=False))
+    inbox = socket.socket(fileno=int(argv[0]))
+    serve(inbox, Connection(int(argv[1]), readable=False))
 
 
-def _take_requests(inbox: Connection, arrived: queue.SimpleQueue) -> None:
-    """Move requests (a feed's bytes follow it) from the pipe to the worker's queue."""
+def _take_requests(inbox: socket.socket, arrived: queue.SimpleQueue) -> None:
+    """Move requests from the socket to the worker's queue: a feed's bytes follow it, and a
+    read's file descriptor, whose bytes are read here (meanwhile the chunk before is parsed)."""
+    messages = Connection(os.dup(inbox.fileno()), writable=False)
     try:
         while True:
-            message = inbox.recv()
+            message = messages.recv()
             if message[0] == "feed":
-                message = ("feed", message[1], read_exact(inbox, message[2]))
+                message = ("feed", message[1], read_exact(messages, message[2]))
+            elif message[0] == "read":
+                _, fds, _, _ = socket.recv_fds(inbox, 1, 1)
+                if not fds:
+                    raise EOFError  # the parent has gone
+                try:
+                    message = ("feed", message[1], _read(message[2], fds[0]))
+                finally:
+                    os.close(fds[0])
             arrived.put(message)
     except (EOFError, OSError):
         arrived.put(None)

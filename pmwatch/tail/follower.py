@@ -32,6 +32,37 @@ SNAPSHOT_TRIES = 8  # listings of LOGDIR tried for one consistent view (see Foll
 COMPARE_WINDOWS = 8  # windows of TAIL_BYTES compared to tell a copy from a file that starts alike
 
 
+def starts_with(fd: int, first_end: int, fingerprint: str) -> bool:
+    """Does the file open as ``fd`` start with the record of this length and fingerprint?"""
+    prefix = os.pread(fd, first_end, 0)
+    return len(prefix) == first_end and hashlib.sha256(prefix).hexdigest() == fingerprint
+
+
+@dataclass(frozen=True, slots=True)
+class Lent:
+    """Bytes of a stream's plain file lent to a reader, to read itself (:meth:`Follower.lend`)."""
+
+    offset: int
+    size: int
+    first_end: int  # the stream's first record, which the file must still start with
+    fingerprint: str
+
+    def read(self, fd: int) -> bytes | None:
+        """The bytes, read through ``fd`` (the file lent or a duplicate of its descriptor), or
+        None if the file no longer held them: it is shorter, or it no longer starts with the
+        stream's first record after reading (truncated and written again: they are another
+        file's). Raises ``OSError`` if the file cannot be read."""
+        data = os.pread(fd, self.size, self.offset)
+        while 0 < len(data) < self.size:  # a regular file gives them in one read, unless interrupted
+            more = os.pread(fd, self.size - len(data), self.offset + len(data))
+            if not more:
+                break
+            data += more
+        if len(data) != self.size or not starts_with(fd, self.first_end, self.fingerprint):
+            return None
+        return data
+
+
 @dataclass
 class Stream:
     """One logical log file (see the module docstring)."""
@@ -344,8 +375,7 @@ class Follower:
     @staticmethod
     def _holds(s: Stream, fh: IO[bytes]) -> bool:
         """Does the file open as ``fh`` still start with ``s``'s first record?"""
-        prefix = os.pread(fh.fileno(), s.first_end, 0)
-        return len(prefix) == s.first_end and hashlib.sha256(prefix).hexdigest() == s.fingerprint
+        return starts_with(fh.fileno(), s.first_end, s.fingerprint)
 
     # --- reading ------------------------------------------------------------------------------
     def _open(self, s: Stream) -> IO[bytes] | None:
@@ -368,11 +398,7 @@ class Follower:
         A plain file is checked before and after reading to still start with the stream's first
         record: a file truncated and rewritten (copy-truncate) is never read from the middle.
         """
-        if not s.readable:
-            return b""
-        if not s.attached and s.fh is None:
-            return b""
-        fh = self._open(s)
+        fh = self._readable(s)
         if fh is None:
             return b""
         try:
@@ -387,18 +413,58 @@ class Follower:
         except (OSError, EOFError, zlib.error, gzip.BadGzipFile):
             data = b""
         if data:
-            s.read_pos += len(data)
-            s.last_growth = time.monotonic()
-            s.recent += data[-2 * TAIL_BYTES :]
-            del s.recent[: max(0, len(s.recent) - 2 * TAIL_BYTES)]
-        elif s.compressed:
+            self._advance(s, len(data), data)
+        else:
+            self._nothing_new(s)
+        return data
+
+    def lend(self, s: Stream, max_bytes: int) -> tuple[int, Lent] | None:
+        """Up to ``max_bytes`` new bytes of the plain file of ``s``, for a reader to read itself
+        (in another process, later): the file's descriptor and what to read, or None when there
+        are none. They count as read from now on: the file is checked to hold the stream before,
+        and :meth:`Lent.read` checks it after, as :meth:`read` does; whoever reads a lent chunk
+        that was None reads the stream again from its committed offset."""
+        fh = self._readable(s)
+        if fh is None:
+            return None
+        at = s.read_pos
+        try:
+            if not self._intact(s, fh):
+                return None
+            size = min(max_bytes, os.fstat(fh.fileno()).st_size - at)
+            keep = min(size, 2 * TAIL_BYTES)
+            tail = os.pread(fh.fileno(), keep, at + size - keep) if size > 0 else b""
+        except OSError:
+            size, keep, tail = 0, 0, b""
+        if size <= 0 or len(tail) != keep:  # nothing new, or it shrank meanwhile
+            self._nothing_new(s)
+            return None
+        self._advance(s, size, tail)
+        return fh.fileno(), Lent(at, size, s.first_end, s.fingerprint)
+
+    def _readable(self, s: Stream) -> IO[bytes] | None:
+        """The open file of ``s``, if it may have bytes to read."""
+        if not s.readable or (not s.attached and s.fh is None):
+            return None
+        return self._open(s)
+
+    def _advance(self, s: Stream, size: int, tail: bytes) -> None:
+        """``size`` bytes were read from the read position; ``tail`` holds (at least) their last
+        ``2 × TAIL_BYTES``, kept to hash the bytes before a committed offset (:meth:`seal`)."""
+        s.read_pos += size
+        s.last_growth = time.monotonic()
+        s.recent += tail[-2 * TAIL_BYTES :]
+        del s.recent[: max(0, len(s.recent) - 2 * TAIL_BYTES)]
+
+    def _nothing_new(self, s: Stream) -> None:
+        """A read found nothing: an archive or a vanished file is at its end, an idle file closes."""
+        if s.compressed:
             s.close()
             s.finished = True  # an archive does not grow
         elif not s.attached:
             s.close()  # vanished and read to its end
         elif time.monotonic() - s.last_growth > self.close_inactive_s:
             s.close()
-        return data
 
     def _intact(self, s: Stream, fh: IO[bytes]) -> bool:
         """Does the file still hold this stream? If not, let it go (a scan finds where it went)."""
