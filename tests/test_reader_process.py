@@ -6,6 +6,7 @@ import gzip
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -13,6 +14,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 import pytest
 from faultkit import differences, store_content, verdict_view
 from helpers import make_ingest, run_once
@@ -20,8 +22,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pmwatch.ingest import Ingest
+from pmwatch.parse import workers
 from pmwatch.parse.sensing_reader import SensingFile
-from pmwatch.parse.workers import InlineReaders, ProcessReaders
+from pmwatch.parse.workers import Channel, InlineReaders, ProcessReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.tail.follower import Lent
@@ -273,6 +276,30 @@ def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_lo
         assert there.pending("a") == there.pending("b") == 0
     finally:
         there.close()
+
+
+@pytest.mark.parametrize("shared", [True, False] if workers.SHARED else [False])
+def test_results_cross_with_their_large_arrays_in_memory_of_their_own(monkeypatch, shared):
+    """In shared memory (Linux) or through the socket: the same arrays, writable, and no
+    descriptor left open once they are gone."""
+    monkeypatch.setattr(workers, "SHARED", shared)
+    fds = len(os.listdir("/proc/self/fd")) if os.path.isdir("/proc/self/fd") else None
+    a, b = socket.socketpair()
+    sender, receiver = Channel(a), Channel(b)
+    big, small = np.arange(100_000, dtype=np.float64), np.arange(10, dtype=np.int32)
+    thread = threading.Thread(target=sender.deliver, args=(("ok", {"big": big, "small": small, "text": "x"}),))
+    thread.start()
+    status, got = receiver.receive()
+    thread.join()
+    sender.close()
+    receiver.close()
+    assert status == "ok" and got["text"] == "x"
+    assert np.array_equal(got["big"], big) and np.array_equal(got["small"], small)
+    assert got["big"].flags.writeable and got["small"].flags.writeable
+    got["big"][0] = -1.0
+    del got
+    if fds is not None:
+        assert len(os.listdir("/proc/self/fd")) == fds
 
 
 def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):

@@ -7,15 +7,20 @@ so the second chunk is read while the first is indexed. :class:`InlineReaders` r
 when it is handed over, in this process. Both answer the same chunks with the same
 :class:`Parsed` results in the same order; only when the work is done differs.
 
-Requests go to the worker over a Unix socket and results come back over a pipe; threads in the
-worker take requests off the one and put results on the other, so neither side ever waits on a
-full pipe while the other waits on it, and the worker reads on while a result waits for its turn.
-A chunk of a plain file is not sent: its file descriptor is (``SCM_RIGHTS``), with what to read
-(:class:`~pmwatch.tail.follower.Lent`), and the worker reads it itself (on the frame benchmark
-this process's reads and pipe writes took 0.3 s of its 3.9 s). The worker ends when the socket
-closes (this process exited or was killed). If it fails, :class:`ReaderLost` is raised before
-anything of the lost chunks was used: the caller reads them again from its committed offsets,
-in this process.
+Requests go to the worker over one Unix socket and results come back over another; threads in
+the worker take requests off the one and put results on the other, so neither side ever waits on
+a full socket while the other waits on it, and the worker reads on while a result waits for its
+turn. What is large does not go through them (on the frame benchmark the main process spent
+0.3 s of its 3.9 s writing chunks and 0.3 s reading results):
+
+- a chunk of a plain file is not sent: its file descriptor is (``SCM_RIGHTS``), with what to read
+  (:class:`~pmwatch.tail.follower.Lent`), and the worker reads it itself;
+- a result's large arrays are copied into shared memory (``memfd``, on Linux), whose descriptors
+  are passed, and mapped here.
+
+The worker ends when its sockets close (this process exited or was killed). If it fails,
+:class:`ReaderLost` is raised before anything of the lost chunks was used: the caller reads them
+again from its committed offsets, in this process.
 """
 
 from __future__ import annotations
@@ -125,8 +130,12 @@ class InlineReaders:
         self._done.clear()
 
 
-PIPE_BYTES = 1 << 20
+READ_BYTES = 1 << 20  # bytes taken off a socket at a time
 MAPPED_BYTES = 1 << 16  # arrays received from the reading process in memory of their own from this size
+SHARED = hasattr(os, "memfd_create")  # such arrays cross in shared memory (Linux), not through the socket
+#: Python's mmap keeps a descriptor of the file it maps until 3.13 lets it not (paper-scale log:
+#: at most about 35 open at a time, one per array alive)
+_UNTRACKED = {"trackfd": False} if sys.version_info >= (3, 13) else {}
 
 
 class ProcessReaders:
@@ -141,21 +150,19 @@ class ProcessReaders:
 
     def __init__(self) -> None:
         requests, inbox = socket.socketpair()
-        results, outbox = os.pipe()
-        _widen(outbox)
+        results, outbox = socket.socketpair()
         try:
-            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox.fileno()), str(outbox)],
-                                             pass_fds=(inbox.fileno(), outbox), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
+            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox.fileno()), str(outbox.fileno())],
+                                             pass_fds=(inbox.fileno(), outbox.fileno()), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
                                              start_new_session=True)  # Ctrl-C is the parent's
         except OSError:
             requests.close()
-            os.close(results)
+            results.close()
             raise
         finally:
             inbox.close()
-            os.close(outbox)
-        self._socket = requests  # file descriptors go this way; the messages beside them over:
-        self._requests, self._results = Connection(os.dup(requests.fileno()), readable=False), Connection(results, writable=False)
+            outbox.close()
+        self._requests, self._results = Channel(requests), Channel(results)
         self._ready = False  # the worker said it has started
         self._open: set[str] = set()
         self._sent: deque[str] = deque()  # keys of the chunks sent, oldest first
@@ -182,7 +189,7 @@ class ProcessReaders:
     def submit(self, key: str, data: bytes) -> None:
         self._send(("feed", key, len(data)))
         try:
-            write_exact(self._requests, data)
+            self._requests.write(data)
         except OSError as exc:
             raise self._lost("stopped") from exc
         self._sent.append(key)
@@ -191,7 +198,7 @@ class ProcessReaders:
     def lend(self, key: str, fd: int, lent: Lent) -> None:
         self._send(("read", key, lent))
         try:
-            socket.send_fds(self._socket, [b"f"], [fd])  # the worker gets a descriptor of its own
+            self._requests.send_fds([fd])  # the worker gets a descriptor of its own
         except OSError as exc:
             raise self._lost("stopped") from exc
         self._sent.append(key)
@@ -212,7 +219,6 @@ class ProcessReaders:
     def close(self) -> None:
         """End the worker; what it still had in flight is dropped (its sends fail at once)."""
         self._requests.close()
-        self._socket.close()
         self._results.close()
         try:
             self._process.wait(timeout=5)
@@ -228,7 +234,7 @@ class ProcessReaders:
 
     def _receive(self) -> None:
         try:
-            status, value = receive(self._results)
+            status, value = self._results.receive()
         except (EOFError, OSError):
             raise self._lost("stopped") from None
         if status == "ready":
@@ -248,17 +254,6 @@ class ProcessReaders:
         return ReaderLost(f"the reading process {what}" + (f" (exit status {code})" if code is not None else ""))
 
 
-def _widen(fd: int) -> None:
-    """Let a pipe hold 1 MiB (Linux; 64 KiB by default): a chunk of a few MB then crosses in a
-    few writes instead of sixty, each a switch between the processes."""
-    try:
-        import fcntl
-
-        fcntl.fcntl(fd, fcntl.F_SETPIPE_SZ, PIPE_BYTES)
-    except (ImportError, AttributeError, OSError):  # not Linux, or above the system's pipe-max-size
-        pass
-
-
 def _same_pmwatch() -> dict[str, str]:
     """The environment of the worker: it imports this very pmwatch, wherever that came from (a
     checkout is put first on its path; an installed one is found where it is installed, and its
@@ -271,11 +266,11 @@ def _same_pmwatch() -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
 
 
-def serve(inbox: socket.socket, outbox: Connection) -> None:
+def serve(inbox: Channel, outbox: Channel) -> None:
     """The worker: answer every chunk with its :class:`Parsed` (None: its file no longer held
     what was lent), until ``inbox`` closes.
 
-    A thread takes requests off ``inbox`` and another sends results: a result waits in the pipe
+    A thread takes requests off ``inbox`` and another sends results: a result waits in the socket
     until the parent takes it, and meanwhile the next chunks are read."""
     arrived: queue.SimpleQueue = queue.SimpleQueue()
     answers: queue.SimpleQueue = queue.SimpleQueue()
@@ -299,68 +294,132 @@ def serve(inbox: socket.socket, outbox: Connection) -> None:
     sender.join()
 
 
-def _send_answers(outbox: Connection, answers: queue.SimpleQueue) -> None:
+def _send_answers(outbox: Channel, answers: queue.SimpleQueue) -> None:
     """Send the worker's answers in order, until None (or the parent has gone)."""
     try:
         while (answer := answers.get()) is not None:
-            send(outbox, answer)
+            outbox.deliver(answer)
     except OSError:
         return
     outbox.close()
 
 
-def send(conn: Connection, obj: object) -> None:
-    """Send ``obj`` with its arrays' memory out of band (pickle protocol 5): written to the pipe
-    as it is, not copied into the pickle first."""
-    buffers: list[pickle.PickleBuffer] = []
-    head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
-    raw = [b.raw() for b in buffers]
-    conn.send((head, [r.nbytes for r in raw]))
-    for r in raw:
-        write_exact(conn, r)
+class Channel:
+    """One end of a Unix socket between the two processes: pickled messages (framed as by
+    ``multiprocessing``), raw bytes after a message that gave their size, file descriptors."""
 
+    def __init__(self, sock: socket.socket) -> None:
+        self.socket = sock
+        self._messages = Connection(os.dup(sock.fileno()))
 
-def receive(conn: Connection) -> Any:
-    """What :func:`send` sent, its arrays in memory of their own (writable, not copied again).
+    def send(self, message: object) -> None:
+        self._messages.send(message)
 
-    Large arrays get memory mapped for them, not taken from the heap: a chunk's samples live
-    until they are indexed and stored, beside long-lived small objects allocated meanwhile, and
-    in the heap they left it fragmented (16-day log: the main process's peak 289–313 → 247–250 MB)."""
-    head, sizes = conn.recv()
-    buffers = []
-    for size in sizes:
-        buffer = mmap.mmap(-1, size) if size >= MAPPED_BYTES else bytearray(size)
-        view, got = memoryview(buffer), 0
-        while got < size:  # straight into the array's memory (recv_bytes_into copies it twice)
-            n = os.readv(conn.fileno(), [view[got:]])
-            if not n:
+    def recv(self) -> Any:
+        return self._messages.recv()
+
+    def poll(self) -> bool:
+        return self._messages.poll()
+
+    def write(self, data: bytes | memoryview) -> None:
+        """Write ``data`` as it is, with no frame: the message before it gave its size."""
+        view = memoryview(data).cast("B")
+        while view:
+            view = view[os.write(self.socket.fileno(), view) :]
+
+    def read(self, size: int) -> bytes:
+        """The ``size`` bytes :meth:`write` wrote, taken off the socket ``READ_BYTES`` at a time.
+
+        ``Connection.recv_bytes`` asks for all of it at each read: every read allocates (and the
+        kernel faults in) the whole size again, and then copies it twice (the reading process's
+        page faults on the frame benchmark: 115 k with it, 95 k without)."""
+        parts, got = [], 0
+        while got < size:
+            part = os.read(self.socket.fileno(), min(size - got, READ_BYTES))
+            if not part:
                 raise EOFError
-            got += n
-        buffers.append(buffer)
-    return pickle.loads(head, buffers=buffers)
+            parts.append(part)
+            got += len(part)
+        return b"".join(parts)
 
+    def send_fds(self, fds: list[int]) -> None:
+        """Pass ``fds`` (the other process gets descriptors of its own, open on the same files)."""
+        socket.send_fds(self.socket, [b"f"], fds)
 
-def write_exact(conn: Connection, data: bytes | memoryview) -> None:
-    """Write ``data`` to the pipe as it is, with no frame: the message before it gave its size."""
-    view = memoryview(data).cast("B")
-    while view:
-        view = view[os.write(conn.fileno(), view) :]
-
-
-def read_exact(conn: Connection, size: int) -> bytes:
-    """The ``size`` bytes :func:`write_exact` wrote, read a pipe's capacity at a time.
-
-    ``Connection.recv_bytes`` asks for all of it at each read: every read allocates (and the
-    kernel faults in) the whole size again, to keep the 1 MiB the pipe held, and then copies it
-    twice (the reading process's page faults on the frame benchmark: 115 k with it, 95 k now)."""
-    parts, got = [], 0
-    while got < size:
-        part = os.read(conn.fileno(), min(size - got, PIPE_BYTES))
-        if not part:
+    def recv_fds(self, n: int) -> list[int]:
+        """The ``n`` descriptors :meth:`send_fds` passed."""
+        _, fds, _, _ = socket.recv_fds(self.socket, 1, n)
+        if len(fds) != n:  # the other process has gone
+            for fd in fds:
+                os.close(fd)
             raise EOFError
-        parts.append(part)
-        got += len(part)
-    return b"".join(parts)
+        return fds
+
+    def deliver(self, obj: object) -> None:
+        """Send ``obj`` with its arrays' memory out of band (pickle protocol 5), not copied into
+        the pickle: each array of ``MAPPED_BYTES`` or more is copied into shared memory whose
+        descriptor is passed (where there is none, it is written to the socket as it is)."""
+        buffers: list[pickle.PickleBuffer] = []
+        head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
+        raw = [b.raw() for b in buffers]
+        shared = [SHARED and r.nbytes >= MAPPED_BYTES for r in raw]
+        fds = [_shared_copy(r) for r, apart in zip(raw, shared) if apart]
+        try:
+            self.send((head, [r.nbytes for r in raw], shared))
+            if fds:
+                self.send_fds(fds)
+        finally:
+            for fd in fds:
+                os.close(fd)
+        for r, apart in zip(raw, shared):
+            if not apart:
+                self.write(r)
+
+    def receive(self) -> Any:
+        """What :meth:`deliver` sent, its arrays in memory of their own (writable, not copied again).
+
+        Large arrays are memory mapped, not taken from the heap: a chunk's samples live until
+        they are indexed and stored, beside long-lived small objects allocated meanwhile, and in
+        the heap they left it fragmented (16-day log: the main process's peak 289–313 → 247–250 MB).
+        Mapped from shared memory they are not copied at all: on the frame benchmark, 227 MB of
+        samples, whose copying out of a pipe cost this process 0.3 s."""
+        head, sizes, shared = self.recv()
+        fds = iter(self.recv_fds(sum(shared)) if any(shared) else [])
+        buffers = []
+        for size, apart in zip(sizes, shared):
+            if apart:
+                fd = next(fds)
+                try:
+                    buffers.append(mmap.mmap(fd, size, flags=mmap.MAP_SHARED | getattr(mmap, "MAP_POPULATE", 0), **_UNTRACKED))
+                finally:
+                    os.close(fd)
+                continue
+            buffer = mmap.mmap(-1, size) if size >= MAPPED_BYTES else bytearray(size)
+            view, got = memoryview(buffer), 0
+            while got < size:  # straight into the array's memory (recv_bytes_into copies it twice)
+                n = os.readv(self.socket.fileno(), [view[got:]])
+                if not n:
+                    raise EOFError
+                got += n
+            buffers.append(buffer)
+        return pickle.loads(head, buffers=buffers)
+
+    def close(self) -> None:
+        self._messages.close()
+        self.socket.close()
+
+
+def _shared_copy(data: pickle.PickleBuffer | memoryview) -> int:
+    """A descriptor of new shared memory (``memfd``) holding a copy of ``data``."""
+    fd = os.memfd_create("pmwatch-samples", os.MFD_CLOEXEC)
+    try:
+        view = memoryview(data).cast("B")
+        while view:
+            view = view[os.write(fd, view) :]
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
 
 
 def _read(lent: Lent, fd: int) -> bytes | None:
@@ -373,27 +432,23 @@ def _read(lent: Lent, fd: int) -> bytes | None:
 
 def _main(argv: list[str]) -> None:
     arrow_without_pandas.install()
-    inbox = socket.socket(fileno=int(argv[0]))
-    serve(inbox, Connection(int(argv[1]), readable=False))
+    serve(Channel(socket.socket(fileno=int(argv[0]))), Channel(socket.socket(fileno=int(argv[1]))))
 
 
-def _take_requests(inbox: socket.socket, arrived: queue.SimpleQueue) -> None:
+def _take_requests(inbox: Channel, arrived: queue.SimpleQueue) -> None:
     """Move requests from the socket to the worker's queue: a feed's bytes follow it, and a
     read's file descriptor, whose bytes are read here (meanwhile the chunk before is parsed)."""
-    messages = Connection(os.dup(inbox.fileno()), writable=False)
     try:
         while True:
-            message = messages.recv()
+            message = inbox.recv()
             if message[0] == "feed":
-                message = ("feed", message[1], read_exact(messages, message[2]))
+                message = ("feed", message[1], inbox.read(message[2]))
             elif message[0] == "read":
-                _, fds, _, _ = socket.recv_fds(inbox, 1, 1)
-                if not fds:
-                    raise EOFError  # the parent has gone
+                fd = inbox.recv_fds(1)[0]
                 try:
-                    message = ("feed", message[1], _read(message[2], fds[0]))
+                    message = ("feed", message[1], _read(message[2], fd))
                 finally:
-                    os.close(fds[0])
+                    os.close(fd)
             arrived.put(message)
     except (EOFError, OSError):
         arrived.put(None)
