@@ -133,8 +133,8 @@ class InlineReaders:
 READ_BYTES = 1 << 20  # bytes taken off a socket at a time
 MAPPED_BYTES = 1 << 16  # arrays received from the reading process in memory of their own from this size
 SHARED = hasattr(os, "memfd_create")  # such arrays cross in shared memory (Linux), not through the socket
-#: Python's mmap keeps a descriptor of the file it maps until 3.13 lets it not (paper-scale log:
-#: at most about 35 open at a time, one per array alive)
+#: Python's mmap keeps a descriptor of the file it maps, one per array alive, until 3.13 lets it
+#: not (the paper-scale log: 73 descriptors open at most, log files included)
 _UNTRACKED = {"trackfd": False} if sys.version_info >= (3, 13) else {}
 
 
