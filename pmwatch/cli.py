@@ -10,9 +10,13 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pmwatch import __version__
 from pmwatch.errors import PmwatchError
+
+if TYPE_CHECKING:
+    from pmwatch.parse.process import Started
 
 EXIT_USAGE = 3
 
@@ -220,11 +224,12 @@ def _trace_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=_run_trace)
 
 
-def _ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True):
+def _ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True, reading_process: Started | None = None):
     """Config, detectors and a finished --once ingest for commands that need the judged index.
 
     With ``progress``, a long run on a terminal shows a progress bar on stderr. Without
-    ``settle``, every program run stays in memory, judged (docs/performance.md)."""
+    ``settle``, every program run stays in memory, judged (docs/performance.md).
+    ``reading_process``: see :func:`_start_reading_early` (the ingest takes it up or ends it)."""
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
     from pmwatch.ingest import Ingest
@@ -232,7 +237,8 @@ def _ingested(args: argparse.Namespace, progress: bool = False, settle: bool = T
     config = load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = _resolve_logdir(args, config)
-    ingest = Ingest(logdir, _open_store(args, config, logdir), config, detectors, settle_after_runs=None if settle else 0)
+    ingest = Ingest(logdir, _open_store(args, config, logdir), config, detectors, settle_after_runs=None if settle else 0,
+                    reading_process=reading_process)
     bar = None
     if progress and sys.stderr.isatty():
         from pmwatch.progress import ReadProgress
@@ -285,11 +291,17 @@ def _resolve_logdir(args: argparse.Namespace, config) -> Path:
 _LOCKS: list = []  # the store locks this call of main() holds, released when it returns
 
 
+def _store_path(args: argparse.Namespace, config, logdir: Path) -> Path:
+    from pmwatch.state import default_store_path
+
+    return args.store or (Path(config.get("store")) if config.get("store") else default_store_path(logdir))
+
+
 def _open_store(args: argparse.Namespace, config, logdir: Path):
-    from pmwatch.store import Store, default_store_path
+    from pmwatch.store import Store
     from pmwatch.store.lock import StoreLock
 
-    path = args.store or (Path(config.get("store")) if config.get("store") else default_store_path(logdir))
+    path = _store_path(args, config, logdir)
     resolved, root = path.resolve(), logdir.resolve()
     if resolved == root or root in resolved.parents:
         raise PmwatchError(f"the store {path} is inside the log directory {logdir}; pmwatch never writes there (use --store)")
@@ -321,16 +333,36 @@ def _run_main(args: argparse.Namespace) -> int:
     return _run_once(args)
 
 
+def _start_reading_early(args: argparse.Namespace) -> Started | None:
+    """For a first run over a large backlog, the reading process, started before the rest of
+    pmwatch is loaded (:func:`~pmwatch.parse.process.start_for_backlog`)."""
+    from pmwatch.config import load_config
+    from pmwatch.parse.process import start_for_backlog
+
+    config = load_config(args.config)
+    logdir = _resolve_logdir(args, config)
+    if not logdir.is_dir():
+        return None  # the ingest says why
+    return start_for_backlog(logdir, _store_path(args, config, logdir), int(config.get("ingest.reader_process_bytes")))
+
+
 def _run_once(args: argparse.Namespace) -> int:
     """``--once``: ingest, report what is new (or --all, --since), exit with the documented status."""
-    from pmwatch import once, report
+    early = _start_reading_early(args)  # before once and report, which load the rest of pmwatch
+    try:
+        from pmwatch import once, report
 
-    started = once.now_ms()
-    if args.since is not None:
-        selection = once.Selection("since", once.parse_since(args.since, started))
-    else:
-        selection = once.Selection("all" if args.all else "new", from_end=args.from_end)
-    config, ingest = _ingested(args, progress=True, settle=not args.scores)  # every PMI's scores need every run
+        started = once.now_ms()
+        if args.since is not None:
+            selection = once.Selection("since", once.parse_since(args.since, started))
+        else:
+            selection = once.Selection("all" if args.all else "new", from_end=args.from_end)
+        # every PMI's scores need every run
+        config, ingest = _ingested(args, progress=True, settle=not args.scores, reading_process=early)
+    except BaseException:
+        if early is not None:
+            early.close()  # (if the ingest took it up, it has ended it already)
+        raise
     try:
         if args.prom is not None:
             _outside(args.prom, ingest.logdir, "--prom")

@@ -9,7 +9,6 @@ indexer must hold while it waits for the slower one.
 from __future__ import annotations
 
 import json
-import os
 import re
 import sys
 import threading
@@ -36,6 +35,7 @@ from pmwatch.index.faults import FaultCollector
 from pmwatch.index.indexer import DeviceIndexer, Outbox
 from pmwatch.index.join import PROFILE_BINS, Features, coalesce
 from pmwatch.parse.operation import SECTION_IDENTIFIERS, OpEvent, op_event
+from pmwatch.parse.process import Started, second_core
 from pmwatch.parse.rules import MessageRules
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Parsed, SensingFile
@@ -897,7 +897,10 @@ class Ingest:
     """Follows one log directory into one store (see the module docstring)."""
 
     def __init__(self, logdir: Path, store: Store, config: Config, detectors: DetectorSet | None = None,
-                 settle_after_runs: int | None = None) -> None:
+                 settle_after_runs: int | None = None, reading_process: Started | None = None) -> None:
+        """``reading_process``: one started before pmwatch was loaded, for a backlog (see
+        :func:`~pmwatch.parse.process.start_for_backlog`); the first look at the backlog takes it
+        up or ends it, and :meth:`close` ends it if nothing looked."""
         if not logdir.is_dir():
             raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
         try:
@@ -917,6 +920,7 @@ class Ingest:
         self.following = False  # follow() runs: verdict changes are read as they come
         self.sensing: SensingReaders = InlineReaders()  # every device's sensing readers
         self._starting: ProcessReaders | None = None  # a second process, until it has started
+        self._early = reading_process
         self.waiting: list[str] = []  # files whose first record was not complete at the last scan
         for name in store.devices():
             self._pipeline(name)
@@ -1006,11 +1010,15 @@ class Ingest:
         self._starting = None
 
     def _start_reader_process(self) -> None:
-        """Start a second process to read a large sensing backlog; it takes over once started."""
+        """Start a second process to read a large sensing backlog (or take up the one started
+        early); it takes over once started."""
+        early, self._early = self._early, None
         if not self._reader_process_pays():
+            if early is not None:
+                early.close()
             return
         try:
-            self._starting = ProcessReaders()
+            self._starting = ProcessReaders(early)
         except OSError as exc:
             print(f"pmwatch: cannot start a reading process ({exc}); reading in this process", file=sys.stderr)
 
@@ -1027,8 +1035,7 @@ class Ingest:
         second core to run it on?"""
         least = int(self.config.get("ingest.reader_process_bytes"))
         backlog = sum(max(0, s.size - s.read_pos) for s in self.follower.streams.values() if s.kind == SENSING and s.readable)
-        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1  # not on macOS
-        return least > 0 and backlog >= least and cores > 1
+        return least > 0 and backlog >= least and second_core()
 
     def commit(self) -> None:
         for p in self.pipelines.values():
@@ -1149,6 +1156,9 @@ class Ingest:
                 p.judge()
 
     def close(self) -> None:
+        if self._early is not None:
+            self._early.close()
+            self._early = None
         self.sensing.close()
         self.follower.close_all()
 

@@ -11,6 +11,7 @@ import pyarrow as pa
 
 from pmwatch.config import load_config
 from pmwatch.ingest import Ingest
+from pmwatch.parse.process import Started
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
@@ -79,9 +80,9 @@ def fig8_records(style: str, t0: int = T0) -> list[str]:
     return recs
 
 
-def make_ingest(logdir: Path, store: Path, **overrides: Any) -> Ingest:
+def make_ingest(logdir: Path, store: Path, reading_process: Started | None = None, **overrides: Any) -> Ingest:
     config = load_config(Path("/dev/null"), {k.replace("__", "."): v for k, v in overrides.items()})
-    return Ingest(logdir, Store(store, logdir), config)
+    return Ingest(logdir, Store(store, logdir), config, reading_process=reading_process)
 
 
 def run_once(logdir: Path, store: Path, **overrides: Any) -> dict:

@@ -21,10 +21,12 @@ from helpers import make_ingest, run_once
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from pmwatch.cli import main
 from pmwatch.ingest import Ingest
-from pmwatch.parse import workers
+from pmwatch.parse import process
+from pmwatch.parse.process import Channel, start_for_backlog
 from pmwatch.parse.sensing_reader import SensingFile
-from pmwatch.parse.workers import Channel, InlineReaders, ProcessReaders
+from pmwatch.parse.workers import InlineReaders, ProcessReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.tail.follower import Lent
@@ -83,8 +85,8 @@ def test_once_reads_a_large_backlog_in_a_second_process_with_the_same_result(log
     started = []
     original = ProcessReaders.__init__
 
-    def spy(self):
-        original(self)
+    def spy(self, early=None):
+        original(self, early)
         started.append(self.pid)
 
     monkeypatch.setattr(ProcessReaders, "__init__", spy)
@@ -278,11 +280,11 @@ def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_lo
         there.close()
 
 
-@pytest.mark.parametrize("shared", [True, False] if workers.SHARED else [False])
+@pytest.mark.parametrize("shared", [True, False] if process.SHARED else [False])
 def test_results_cross_with_their_large_arrays_in_memory_of_their_own(monkeypatch, shared):
     """In shared memory (Linux) or through the socket: the same arrays, writable, and no
     descriptor left open once they are gone."""
-    monkeypatch.setattr(workers, "SHARED", shared)
+    monkeypatch.setattr(process, "SHARED", shared)
     fds = len(os.listdir("/proc/self/fd")) if os.path.isdir("/proc/self/fd") else None
     a, b = socket.socketpair()
     sender, receiver = Channel(a), Channel(b)
@@ -302,6 +304,65 @@ def test_results_cross_with_their_large_arrays_in_memory_of_their_own(monkeypatc
         assert len(os.listdir("/proc/self/fd")) == fds
 
 
+def test_a_process_started_before_pmwatch_is_loaded_is_taken_up_or_ended(logs, here, tmp_path, monkeypatch):
+    """Started only for a first run over a backlog worth it; the ingest reads with it, or ends
+    it when its own look finds less to read."""
+    backlog = sum(p.stat().st_size for p in logs.glob("SensingData-*.xml"))
+    (tmp_path / "old").mkdir()
+    assert start_for_backlog(logs, tmp_path / "old", 1) is None  # a store is there: not a first run
+    assert start_for_backlog(logs, tmp_path / "new", backlog + 1) is None
+    assert start_for_backlog(logs, tmp_path / "new", 0) is None  # no second process wanted
+    taken: list = []
+    original = ProcessReaders.__init__
+
+    def spy(self, started=None):
+        taken.append(started)
+        original(self, started)
+
+    monkeypatch.setattr(ProcessReaders, "__init__", spy)
+    early = start_for_backlog(logs, tmp_path / "store", backlog)
+    assert early is not None
+    ingest = make_ingest(logs, tmp_path / "store", reading_process=early, ingest__reader_process_bytes=1)
+    try:
+        ingest.run_once()
+        assert taken == [early] and early.process.poll() is not None
+        assert differences(store_content(tmp_path / "store"), here[0]) == []
+        assert verdict_view(summary(ingest)) == here[1]
+    finally:
+        ingest.close()
+    unwanted = start_for_backlog(logs, tmp_path / "small", 1)
+    ingest = make_ingest(logs, tmp_path / "small", reading_process=unwanted, ingest__reader_process_bytes=backlog + 1)
+    try:
+        ingest.run_once()
+        assert unwanted.process.poll() is not None and len(taken) == 1
+    finally:
+        ingest.close()
+    never = start_for_backlog(logs, tmp_path / "unread", 1)
+    make_ingest(logs, tmp_path / "unread", reading_process=never).close()
+    assert never.process.poll() is not None
+
+
+def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path, monkeypatch, capsys):
+    """``pmwatch --once`` on a first run starts the reading process before it loads the rest,
+    and gives the store of reading everything in this process."""
+    started: list = []
+    real = process.start
+
+    def spy():
+        started.append(real())
+        return started[-1]
+
+    monkeypatch.setattr(process, "start", spy)
+    config = tmp_path / "config.toml"
+    for name, least in (("early", 1), ("here", 0)):
+        config.write_text(f"[ingest]\nreader_process_bytes = {least}\n")
+        main([str(logs), "--once", "--json", "--store", str(tmp_path / name), "--config", str(config)])
+        capsys.readouterr()
+    assert len(started) == 1 and started[0].process.poll() is not None
+    got, want = store_content(tmp_path / "early"), store_content(tmp_path / "here")
+    assert differences(got, want) == []
+
+
 def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):
     readers = ProcessReaders()
     path = sorted(logs.glob("SensingData-*.xml"))[0]
@@ -319,8 +380,8 @@ def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_her
     started: list[ProcessReaders] = []
     original = ProcessReaders.__init__
 
-    def spy(self):
-        original(self)
+    def spy(self, early=None):
+        original(self, early)
         started.append(self)
         # the fixture's backlog is small: on a slow machine it would all be read here before
         # the second process had started, and nothing would be left for it to read

@@ -7,10 +7,11 @@ so the second chunk is read while the first is indexed. :class:`InlineReaders` r
 when it is handed over, in this process. Both answer the same chunks with the same
 :class:`Parsed` results in the same order; only when the work is done differs.
 
-Requests go to the worker over one Unix socket and results come back over another; threads in
-the worker take requests off the one and put results on the other, so neither side ever waits on
-a full socket while the other waits on it, and the worker reads on while a result waits for its
-turn. What is large does not go through them (on the frame benchmark the main process spent
+Requests go to the worker over one Unix socket and results come back over another
+(:mod:`pmwatch.parse.process` starts the worker and holds the channels); threads in the worker
+take requests off the one and put results on the other, so neither side ever waits on a full
+socket while the other waits on it, and the worker reads on while a result waits for its turn.
+What is large does not go through them (on the frame benchmark the main process spent
 0.3 s of its 3.9 s writing chunks and 0.3 s reading results):
 
 - a chunk of a plain file is not sent: its file descriptor is (``SCM_RIGHTS``), with what to read
@@ -25,23 +26,19 @@ again from its committed offsets, in this process.
 
 from __future__ import annotations
 
-import mmap
 import os
-import pickle
 import queue
-import site
 import socket
 import subprocess
 import sys
 import threading
 import traceback
 from collections import defaultdict, deque
-from multiprocessing.connection import Connection
-from pathlib import Path
-from typing import Any, Protocol
+from typing import Protocol
 
 from pmwatch import arrow_without_pandas
 from pmwatch.channels import Channels
+from pmwatch.parse.process import Channel, Started, start
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
 from pmwatch.tail.follower import Lent
 
@@ -130,39 +127,17 @@ class InlineReaders:
         self._done.clear()
 
 
-READ_BYTES = 1 << 20  # bytes taken off a socket at a time
-MAPPED_BYTES = 1 << 16  # arrays received from the reading process in memory of their own from this size
-SHARED = hasattr(os, "memfd_create")  # such arrays cross in shared memory (Linux), not through the socket
-#: Python's mmap keeps a descriptor of the file it maps, one per array alive, until 3.13 lets it
-#: not (the paper-scale log: 73 descriptors open at most, log files included)
-_UNTRACKED = {"trackfd": False} if sys.version_info >= (3, 13) else {}
-
-
 class ProcessReaders:
-    """Reads in a second process, ``depth`` chunks of each file ahead of their use.
-
-    The worker is a fresh interpreter (``python -m pmwatch.parse.workers``), not a fork or a
-    multiprocessing spawn: it imports only what reading needs, whatever the parent's main module
-    is. Raises ``OSError`` if it cannot be started."""
+    """Reads in a second process, ``depth`` chunks of each file ahead of their use."""
 
     depth = 4
     concurrent = True
 
-    def __init__(self) -> None:
-        requests, inbox = socket.socketpair()
-        results, outbox = socket.socketpair()
-        try:
-            self._process = subprocess.Popen([sys.executable, "-m", __name__, str(inbox.fileno()), str(outbox.fileno())],
-                                             pass_fds=(inbox.fileno(), outbox.fileno()), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
-                                             start_new_session=True)  # Ctrl-C is the parent's
-        except OSError:
-            requests.close()
-            results.close()
-            raise
-        finally:
-            inbox.close()
-            outbox.close()
-        self._requests, self._results = Channel(requests), Channel(results)
+    def __init__(self, started: Started | None = None) -> None:
+        """Read with the process ``started`` (:mod:`pmwatch.parse.process`), or start one (raises
+        ``OSError`` if it cannot be started)."""
+        self._started = started if started is not None else start()
+        self._process, self._requests, self._results = self._started.process, self._started.requests, self._started.results
         self._ready = False  # the worker said it has started
         self._open: set[str] = set()
         self._sent: deque[str] = deque()  # keys of the chunks sent, oldest first
@@ -218,13 +193,7 @@ class ProcessReaders:
 
     def close(self) -> None:
         """End the worker; what it still had in flight is dropped (its sends fail at once)."""
-        self._requests.close()
-        self._results.close()
-        try:
-            self._process.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            self._process.kill()
-            self._process.wait()
+        self._started.close()
 
     def _send(self, message: tuple) -> None:
         try:
@@ -252,18 +221,6 @@ class ProcessReaders:
         except subprocess.TimeoutExpired:
             code = None
         return ReaderLost(f"the reading process {what}" + (f" (exit status {code})" if code is not None else ""))
-
-
-def _same_pmwatch() -> dict[str, str]:
-    """The environment of the worker: it imports this very pmwatch, wherever that came from (a
-    checkout is put first on its path; an installed one is found where it is installed, and its
-    site-packages is not put before the standard library)."""
-    here = Path(__file__).resolve().parents[2]
-    installed = {Path(p).resolve() for p in [*site.getsitepackages(), site.getusersitepackages()]}
-    if here in installed:
-        return dict(os.environ)
-    paths = [str(here), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
 
 
 def serve(inbox: Channel, outbox: Channel) -> None:
@@ -302,124 +259,6 @@ def _send_answers(outbox: Channel, answers: queue.SimpleQueue) -> None:
     except OSError:
         return
     outbox.close()
-
-
-class Channel:
-    """One end of a Unix socket between the two processes: pickled messages (framed as by
-    ``multiprocessing``), raw bytes after a message that gave their size, file descriptors."""
-
-    def __init__(self, sock: socket.socket) -> None:
-        self.socket = sock
-        self._messages = Connection(os.dup(sock.fileno()))
-
-    def send(self, message: object) -> None:
-        self._messages.send(message)
-
-    def recv(self) -> Any:
-        return self._messages.recv()
-
-    def poll(self) -> bool:
-        return self._messages.poll()
-
-    def write(self, data: bytes | memoryview) -> None:
-        """Write ``data`` as it is, with no frame: the message before it gave its size."""
-        view = memoryview(data).cast("B")
-        while view:
-            view = view[os.write(self.socket.fileno(), view) :]
-
-    def read(self, size: int) -> bytes:
-        """The ``size`` bytes :meth:`write` wrote, taken off the socket ``READ_BYTES`` at a time.
-
-        ``Connection.recv_bytes`` asks for all of it at each read: every read allocates (and the
-        kernel faults in) the whole size again, and then copies it twice (the reading process's
-        page faults on the frame benchmark: 115 k with it, 95 k without)."""
-        parts, got = [], 0
-        while got < size:
-            part = os.read(self.socket.fileno(), min(size - got, READ_BYTES))
-            if not part:
-                raise EOFError
-            parts.append(part)
-            got += len(part)
-        return b"".join(parts)
-
-    def send_fds(self, fds: list[int]) -> None:
-        """Pass ``fds`` (the other process gets descriptors of its own, open on the same files)."""
-        socket.send_fds(self.socket, [b"f"], fds)
-
-    def recv_fds(self, n: int) -> list[int]:
-        """The ``n`` descriptors :meth:`send_fds` passed."""
-        _, fds, _, _ = socket.recv_fds(self.socket, 1, n)
-        if len(fds) != n:  # the other process has gone
-            for fd in fds:
-                os.close(fd)
-            raise EOFError
-        return fds
-
-    def deliver(self, obj: object) -> None:
-        """Send ``obj`` with its arrays' memory out of band (pickle protocol 5), not copied into
-        the pickle: each array of ``MAPPED_BYTES`` or more is copied into shared memory whose
-        descriptor is passed (where there is none, it is written to the socket as it is)."""
-        buffers: list[pickle.PickleBuffer] = []
-        head = pickle.dumps(obj, protocol=5, buffer_callback=buffers.append)
-        raw = [b.raw() for b in buffers]
-        shared = [SHARED and r.nbytes >= MAPPED_BYTES for r in raw]
-        fds = [_shared_copy(r) for r, apart in zip(raw, shared) if apart]
-        try:
-            self.send((head, [r.nbytes for r in raw], shared))
-            if fds:
-                self.send_fds(fds)
-        finally:
-            for fd in fds:
-                os.close(fd)
-        for r, apart in zip(raw, shared):
-            if not apart:
-                self.write(r)
-
-    def receive(self) -> Any:
-        """What :meth:`deliver` sent, its arrays in memory of their own (writable, not copied again).
-
-        Large arrays are memory mapped, not taken from the heap: a chunk's samples live until
-        they are indexed and stored, beside long-lived small objects allocated meanwhile, and in
-        the heap they left it fragmented (16-day log: the main process's peak 289–313 → 247–250 MB).
-        Mapped from shared memory they are not copied at all: on the frame benchmark, 227 MB of
-        samples, whose copying out of a pipe cost this process 0.3 s."""
-        head, sizes, shared = self.recv()
-        fds = iter(self.recv_fds(sum(shared)) if any(shared) else [])
-        buffers = []
-        for size, apart in zip(sizes, shared):
-            if apart:
-                fd = next(fds)
-                try:
-                    buffers.append(mmap.mmap(fd, size, flags=mmap.MAP_SHARED | getattr(mmap, "MAP_POPULATE", 0), **_UNTRACKED))
-                finally:
-                    os.close(fd)
-                continue
-            buffer = mmap.mmap(-1, size) if size >= MAPPED_BYTES else bytearray(size)
-            view, got = memoryview(buffer), 0
-            while got < size:  # straight into the array's memory (recv_bytes_into copies it twice)
-                n = os.readv(self.socket.fileno(), [view[got:]])
-                if not n:
-                    raise EOFError
-                got += n
-            buffers.append(buffer)
-        return pickle.loads(head, buffers=buffers)
-
-    def close(self) -> None:
-        self._messages.close()
-        self.socket.close()
-
-
-def _shared_copy(data: pickle.PickleBuffer | memoryview) -> int:
-    """A descriptor of new shared memory (``memfd``) holding a copy of ``data``."""
-    fd = os.memfd_create("pmwatch-samples", os.MFD_CLOEXEC)
-    try:
-        view = memoryview(data).cast("B")
-        while view:
-            view = view[os.write(fd, view) :]
-    except BaseException:
-        os.close(fd)
-        raise
-    return fd
 
 
 def _read(lent: Lent, fd: int) -> bytes | None:

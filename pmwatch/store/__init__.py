@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
-import os
 from pathlib import Path
 
 from pmwatch import __version__
 from pmwatch.errors import PmwatchError
+from pmwatch.state import default_store_path
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.schema import SCHEMA_VERSION, SCHEMAS
 from pmwatch.store.segments import seal_bytes
@@ -16,18 +15,6 @@ from pmwatch.store.segments import seal_bytes
 __all__ = ["SCHEMAS", "DeviceStore", "Store", "default_store_path"]
 
 MARKER = "pmwatch-store.json"
-
-
-def state_home() -> Path:
-    base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
-    return Path(base) / "pmwatch"
-
-
-def default_store_path(logdir: Path) -> Path:
-    """``$XDG_STATE_HOME/pmwatch/stores/<name>-<hash>``: one store per LOGDIR, outside it."""
-    resolved = logdir.resolve()
-    digest = hashlib.sha256(str(resolved).encode()).hexdigest()[:12]
-    return state_home() / "stores" / f"{resolved.name or 'root'}-{digest}"
 
 
 class Store:
