@@ -231,6 +231,14 @@ def test_the_reader_process_ends_when_its_parent_is_killed():
         time.sleep(0.05)
 
 
+def _ended(process: subprocess.Popen, within: float = 10.0) -> bool:
+    """Has ``process`` ended (it is reaped in the background) within ``within`` seconds?"""
+    deadline = time.monotonic() + within
+    while process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return process.poll() is not None
+
+
 def _alive(pid: int) -> bool:
     """Running (a zombie waiting to be reaped has ended)."""
     try:
@@ -325,7 +333,7 @@ def test_a_process_started_before_pmwatch_is_loaded_is_taken_up_or_ended(logs, h
     ingest = make_ingest(logs, tmp_path / "store", reading_process=early, ingest__reader_process_bytes=1)
     try:
         ingest.run_once()
-        assert taken == [early] and early.process.poll() is not None
+        assert taken == [early] and _ended(early.process)
         assert differences(store_content(tmp_path / "store"), here[0]) == []
         assert verdict_view(summary(ingest)) == here[1]
     finally:
@@ -334,12 +342,12 @@ def test_a_process_started_before_pmwatch_is_loaded_is_taken_up_or_ended(logs, h
     ingest = make_ingest(logs, tmp_path / "small", reading_process=unwanted, ingest__reader_process_bytes=backlog + 1)
     try:
         ingest.run_once()
-        assert unwanted.process.poll() is not None and len(taken) == 1
+        assert _ended(unwanted.process) and len(taken) == 1
     finally:
         ingest.close()
     never = start_for_backlog(logs, tmp_path / "unread", 1)
     make_ingest(logs, tmp_path / "unread", reading_process=never).close()
-    assert never.process.poll() is not None
+    assert _ended(never.process)
 
 
 def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path, monkeypatch, capsys):
@@ -358,7 +366,7 @@ def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path
         config.write_text(f"[ingest]\nreader_process_bytes = {least}\n")
         main([str(logs), "--once", "--json", "--store", str(tmp_path / name), "--config", str(config)])
         capsys.readouterr()
-    assert len(started) == 1 and started[0].process.poll() is not None
+    assert len(started) == 1 and _ended(started[0].process)
     got, want = store_content(tmp_path / "early"), store_content(tmp_path / "here")
     assert differences(got, want) == []
 
@@ -372,8 +380,8 @@ def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):
         readers.submit("k", data[at : at + (1 << 20)])
     started = time.monotonic()
     readers.close()
-    assert time.monotonic() - started < 3
-    assert not _alive(readers.pid)
+    assert time.monotonic() - started < 1
+    assert _ended(readers._process, 3)
 
 
 def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_here(logs, here, tmp_path, monkeypatch):
@@ -410,7 +418,7 @@ def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_her
     try:
         assert len(started) == 1 and "ProcessReaders" in used, "the backlog was not read by a second process"
         assert isinstance(ingest.sensing, InlineReaders), "the second process was kept after the backlog was read"
-        assert started[0]._process.poll() is not None, "the second process is still running"
+        assert _ended(started[0]._process), "the second process is still running"
         ingest.judge()
         ingest.commit()
         assert differences(store_content(store), here[0]) == []

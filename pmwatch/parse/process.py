@@ -14,6 +14,7 @@ import site
 import socket
 import subprocess
 import sys
+import threading
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -38,14 +39,21 @@ class Started:
     results: Channel
 
     def close(self) -> None:
-        """End it: it ends when its sockets close (what it still had in flight is dropped)."""
+        """End it: it ends when its sockets close (what it still had in flight is dropped), and a
+        thread of its own reaps it, so that its exit (0.065 s on the frame benchmark) does not
+        hold up this process."""
         self.requests.close()
         self.results.close()
-        try:
-            self.process.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
+        threading.Thread(target=_reap, args=(self.process,), name="pmwatch-reap", daemon=True).start()
+
+
+def _reap(process: subprocess.Popen) -> None:
+    """Wait for a process told to end; kill it if it has not within 5 s."""
+    try:
+        process.wait(timeout=5)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
 
 
 def start() -> Started:
