@@ -240,12 +240,7 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
     truncated the live file and the writer has started it again. Comparing the copy with the
     live file now shows a difference, which must not make the copy a new file read from its
     start (its records twice, or dropped as late)."""
-    op, sense = _pair(day)
-    cut = _split_by_time(op, sense, 0.5)[1]
-    logs = tmp_path / "logs"
-    logs.mkdir()
-    (logs / OP).write_bytes(op)
-    (logs / SENSE).write_bytes(sense[:cut])
+    logs, sense, cut = _first_half(day, tmp_path)
     ingest = make_ingest(logs, tmp_path / "store")
     try:
         ingest.scan()
@@ -257,9 +252,7 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
             same = real_still_same(self, s, c, st, fh)
             if c.rel == SENSE and not truncated:
                 truncated.append(c.rel)
-                with open(logs / SENSE, "r+b") as f:
-                    f.truncate(0)
-                    f.write(_header(sense) + sense[cut:])
+                _second_half_in_place(logs / SENSE, sense, cut)
             return same
 
         monkeypatch.setattr(Follower, "_still_same", still_same_then_truncated)
@@ -273,6 +266,33 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
     finally:
         ingest.close()
     assert truncated and "late_sample" not in doc["problems"], doc["messages"]
+    _as_the_copy_and_the_new_file(day, tmp_path)
+
+
+def _first_half(day: Path, tmp_path: Path) -> tuple[Path, bytes, int]:
+    """A log directory with the day's operation log and the first half of its sensing log;
+    the sensing log's bytes and where it is cut."""
+    op, sense = _pair(day)
+    cut = _split_by_time(op, sense, 0.5)[1]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / OP).write_bytes(op)
+    (logs / SENSE).write_bytes(sense[:cut])
+    return logs, sense, cut
+
+
+def _second_half_in_place(path: Path, sense: bytes, cut: int) -> None:
+    """Truncate the file and write the second half after its header, as a writer after logrotate's copy-truncate."""
+    with open(path, "r+b") as f:
+        f.truncate(0)
+        f.write(_header(sense) + sense[cut:])
+
+
+def _as_the_copy_and_the_new_file(day: Path, tmp_path: Path) -> None:
+    """The store in ``tmp_path / "store"`` is that of one clean run over the first half of the
+    sensing log in ``x.1`` and the second half in ``x``."""
+    op, sense = _pair(day)
+    cut = _split_by_time(op, sense, 0.5)[1]
     clean = tmp_path / "clean"
     clean.mkdir()
     (clean / OP).write_bytes(op)
@@ -321,12 +341,7 @@ def test_chunks_read_after_a_copy_truncate_are_dropped_and_the_copy_read_on(day,
     copied and truncated the file meanwhile, and the writer has filled it again, what they hold
     is the middle of the new file: they are dropped, and the stream goes on in the copy from its
     last record used (without the check, the new file's records come in twice)."""
-    op, sense = _pair(day)
-    cut = _split_by_time(op, sense, 0.5)[1]
-    logs = tmp_path / "logs"
-    logs.mkdir()
-    (logs / OP).write_bytes(op)
-    (logs / SENSE).write_bytes(sense[:cut])
+    logs, sense, cut = _first_half(day, tmp_path)
     ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=1 << 15)
     readers = _ReadWhenTaken()
     try:
@@ -335,9 +350,7 @@ def test_chunks_read_after_a_copy_truncate_are_dropped_and_the_copy_read_on(day,
         ingest.pump(budget=cut // 3)
         assert any(readers._lent.values()), "no chunk was left in flight"
         shutil.copy(logs / SENSE, logs / f"{SENSE}.1")
-        with open(logs / SENSE, "r+b") as f:
-            f.truncate(0)
-            f.write(_header(sense) + sense[cut:])
+        _second_half_in_place(logs / SENSE, sense, cut)
         for _ in range(3):
             ingest.scan()
             ingest.pump()
@@ -346,14 +359,7 @@ def test_chunks_read_after_a_copy_truncate_are_dropped_and_the_copy_read_on(day,
     finally:
         ingest.close()
     assert "late_sample" not in doc["problems"], doc["messages"]
-    clean = tmp_path / "clean"
-    clean.mkdir()
-    (clean / OP).write_bytes(op)
-    (clean / f"{SENSE}.1").write_bytes(sense[:cut])
-    (clean / SENSE).write_bytes(_header(sense) + sense[cut:])
-    run_once(clean, tmp_path / "cleanstore")
-    got, want = store_content(tmp_path / "store", without=("file",)), store_content(tmp_path / "cleanstore", without=("file",))
-    assert got == want, differences(got, want)
+    _as_the_copy_and_the_new_file(day, tmp_path)
 
 
 def _cuts(data: bytes, n: int) -> list[int]:
