@@ -35,6 +35,14 @@ from pmwatch.tail.head import read_head
 HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n'
 
 
+@pytest.fixture(autouse=True)
+def _a_second_core(monkeypatch):
+    """The second process is started on a machine of one core too: these tests are about what
+    it reads, not about when it pays."""
+    monkeypatch.setattr(process, "second_core", lambda: True)
+    monkeypatch.setattr("pmwatch.ingest.second_core", lambda: True)
+
+
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> Path:
     """Two days of a robot in both sensing shapes' worth of trouble: several sensing files,
