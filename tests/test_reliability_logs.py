@@ -258,15 +258,20 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
         monkeypatch.setattr(Follower, "_still_same", still_same_then_truncated)
         ingest.scan()
         monkeypatch.undo()
-        for _ in range(3):
-            ingest.scan()
-            ingest.pump()
-        ingest.commit()
-        doc = device_doc(summary(ingest))
+        doc = _read_on(ingest)
     finally:
         ingest.close()
     assert truncated and "late_sample" not in doc["problems"], doc["messages"]
     _as_the_copy_and_the_new_file(day, tmp_path)
+
+
+def _read_on(ingest) -> dict:
+    """After a rotation: a few rounds of scanning and reading, a commit; the device's summary."""
+    for _ in range(3):
+        ingest.scan()
+        ingest.pump()
+    ingest.commit()
+    return device_doc(summary(ingest))
 
 
 def _first_half(day: Path, tmp_path: Path) -> tuple[Path, bytes, int]:
@@ -351,11 +356,7 @@ def test_chunks_read_after_a_copy_truncate_are_dropped_and_the_copy_read_on(day,
         assert any(readers._lent.values()), "no chunk was left in flight"
         shutil.copy(logs / SENSE, logs / f"{SENSE}.1")
         _second_half_in_place(logs / SENSE, sense, cut)
-        for _ in range(3):
-            ingest.scan()
-            ingest.pump()
-        ingest.commit()
-        doc = device_doc(summary(ingest))
+        doc = _read_on(ingest)
     finally:
         ingest.close()
     assert "late_sample" not in doc["problems"], doc["messages"]
