@@ -63,6 +63,8 @@ COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motion
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 JUDGED_FORMAT = 1  # of the ``judged`` table (pmwatch/store/judged.py)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
+#: the engine's settled rows by kind: the store's table, and the schema of the columns it keeps
+_SETTLED_KINDS = {"anomalies": ("settled_anomalies", "settled_anomalies"), "variance": ("settled_variance", "pm_variance")}
 
 
 @dataclass
@@ -199,6 +201,23 @@ class DevicePipeline:
         intervals = self.store.read("intervals", SCHEMAS["intervals"])
         return intervals.filter(pc.is_in(intervals["detector"], value_set=pa.array(sorted(self.engine.stream_state), pa.string())))
 
+    def _stored_settled(self, kind: str) -> pa.Table:
+        """What the settled runs left of ``kind`` (``anomalies``, ``variance``) in the store, in
+        the columns the engine keeps."""
+        assert self.engine is not None
+        name, schema = _SETTLED_KINDS[kind]
+        table = self.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names)  # a variance row's text: read by a report
+        ours = pc.is_in(table["program_idx"], value_set=pa.array(sorted(self.engine.settled_runs), pa.int32()))
+        return table if pc.all(ours).as_py() is not False else table.filter(ours)  # (all, but for a crash)
+
+    def _leave_stored_rows(self) -> None:
+        """Let the rows the store now holds for reports go from memory until a report asks for
+        them: what settled runs left, and the intervals."""
+        assert self.engine is not None
+        for kind, log in self.engine.settled.items():
+            log.leave(partial(self._stored_settled, kind))
+        self.engine.intervals.leave(self._stored_intervals)
+
     def _fill_features(self, executions: list[Execution]) -> None:
         """Give executions restored from the ``pmis`` table their features (the engine's
         ``features_source``)."""
@@ -223,10 +242,8 @@ class DevicePipeline:
         assert engine is not None
         engine.settled_runs = set(runs)
         keep = pa.array(sorted(runs), pa.int32())
-        for kind, name, schema in (("anomalies", "settled_anomalies", "settled_anomalies"), ("variance", "settled_variance", "pm_variance")):
-            table = self.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names)  # a variance row's text: read by a report
-            ours = pc.is_in(table["program_idx"], value_set=keep)
-            engine.settled[kind] = RowLog(schema, self.device, table if pc.all(ours).as_py() is not False else table.filter(ours))  # (all, but for a crash)
+        for kind in _SETTLED_KINDS:
+            engine.settled[kind] = RowLog(_SETTLED_KINDS[kind][1], self.device, self._stored_settled(kind))
         table = self.store.read("settled", SCHEMAS["settled"])
         table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
         values = table["values"].combine_chunks()
@@ -651,6 +668,8 @@ class DevicePipeline:
         self.store.compact()
         checkpoint, held = self._checkpoint(streams)
         self.store.commit(checkpoint, held)
+        if not snapshots and self.engine is not None:
+            self._leave_stored_rows()  # read back for the snapshots of the last commit
         self.indexer.out = Outbox()
         self._fed = {}
         self.bytes_since_commit = 0

@@ -190,6 +190,50 @@ def test_row_log_keeps_rows_in_order_whatever_way_they_came():
     assert table_rows(log.table()) == rows and log.rows(10) == []
 
 
+def test_a_row_log_lets_stored_rows_go_and_reads_them_back_only_when_asked():
+    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(12)]
+    stored: list[dict] = []
+    reads = []
+
+    def store() -> pa.Table:
+        reads.append(len(stored))
+        return rows_to_table("intervals", "1", stored)
+
+    log = RowLog("intervals", "1")
+    log.extend(rows[:4])
+    stored.extend(rows[:4])  # a commit
+    log.leave(store)
+    log.extend(rows[4:7])
+    assert len(log) == 7 and log.rows(4) == rows[4:7] and reads == []
+    stored.extend(rows[4:7])  # the next commit, without letting go: the store holds more than was let go
+    log.add_table(rows_to_table("intervals", "1", rows[7:9]))
+    assert log.rows() == rows[:9] and reads == [7] and len(log) == 9
+    stored.extend(rows[7:9])
+    log.leave(store)
+    log.leave(store)  # nothing in memory: nothing read
+    log.extend(rows[9:])
+    assert reads == [7] and table_rows(log.table()) == rows and reads == [7, 9]
+
+
+def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, first, tmp_path, monkeypatch):
+    """Each commit inside a --once backlog lets what settled runs left and the intervals go from
+    memory; its last commit and the report read them back from the store, and report the same."""
+    let_go: list[tuple[str, int, int]] = []  # (table, rows, rows still in memory after)
+    leave = RowLog.leave
+
+    def spy(self, stored):
+        rows = len(self)
+        leave(self, stored)
+        let_go.append((self.name, rows, self._rows + len(self._pending)))
+
+    monkeypatch.setattr(RowLog, "leave", spy)
+    assert _once(logs, tmp_path / "store") == first[1]
+    assert {name for name, rows, _ in let_go if rows} == {"settled_anomalies", "pm_variance", "intervals"}
+    assert len(let_go) > 3 * 10 and all(kept == 0 for _, _, kept in let_go)  # at each of the backlog's commits
+    monkeypatch.setattr(RowLog, "leave", lambda self, stored: None)
+    assert _once(logs, tmp_path / "kept") == first[1]
+
+
 def test_a_row_log_of_many_small_tables_keeps_few_parts():
     """A part per settled run, with nothing asking for the table in between (a --once backlog),
     must not pile up thousands of small tables."""

@@ -168,7 +168,10 @@ def table_rows(table: pa.Table) -> list[dict]:
 
 class RowLog:
     """Rows of one table's schema kept columnar (a few bytes a row), appended in order: rows
-    given as the indexer's dictionaries are converted a batch at a time."""
+    given as the indexer's dictionaries are converted a batch at a time.
+
+    The first rows may be in the store only, read when first needed: those a restart found
+    there (``first``), or those a commit stored and :meth:`leave` let go."""
 
     BATCH = 4096
     MAX_PARTS = 64  # then the parts are copied into one table (a table of many tiny chunks is slow to use)
@@ -180,20 +183,44 @@ class RowLog:
         self._pending: list[dict] = []
         self._rows = sum(t.num_rows for t in self._parts)
         self._first = first
+        self._first_rows: int | None = None  # how many ``first`` gives, if known
 
     def _load(self) -> None:
         if self._first is not None:
             table, self._first = self._first(), None
+            if self._first_rows is not None:
+                if table.num_rows < self._first_rows:
+                    raise ValueError(f"the store holds {table.num_rows} rows of {self.name}, not the {self._first_rows} it was given")
+                table = table.slice(0, self._first_rows)  # rows stored since are in memory too
+            self._first_rows = None
             if table.num_rows:
                 self._parts.insert(0, table)
                 self._rows += table.num_rows
 
+    def _count_first(self) -> None:
+        """Load the first rows if their number is not known (rows added before them could not be
+        told from rows the store holds twice)."""
+        if self._first_rows is None:
+            self._load()
+
+    def _in_store_only(self) -> int:
+        """How many first rows are not loaded (once :meth:`_count_first` has run)."""
+        return (self._first_rows or 0) if self._first is not None else 0
+
     def __len__(self) -> int:
-        self._load()
-        return self._rows + len(self._pending)
+        self._count_first()
+        return self._in_store_only() + self._rows + len(self._pending)
+
+    def leave(self, stored: Callable[[], pa.Table]) -> None:
+        """Let every row go from memory: the store holds them all, in order, at the head of what
+        ``stored`` gives, which reads them back when they are next needed (a ``--once`` backlog
+        asks for them only at its end: 40 MB at paper scale)."""
+        n = len(self)
+        self._parts, self._pending, self._rows = [], [], 0
+        self._first, self._first_rows = (stored, n) if n else (None, None)
 
     def extend(self, rows: list[dict]) -> None:
-        self._load()  # before anything is added (and stored): ``first`` gives what was there
+        self._count_first()
         self._pending.extend(rows)
         if len(self._pending) >= self.BATCH:
             self._flush()
@@ -207,7 +234,7 @@ class RowLog:
             self._bound()
 
     def _flush(self) -> None:
-        self._load()
+        self._count_first()
         if self._pending:
             self._parts.append(rows_to_table(self.name, self.device, self._pending))
             self._rows += len(self._pending)
@@ -224,6 +251,7 @@ class RowLog:
     def table(self) -> pa.Table:
         """Every row, as one table of the schema (its parts as chunks: not copied into one at
         every call, which at paper scale copied 23 MB of settled anomalies at every commit)."""
+        self._load()
         self._flush()
         if not self._parts:
             return SCHEMAS[self.name].empty_table()
@@ -234,6 +262,7 @@ class RowLog:
         n = len(self)
         if start >= n:
             return []
-        if start >= self._rows:
-            return [dict(r) for r in self._pending[start - self._rows :]]
+        before = self._in_store_only() + self._rows
+        if start >= before:
+            return [dict(r) for r in self._pending[start - before :]]
         return table_rows(self.table().slice(start))
