@@ -38,8 +38,8 @@ def tune_allocator() -> None:
     on the frame benchmark). A fixed threshold also fixes the trim threshold at its 128 KiB
     default, so every array freed at the top of the heap went back and the next one faulted its
     pages in again: 567 k page faults and 1.75 s of system time on the frame benchmark, against
-    79 k and 0.74 s with 32 MiB (the main thread's CPU 4.3 → 3.4 s). After each commit
-    :func:`release_freed_memory` returns what the heap keeps.
+    79 k and 0.74 s with 32 MiB (the main thread's CPU 4.3 → 3.4 s). After each commit, and
+    after each read of a backlog, :func:`release_freed_memory` returns what the heap keeps.
 
     Every thread allocates from one heap: glibc gives Arrow's worker threads (compression,
     casts) heaps of their own, each with its own fragments (on a 4-day log two of them held 55

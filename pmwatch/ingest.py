@@ -323,6 +323,10 @@ class DevicePipeline:
             self._hand_on()
             if self._raw_pending > RAW_FLUSH_SAMPLES:
                 self._stage_raw()
+            if read >= chunk:
+                # a backlog: what reading and handing on freed lies in fragments between
+                # long-lived blocks, resident until returned (paper scale: peak 320 -> 298 MB)
+                release_freed_memory()
         return read
 
     def _next(self, follower: Follower, kind: str, now: dict[str, int]) -> Stream | None:
