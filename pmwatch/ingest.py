@@ -58,6 +58,9 @@ from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 #: (549 MB) the main process peaks at 254 MB with 1 M samples, 229 MB with 500 k (1-day log: 216
 #: and 188 MB), for the same CPU time and store size (the writer's segments are compacted later).
 RAW_FLUSH_SAMPLES = 500_000
+#: fault samples are sealed (on the writer thread) once this many wait, not only at the commit:
+#: a 128 MB commit of the 16-day log gathered 4-12 MB of them
+FAULT_FLUSH_SAMPLES = 250_000
 WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
@@ -507,6 +510,8 @@ class DevicePipeline:
             self._detected["fault_records"].extend(dict(r, fault_id=row["fault_id"]) for r in records)
             if len(samples):
                 self._detected["fault_samples"].append((row["fault_id"], samples))
+        if sum(len(samples) for _, samples in self._detected["fault_samples"]) > FAULT_FLUSH_SAMPLES:
+            self._stage_fault_samples()
         engine = self.engine
         if engine is None:
             for name in ("programs", "motions", "pm_idx", "events", "pmis", "features", "program_runs"):
@@ -719,9 +724,7 @@ class DevicePipeline:
         if d["faults"]:
             self.store.stage("faults", rows_to_table("faults", self.device, d["faults"]))
             self.store.stage("fault_records", rows_to_table("fault_records", self.device, [dict(r, t_ms=r.pop("time")) for r in d["fault_records"]]))
-        if d["fault_samples"]:  # one segment for all of them: a segment each cost a file, an fsync and a later merge
-            self.store.stage("fault_samples", pa.concat_tables(
-                [samples_table("fault_samples", self.device, self.channels, samples, fault_id=fault_id) for fault_id, samples in d["fault_samples"]]))
+        self._stage_fault_samples()
         if d["intervals"]:
             rows = [{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms, "score": i.score} for name, i in d["intervals"]]
             self.store.stage("intervals", rows_to_table("intervals", self.device, rows))
@@ -739,6 +742,15 @@ class DevicePipeline:
             self.store.stage("pm_variance", variance_table(self.engine), replace=True)
             self.store.stage("judged", judged_table(self.engine), replace=True)
             self._judged_settings, self._staged_revision = self._settings_now(), self.engine.revision
+
+    def _stage_fault_samples(self) -> None:
+        """Seal the fault samples gathered so far as one segment, on the writer thread (a segment
+        per fault cost a file, an fsync and a later merge each)."""
+        gathered, self._detected["fault_samples"] = self._detected["fault_samples"], []
+        if gathered:
+            channels = Channels(list(self.channels.keys))  # as they are now: the main thread may add more meanwhile
+            self.store.stage_soon("fault_samples", lambda: pa.concat_tables(
+                [samples_table("fault_samples", self.device, channels, samples, fault_id=fault_id) for fault_id, samples in gathered]))
 
     def _retention(self, raw_days: int) -> None:
         days = sorted({e["name"].split("/", 1)[0][5:] for e in self.store.segments("raw")})

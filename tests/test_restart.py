@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 import pytest
+from faultkit import differences, store_content
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -232,6 +233,20 @@ def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, fir
     assert len(let_go) > 3 * 10 and all(kept == 0 for _, _, kept in let_go)  # at each of the backlog's commits
     monkeypatch.setattr(RowLog, "leave", lambda self, stored: None)
     assert _once(logs, tmp_path / "kept") == first[1]
+
+
+def test_fault_samples_sealed_as_they_gather_make_the_same_store(logs, first, tmp_path, monkeypatch):
+    """Fault samples are sealed once enough of them wait, not only at a commit: the store holds
+    the same rows, in more segments."""
+    monkeypatch.setattr("pmwatch.ingest.FAULT_FLUSH_SAMPLES", 0)
+    store = tmp_path / "store"
+    _once(logs, store)
+    got, want = store_content(store), store_content(first[0])
+    assert got == want, differences(got, want)
+    device = DeviceStore(store, "1")
+    device.load()
+    segments = {e["seq"] for e in device.segments("fault_samples")}
+    assert got["fault_samples"][0] > 0 and len(device.segments("fault_samples")) > len(segments)  # several in one commit
 
 
 def test_a_row_log_of_many_small_tables_keeps_few_parts():
