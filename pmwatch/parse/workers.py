@@ -223,6 +223,11 @@ class ProcessReaders:
         return ReaderLost(f"the reading process {what}" + (f" (exit status {code})" if code is not None else ""))
 
 
+#: chunks the worker reads ahead of the one it parses: one keeps the reading off its path, and
+#: each more held 3 MiB (the parent keeps ``depth`` chunks lent, whose bytes wait in the file)
+READ_AHEAD = 1
+
+
 def serve(inbox: Channel, outbox: Channel) -> None:
     """The worker: answer every chunk with its :class:`Parsed` (None: its file no longer held
     what was lent), until ``inbox`` closes.
@@ -231,7 +236,8 @@ def serve(inbox: Channel, outbox: Channel) -> None:
     until the parent takes it, and meanwhile the next chunks are read."""
     arrived: queue.SimpleQueue = queue.SimpleQueue()
     answers: queue.SimpleQueue = queue.SimpleQueue()
-    threading.Thread(target=_take_requests, args=(inbox, arrived), daemon=True).start()
+    room = threading.Semaphore(1 + READ_AHEAD)
+    threading.Thread(target=_take_requests, args=(inbox, arrived, room), daemon=True).start()
     sender = threading.Thread(target=_send_answers, args=(outbox, answers), daemon=True)
     sender.start()
     readers = _Readers()
@@ -244,7 +250,11 @@ def serve(inbox: Channel, outbox: Channel) -> None:
             if message[0] == "close":
                 readers.release(message[1])
                 continue
-            answers.put(("ok", readers.feed(message[1], message[2])))
+            try:
+                answers.put(("ok", readers.feed(message[1], message[2])))
+            finally:
+                if message[3]:  # read here
+                    room.release()
         except Exception:  # noqa: BLE001 - the parent raises it as ReaderLost and reads on itself
             answers.put(("error", traceback.format_exc()))
     answers.put(None)
@@ -274,18 +284,21 @@ def _main(argv: list[str]) -> None:
     serve(Channel(socket.socket(fileno=int(argv[0]))), Channel(socket.socket(fileno=int(argv[1]))))
 
 
-def _take_requests(inbox: Channel, arrived: queue.SimpleQueue) -> None:
+def _take_requests(inbox: Channel, arrived: queue.SimpleQueue, room: threading.Semaphore) -> None:
     """Move requests from the socket to the worker's queue: a feed's bytes follow it, and a
-    read's file descriptor, whose bytes are read here (meanwhile the chunk before is parsed)."""
+    read's file descriptor, whose bytes are read here while the chunk before is parsed (``room``:
+    a file's bytes are read only once fewer than ``1 + READ_AHEAD`` chunks read so wait or are
+    being parsed; sent bytes are taken at once, so that the parent never waits on the socket)."""
     try:
         while True:
             message = inbox.recv()
             if message[0] == "feed":
-                message = ("feed", message[1], inbox.read(message[2]))
+                message = ("feed", message[1], inbox.read(message[2]), False)
             elif message[0] == "read":
                 fd = inbox.recv_fds(1)[0]
+                room.acquire()
                 try:
-                    message = ("feed", message[1], _read(message[2], fd))
+                    message = ("feed", message[1], _read(message[2], fd), True)
                 finally:
                     os.close(fd)
             arrived.put(message)
