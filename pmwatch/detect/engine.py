@@ -132,7 +132,8 @@ class DetectionEngine:
         self.closed_order: list[int] = []  # program_idx in the order the runs closed
         self.settled_runs: set[int] = set()
         #: what settled groups leave for reports (filled by ``on_settle``), columnar: "anomalies"
-        #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances)
+        #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances);
+        #: the ingest may leave their first rows in the store until they are asked for
         self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("pm_variance", self.device)}
         self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
