@@ -245,8 +245,8 @@ class DevicePipeline:
         assert engine is not None
         engine.settled_runs = set(runs)
         keep = pa.array(sorted(runs), pa.int32())
-        for kind in _SETTLED_KINDS:
-            engine.settled[kind] = RowLog(_SETTLED_KINDS[kind][1], self.device, self._stored_settled(kind))
+        for kind, (_, schema) in _SETTLED_KINDS.items():
+            engine.settled[kind] = RowLog(schema, self.device, self._stored_settled(kind))
         table = self.store.read("settled", SCHEMAS["settled"])
         table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
         values = table["values"].combine_chunks()
