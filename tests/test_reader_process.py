@@ -296,6 +296,51 @@ def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_lo
         there.close()
 
 
+def test_the_reading_process_reads_one_chunk_ahead_of_the_one_it_parses():
+    """Of the chunks lent, the request thread reads only one ahead of the one being parsed; the
+    rest wait in the file (their descriptors held) until a parse ends."""
+    from pmwatch.parse import workers
+
+    class Requests:  # the socket's side the request thread sees: four lent chunks, then closed
+        def __init__(self) -> None:
+            self.messages = [("read", f"k{i}", Lending(i)) for i in range(4)]
+
+        def recv(self):
+            if not self.messages:
+                raise EOFError
+            return self.messages.pop(0)
+
+        def recv_fds(self, n: int) -> list[int]:
+            return [os.open(os.devnull, os.O_RDONLY)]
+
+    read: list[int] = []
+
+    class Lending:
+        def __init__(self, i: int) -> None:
+            self.i = i
+
+        def read(self, fd: int) -> bytes:
+            read.append(self.i)
+            return b"x"
+
+    arrived: workers.queue.SimpleQueue = workers.queue.SimpleQueue()
+    room = threading.Semaphore(1 + workers.READ_AHEAD)
+    threading.Thread(target=workers._take_requests, args=(Requests(), arrived, room), daemon=True).start()
+    def reads_once_settled(n: int) -> list[int]:
+        deadline = time.monotonic() + 10
+        while len(read) < n and time.monotonic() < deadline:
+            time.sleep(0.005)
+        time.sleep(0.05)  # the time to read more, were it allowed to
+        return read
+
+    for parsed in range(3):
+        message = arrived.get(timeout=5)  # the worker takes the next chunk and parses it
+        ahead = parsed + 1 + workers.READ_AHEAD
+        assert message[2] == b"x" and message[3] and reads_once_settled(ahead) == list(range(ahead))
+        room.release()  # the parse has ended
+    assert arrived.get(timeout=5)[1] == "k3" and arrived.get(timeout=5) is None
+
+
 @pytest.mark.parametrize("shared", [True, False] if process.SHARED else [False])
 def test_results_cross_with_their_large_arrays_in_memory_of_their_own(monkeypatch, shared):
     """In shared memory (Linux) or through the socket: the same arrays, writable, and no

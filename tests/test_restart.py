@@ -214,6 +214,10 @@ def test_a_row_log_lets_stored_rows_go_and_reads_them_back_only_when_asked():
     log.leave(store)  # nothing in memory: nothing read
     log.extend(rows[9:])
     assert reads == [7] and table_rows(log.table()) == rows and reads == [7, 9]
+    log.leave(store)
+    stored.clear()  # a store that lost rows: said, not read as fewer
+    with pytest.raises(ValueError, match="holds 0 rows of intervals, not the 12"):
+        log.table()
 
 
 def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, first, tmp_path, monkeypatch):
