@@ -16,6 +16,7 @@ from pmwatch import __version__
 from pmwatch.errors import PmwatchError
 
 if TYPE_CHECKING:
+    from pmwatch.config import Config
     from pmwatch.parse.process import Started
 
 EXIT_USAGE = 3
@@ -224,17 +225,19 @@ def _trace_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=_run_trace)
 
 
-def _ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True, reading_process: Started | None = None):
+def _ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True, reading_process: Started | None = None,
+              config: Config | None = None):
     """Config, detectors and a finished --once ingest for commands that need the judged index.
 
     With ``progress``, a long run on a terminal shows a progress bar on stderr. Without
     ``settle``, every program run stays in memory, judged (docs/performance.md).
-    ``reading_process``: see :func:`_start_reading_early` (the ingest takes it up or ends it)."""
+    ``reading_process``: see :func:`_start_reading_early` (the ingest takes it up or ends it).
+    ``config``: the configuration, if already loaded."""
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
     from pmwatch.ingest import Ingest
 
-    config = load_config(args.config)
+    config = config if config is not None else load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = _resolve_logdir(args, config)
     ingest = Ingest(logdir, _open_store(args, config, logdir), config, detectors, settle_after_runs=None if settle else 0,
@@ -333,13 +336,11 @@ def _run_main(args: argparse.Namespace) -> int:
     return _run_once(args)
 
 
-def _start_reading_early(args: argparse.Namespace) -> Started | None:
+def _start_reading_early(args: argparse.Namespace, config: Config) -> Started | None:
     """For a first run over a large backlog, the reading process, started before the rest of
     pmwatch is loaded (:func:`~pmwatch.parse.process.start_for_backlog`)."""
-    from pmwatch.config import load_config
     from pmwatch.parse.process import start_for_backlog
 
-    config = load_config(args.config)
     logdir = _resolve_logdir(args, config)
     if not logdir.is_dir():
         return None  # the ingest says why
@@ -348,7 +349,10 @@ def _start_reading_early(args: argparse.Namespace) -> Started | None:
 
 def _run_once(args: argparse.Namespace) -> int:
     """``--once``: ingest, report what is new (or --all, --since), exit with the documented status."""
-    early = _start_reading_early(args)  # before once and report, which load the rest of pmwatch
+    from pmwatch.config import load_config
+
+    config = load_config(args.config)
+    early = _start_reading_early(args, config)  # before once and report, which load the rest of pmwatch
     try:
         from pmwatch import once, report
 
@@ -358,7 +362,7 @@ def _run_once(args: argparse.Namespace) -> int:
         else:
             selection = once.Selection("all" if args.all else "new", from_end=args.from_end)
         # every PMI's scores need every run
-        config, ingest = _ingested(args, progress=True, settle=not args.scores, reading_process=early)
+        config, ingest = _ingested(args, progress=True, settle=not args.scores, reading_process=early, config=config)
     except BaseException:
         if early is not None:
             early.close()  # (if the ingest took it up, it has ended it already)
