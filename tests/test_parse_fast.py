@@ -1,5 +1,6 @@
 """Bulk reading of sensing records gives exactly what expat alone gives: samples, problems, skipped
-regions, committed offsets, after every chunk, on regular and irregular logs."""
+regions, committed offsets, after every chunk, on regular and irregular logs; with the C scanner
+and with the numpy and Arrow passes that stand in for it where it was not built."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pmwatch.channels import Channels
+from pmwatch.parse import bulk as bulk_module
 from pmwatch.parse.bulk import Block, BulkReader
 from pmwatch.parse.sensing import RECORD_TAGS, SensingDecoder, layout
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
@@ -23,6 +25,17 @@ POSE_PARAMS = ("x", "y", "z", "roll", "pitch", "yaw")
 ODD_NUMBERS = ["1e5", "nan", "inf", "", "-", ".", "1-2", "1.2.3", "007", "-0", "-0.0", "5.", ".5", "-.5", "+1", "1_0", " 1",
                "1 ", "9" * 30, "0." + "1234567890" * 3, "&#49;.5", "1&amp;", "&undefined;", "\xc3\xa9", "0x10", "1" * 41]
 ODD_TICKS = ["x", "1.5", "-5", "0007", "", "1" * 20, "1e3", "+5", " 15"]
+
+
+
+@pytest.fixture(params=["compiled", "numpy"], autouse=True)
+def scanner(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Each test reads with the C scanner, and again with the passes that stand in for it."""
+    if request.param == "numpy":
+        monkeypatch.setattr(bulk_module, "_scan", None)
+    elif bulk_module._scan is None:
+        pytest.skip("pmwatch was built without its C scanner")
+    return request.param
 
 
 def _num(draw: st.DrawFn) -> str:
@@ -145,7 +158,7 @@ def _read(doc: bytes, sizes: list[int], restarts: set[int], bulk: bool, max_reco
     return out, channels.keys
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
 @given(document(), st.lists(st.integers(1, 5000), min_size=1, max_size=8), st.sets(st.integers(0, 30), max_size=3),
        st.sampled_from([1 << 20, 1 << 20, 1200]))
 def test_bulk_reading_equals_expat(doc, sizes, restarts, max_record):
@@ -187,7 +200,7 @@ def _frame_without(t: int, dropped: str) -> bytes:
     return re.sub(f' {dropped}="[^"]*"'.encode(), b"", _regular_frame(t)) if dropped else _regular_frame(t)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
 @given(st.lists(st.tuples(st.sampled_from(["", "current", "voltage"]), st.integers(1, 70)), min_size=1, max_size=12),
        st.sampled_from([[1 << 20], [5000], [777, 4096]]))
 def test_runs_of_layouts_equal_expat(runs, sizes):

@@ -15,6 +15,11 @@ byte-level passes over a window (``bytes.translate``, numpy) and one Arrow strin
 3. convert the numbers with Arrow (correctly rounded, as Python's ``float``); integer slots must
    be written as plain integers, fixed slots must repeat the template's bytes.
 
+Where pmwatch was built with its C scanner (``pmwatch/parse/_scan.c``), one pass of it does the
+byte work of steps 1 to 3 (the skeleton, the runs and their values, as ``float`` reads them); the
+numpy and Arrow passes are the same without a compiler, and the tests hold the two to the same
+results.
+
 A record that fails any check ends the bulk run; it and whatever follows is read by expat, so an
 irregular record (a gap, an entity, a comment, damage) is read exactly as before. The layout of a
 record (which number is the tick, a joint, a value) comes from the decoder, which is the only judge
@@ -33,6 +38,11 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from pmwatch.parse.xmlstream import MAX_TEXT, Record
+
+try:
+    from pmwatch.parse import _scan
+except ImportError:  # built without a C compiler: the numpy and Arrow passes
+    _scan = None
 
 NUMERIC = b"-.0123456789"
 _NOT_NUMERIC = bytes(c for c in range(256) if c not in NUMERIC)
@@ -196,22 +206,17 @@ class BulkReader:
         that match templates; None if the first one does not."""
         if not self.known(data):
             return None
+        runs = runs_of(data)
         # 1. the skeletons (the bytes after the last end tag are an incomplete record: not read)
-        tid = self._templates_of(data.translate(None, NUMERIC))
+        tid = self._templates_of(runs.skeleton)
         n = len(tid)
         # 2. the runs of numeric characters, where the numbers must be
-        flags = np.frombuffer(data.translate(_NUMERIC_FLAGS), np.bool_)
-        edges = np.flatnonzero(flags[1:] ^ flags[:-1]) + 1  # starts and ends of runs, alternately
-        if flags[0]:
-            edges = np.concatenate([[0], edges])
-        if len(edges) % 2:
-            edges = np.append(edges, len(data))
         size, count = self._size[tid], self._numbers[tid]
         skel_end, t_end = np.cumsum(size), np.cumsum(count)
         t_start, total = t_end - count, int(t_end[-1])
-        missing = max(0, total + 1 - len(edges) // 2)  # runs that are not there: never where a number must be
-        run_start = np.concatenate([edges[0::2], np.full(missing, len(data) + 1)])
-        lens = np.concatenate([edges[1::2] - edges[0::2], np.zeros(missing, np.int64)])[:total]
+        missing = max(0, total + 1 - len(runs.start))  # runs that are not there: never where a number must be
+        run_start = np.concatenate([runs.start, np.full(missing, len(data) + 1)])
+        lens = np.concatenate([runs.length, np.zeros(missing, np.int64)])[:total]
         cum = np.zeros(total + 1, np.int64)
         np.cumsum(lens, out=cum[1:])
         place = self._per_number(self._place, tid, count, t_end) + np.repeat(skel_end - size, count)
@@ -223,9 +228,13 @@ class BulkReader:
             return None
         # 3. the numbers themselves
         stop = int(t_end[n - 1])
-        offsets = cum[: stop + 1].astype(np.int32)
-        chars = data.translate(None, _NOT_NUMERIC)[: offsets[-1]]  # the records' numbers come first
-        numbers, bad = _numbers(chars, offsets)
+        if runs.value is not None:
+            numbers, bad, text, at = runs.value[:stop], runs.bad[:stop].copy(), data, run_start
+        else:
+            offsets = cum[: stop + 1].astype(np.int32)
+            text = data.translate(None, _NOT_NUMERIC)[: offsets[-1]]  # the records' numbers come first
+            numbers, bad = _numbers(text, offsets)
+            at = offsets
         kinds = self._per_number(self._kinds, tid[:n], count[:n], t_end[:n])
         ints = np.flatnonzero((kinds == Kind.INT) | (kinds == Kind.JOINT))
         value = numbers[ints]
@@ -234,7 +243,7 @@ class BulkReader:
         joint = kinds[ints] == Kind.JOINT
         bad[ints] |= (size != np.floor(size)) | (size >= _POWERS[-1]) | (lens[ints] != digits) | (joint & ((value < -128) | (value > 127)))
         for t in present(tid[:n]):
-            self._check_fixed(t, t_start[:n][tid[:n] == t], chars, offsets, bad)
+            self._check_fixed(t, t_start[:n][tid[:n] == t], text, at, lens, bad)
         n = _first_bad(~bad, t_end, n)
         if n == 0:
             return None
@@ -288,20 +297,49 @@ class BulkReader:
             return np.tile(flat[lo : lo + int(count[0])], len(tid))
         return flat[np.arange(int(ends[-1])) + np.repeat(self._first[tid] - (ends - count), count)]
 
-    def _check_fixed(self, t: int, first: np.ndarray, chars: bytes, offsets: np.ndarray, bad: np.ndarray) -> None:
+    def _check_fixed(self, t: int, first: np.ndarray, text: bytes, at: np.ndarray, lens: np.ndarray, bad: np.ndarray) -> None:
         """Mark the FIXED numbers of template ``t``'s records (``first``: their first number) that
-        differ from the template's."""
+        differ from the template's (number ``i`` is ``text[at[i]:][:lens[i]]``)."""
         fixed = self.templates[t].fixed
         if not fixed:
             return
-        buf = np.frombuffer(chars + b"\0" * MAX_TOKEN, np.uint8)
+        buf = np.frombuffer(text + b"\0" * MAX_TOKEN, np.uint8)
         for slot, want in fixed:
             tok = first + slot
-            start = offsets[tok]
-            same = offsets[tok + 1] - start == len(want)
+            start = at[tok]
+            same = lens[tok] == len(want)
             for k, byte in enumerate(want):
                 same &= buf[start + k] == byte
             bad[tok[~same]] = True
+
+
+@dataclass(frozen=True, slots=True)
+class Runs:
+    """A window's bytes without their numeric characters (``skeleton``), and its runs of them:
+    offsets and lengths, and, from the C scanner, their values and which ``float`` refuses."""
+
+    skeleton: bytes
+    start: np.ndarray
+    length: np.ndarray
+    value: np.ndarray | None = None
+    bad: np.ndarray | None = None
+
+
+def runs_of(data: bytes) -> Runs:
+    """The :class:`Runs` of ``data`` (not empty): one pass of the C scanner, or where it was not
+    built, two ``bytes.translate`` passes and numpy (the values are then converted by
+    :func:`_numbers`, for the records that need them)."""
+    if _scan is not None:
+        skeleton, start, length, value, bad = _scan.scan(data)
+        return Runs(skeleton, np.frombuffer(start, np.int64), np.frombuffer(length, np.int64),
+                    np.frombuffer(value, np.float64), np.frombuffer(bad, np.bool_))
+    flags = np.frombuffer(data.translate(_NUMERIC_FLAGS), np.bool_)
+    edges = np.flatnonzero(flags[1:] ^ flags[:-1]) + 1  # starts and ends of runs, alternately
+    if flags[0]:
+        edges = np.concatenate([[0], edges])
+    if len(edges) % 2:
+        edges = np.append(edges, len(data))
+    return Runs(data.translate(None, NUMERIC), edges[0::2], edges[1::2] - edges[0::2])
 
 
 def _first_bad(ok: np.ndarray, ends: np.ndarray | None, n: int) -> int:
