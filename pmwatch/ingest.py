@@ -97,7 +97,8 @@ class DevicePipeline:
         self.tick_ms = 10
         self._readers: dict[str, RecordStream] = {}
         self.sensing: SensingReaders = InlineReaders()  # the readers of its sensing files (set by Ingest)
-        self.read_bytes = 0
+        self.read_bytes = 0  # bytes of the files read, each counted once
+        self._counted_to: dict[str, int] = {}  # per stream: the offset read_bytes has counted up to
         self.bytes_since_commit = 0
         self.records = 0
         self.samples_read = 0
@@ -366,7 +367,7 @@ class DevicePipeline:
         data = follower.read(s, chunk)
         if not data:
             return 0
-        self._count_read(len(data))
+        self._count_read(s, s.read_pos, len(data))
         if self._refused_encoding(s):
             return len(data)
         try:
@@ -400,7 +401,7 @@ class DevicePipeline:
                 s.rewind()
             if self._refused_encoding(s):
                 data = follower.read(s, chunk)
-                self._count_read(len(data))
+                self._count_read(s, s.read_pos, len(data))
                 return len(data)
         self._hand_over(follower, s, chunk)
         if not readers.pending(s.key):
@@ -449,7 +450,7 @@ class DevicePipeline:
 
     def _use_sensing(self, s: Stream, parsed: Parsed) -> int:
         """Index what a chunk of ``s`` gave; returns its bytes."""
-        self._count_read(parsed.size)
+        self._count_read(s, parsed.end, parsed.size)
         if s.refused:
             return parsed.size  # chunks read before the file was refused
         if parsed.refused:
@@ -479,8 +480,13 @@ class DevicePipeline:
             while self.sensing.pending(s.key):
                 self._take(s)
 
-    def _count_read(self, size: int) -> None:
-        self.read_bytes += size
+    def _count_read(self, s: Stream, end: int, size: int) -> None:
+        """Count a chunk of ``size`` bytes of ``s`` that ends at offset ``end``. A new reader of a
+        stream (the reading process taking over, or a move) reads again from the committed offset
+        what the old one had read past it: ``read_bytes`` counts those bytes once."""
+        counted = self._counted_to.get(s.key, 0)
+        self._counted_to[s.key] = max(counted, end)
+        self.read_bytes += min(size, max(0, end - counted))
         self.bytes_since_commit += size
 
     def _refused_encoding(self, s: Stream) -> bool:

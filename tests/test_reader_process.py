@@ -227,6 +227,33 @@ def test_a_killed_reader_process_is_replaced_by_reading_here(logs, here, tmp_pat
         ingest.close()
 
 
+
+def _read_bytes(ingest: Ingest) -> int:
+    return sum(p.read_bytes for p in ingest.pipelines.values())
+
+
+@pytest.mark.parametrize("readers", [InlineReaders, ProcessReaders])
+def test_bytes_a_new_reader_reads_again_are_counted_once(logs, tmp_path, readers):
+    """A new reader (the reading process taking over from this one, or this one from a lost
+    process) starts at the committed offset, and reads again what the old one had read past it,
+    the start of a record: the bytes read count as once, as when one reader reads everything."""
+    whole = make_ingest(logs, tmp_path / "whole")
+    switched = make_ingest(logs, tmp_path / "switched")
+    try:
+        whole.scan()
+        whole.pump()
+        switched.scan()
+        switched.chunk = 65536  # chunks end inside records
+        for budget in (100_000, 300_000, 700_000):
+            switched.pump(budget=budget)
+            switched._read_sensing_with(readers())  # what the old reader held is dropped
+        switched.pump()
+        assert sum(s.committed > 0 for p in switched.pipelines.values() for s in p.streams) >= 2
+        assert _read_bytes(switched) == _read_bytes(whole) > 1_000_000
+    finally:
+        whole.close()
+        switched.close()
+
 def test_the_reader_process_ends_when_its_parent_is_killed():
     code = "import time; from pmwatch.parse.workers import InlineReaders, ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
     parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)

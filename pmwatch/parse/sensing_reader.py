@@ -39,6 +39,7 @@ class Parsed:
     after it, and the channels it named for the first time (in the order numbered)."""
 
     size: int  # bytes of the chunk
+    end: int  # file offset just past it
     samples: Samples
     problems: list[Problem]
     records: int
@@ -77,11 +78,12 @@ class SensingReader:
             except HostileDocument as exc:
                 self.refused = str(exc)
         if self.refused:
-            return Parsed(len(data), Samples.empty(), [], 0, -1, stream.committed, stream.broken, stream.finished, refused=self.refused)
+            return Parsed(len(data), stream.received, Samples.empty(), [], 0, -1, stream.committed, stream.broken, stream.finished,
+                          refused=self.refused)
         problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
         samples = samples.in_time_order()  # here, in the reading process, rather than at the join
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
-        return Parsed(len(data), samples, problems + found, record_count(items), last_start, stream.committed, stream.broken,
+        return Parsed(len(data), stream.received, samples, problems + found, record_count(items), last_start, stream.committed, stream.broken,
                       stream.finished, self.channels.keys[known:])

@@ -388,6 +388,11 @@ class RecordStream:
         return self._broken
 
     @property
+    def received(self) -> int:
+        """The file offset just past the bytes fed so far."""
+        return self._buf_start + len(self._buf)
+
+    @property
     def pending_bytes(self) -> int:
         """Bytes received but not yet part of a complete record (a half-written record)."""
-        return self._buf_start + len(self._buf) - self.committed
+        return self.received - self.committed
