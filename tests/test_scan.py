@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import math
 import struct
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -88,3 +91,22 @@ def test_a_window_of_nothing_but_numbers_or_none():
     assert _scan.scan(b"abc")[0] == b"abc"
     with pytest.raises(TypeError):
         _scan.scan("12.5")
+
+
+def test_the_reading_process_reads_without_loading_arrow():
+    """With the scanner, reading a sensing file needs numpy only: the reading process does not
+    load Arrow (0.06 s of its start, and about 10 MB)."""
+    code = (
+        "import sys\n"
+        "from pmwatch.channels import Channels\n"
+        "from pmwatch.parse.sensing_reader import SensingFile, SensingReader\n"
+        "import pmwatch.parse.workers\n"
+        "reader = SensingReader(SensingFile('f', '1', None, 0, False, 10, 1 << 20, ()), Channels())\n"
+        "parsed = reader.feed(open(sys.argv[1], 'rb').read())\n"
+        "assert len(parsed.samples) > 10_000 and not parsed.problems, parsed.problems\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'pyarrow'))\n"
+    )
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run([sys.executable, "-c", code, str(root / "sample_logs" / "SensingData.xml")], cwd=root,
+                         capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -34,8 +34,6 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
-import pyarrow as pa
-import pyarrow.compute as pc
 
 from pmwatch.parse.xmlstream import MAX_TEXT, Record
 
@@ -354,6 +352,9 @@ def _first_bad(ok: np.ndarray, ends: np.ndarray | None, n: int) -> int:
 
 def _numbers(chars: bytes, offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The tokens ``chars[offsets[i]:offsets[i+1]]`` as float64, and which are not numbers."""
+    import pyarrow as pa  # here: with the C scanner, the reading process never loads Arrow (0.06 s)
+    import pyarrow.compute as pc
+
     n = len(offsets) - 1
     strings = pa.StringArray.from_buffers(n, pa.py_buffer(offsets), pa.py_buffer(chars))
     bad = np.zeros(n, bool)
