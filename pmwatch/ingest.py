@@ -788,7 +788,7 @@ def features_table(device: str, channels: Channels, items: list) -> pa.Table:
     count_all = cat([f.count for f in feats], np.int64)
     sums = cat([f.sum for f in feats], np.float64)
     bins = feats[0].profile.shape[1] if feats else 0
-    profile = cat([f.profile.reshape(-1) for f in feats], np.float64).astype(np.float32)
+    profile = cat([f.profile.reshape(-1) for f in feats], np.float32)
     keys = channels.keys
     names = sorted({keys[c][1] for c in ch_all})
     index = {n: i for i, n in enumerate(names)}
@@ -859,14 +859,13 @@ def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table
 def execution(row: dict[str, Any], f: Features) -> Execution:
     """An engine execution from an indexer PMI row and its features.
 
-    The profile is kept in float32, as the store keeps it (half the memory of an execution):
-    one judged from memory and the same one judged from the store after a restart get the same
-    scores."""
+    The profile is in float32, as the store keeps it (half the memory of an execution): one
+    judged from memory and the same one judged from the store after a restart get the same
+    scores. Its arrays are the features' own (neither is changed)."""
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = f.sum / f.count
         std = np.sqrt(np.maximum(f.sumsq / f.count - mean * mean, 0.0))
-    profile = f.profile.astype(np.float32)
-    return Execution(row, f.channels, f.count.astype(float), mean, std, f.min, f.max, f.rough, profile)
+    return Execution(row, f.channels, f.count.astype(float), mean, std, f.min, f.max, f.rough, f.profile)
 
 
 def _ms_row(row: dict[str, Any]) -> dict[str, Any]:

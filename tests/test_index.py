@@ -258,7 +258,7 @@ def _one_execution(samples: Samples, start: int, end: int) -> dict[str, np.ndarr
                             ("rough", rough), ("profile", profile)):
             out[name].append(value)
     arrays = {k: np.array(v, dtype=float) if k not in ("channels", "count") else np.array(v, dtype=int) for k, v in out.items()}
-    arrays["profile"] = arrays["profile"].reshape(-1, PROFILE_BINS)
+    arrays["profile"] = arrays["profile"].reshape(-1, PROFILE_BINS).astype(np.float32)  # as stored
     return arrays
 
 

@@ -27,8 +27,10 @@ class Features:
     """Per-channel statistics of one PMI's samples (arrays indexed by the present channels).
 
     ``profile`` is the curve resampled to ``PROFILE_BINS`` equal time bins over [START, END)
-    (the mean of each bin, NaN for an empty one); ``rough`` the mean absolute second difference of
-    consecutive samples, which an oscillation raises even when it leaves the mean unchanged."""
+    (the mean of each bin, NaN for an empty one), in float32 as the store and the engine keep it
+    (half the memory of the features waiting for a commit); ``rough`` the mean absolute second
+    difference of consecutive samples, which an oscillation raises even when it leaves the mean
+    unchanged."""
 
     channels: np.ndarray
     count: np.ndarray
@@ -37,7 +39,7 @@ class Features:
     min: np.ndarray
     max: np.ndarray
     rough: np.ndarray
-    profile: np.ndarray  # (channels, PROFILE_BINS)
+    profile: np.ndarray  # (channels, PROFILE_BINS), float32
     last_t: int  # time of the PMI's last sample, NEVER if it has none
 
 
@@ -51,7 +53,7 @@ def features(windows: list[tuple[Samples, int, int]], bins: int = PROFILE_BINS) 
     filled = [i for i, (s, _, _) in enumerate(windows) if len(s)]
     for i in set(range(len(windows))) - set(filled):
         empty = np.empty(0)
-        out[i] = Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins)), NEVER)
+        out[i] = Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins), np.float32), NEVER)
     if filled:
         parts = [windows[i] for i in filled]
         for i, feats in zip(filled, _features_of(parts, bins)):
@@ -107,7 +109,7 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     n_cell = np.bincount(cell, minlength=n * size * bins).reshape(n, size, bins)
     s_cell = np.bincount(cell, weights=val, minlength=n * size * bins).reshape(n, size, bins)
     with np.errstate(invalid="ignore", divide="ignore"):
-        profile = s_cell / n_cell
+        profile = (s_cell / n_cell).astype(np.float32)
     lo, hi = lo.reshape(n, size), hi.reshape(n, size)
     out = []
     for i, (s, _, _) in enumerate(windows):
