@@ -84,6 +84,32 @@ def test_a_window_splits_as_the_numpy_passes_split_it(parts):
         assert want is None or _bits(v) == _bits(want) or (math.isnan(v) and math.isnan(want))
 
 
+@settings(max_examples=300, deadline=None)
+@given(st.binary(max_size=3000))
+def test_any_bytes_split_as_the_numpy_passes_split_them(data):
+    if not data:
+        return
+    skeleton, start, length, value, bad = _scan.scan(data)
+    assert skeleton == data.translate(None, bulk.NUMERIC)
+    saved, bulk._scan = bulk._scan, None
+    try:
+        plain = bulk.runs_of(data)
+    finally:
+        bulk._scan = saved
+    assert np.frombuffer(start, np.int64).tolist() == plain.start.tolist()
+    assert np.frombuffer(length, np.int64).tolist() == plain.length.tolist()
+    assert len(value) == 8 * len(plain.start) and len(bad) == len(plain.start)
+
+
+def test_a_window_of_many_runs_keeps_every_one():
+    """Far more runs than the scanner's first arrays hold (they grow as it goes)."""
+    data = b"".join(b'<v x="%d.%d"/>' % (i, i % 7) for i in range(50_000))
+    skeleton, start, length, value, bad = _scan.scan(data)
+    assert skeleton == b'<v x=""/>' * 50_000 and bad == b"\x00" * 50_000
+    assert np.frombuffer(value, np.float64).tolist() == [float(f"{i}.{i % 7}") for i in range(50_000)]
+    assert np.frombuffer(start, np.int64)[-1] == data.rindex(b'x="') + 3
+
+
 def test_a_window_of_nothing_but_numbers_or_none():
     assert _scan.scan(b"") == (b"", b"", b"", b"", b"")
     skeleton, start, length, value, bad = _scan.scan(b"12.5")
