@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import gzip
 import hashlib
+import json
+import os
 import re
 import subprocess
 import sys
@@ -16,7 +18,7 @@ import numpy as np
 import pytest
 from reference import motion_sections, operation_records, sensing_samples
 
-from pmwatch.sim import SimOptions, simulate
+from pmwatch.sim import SimOptions, output, simulate
 from pmwatch.sim.scenario import build_history
 from pmwatch.sim.truth import motion_identity
 
@@ -276,3 +278,20 @@ def test_live_mode_rotates_by_size(tmp_path):
     total = sum(p.stat().st_size for p in tmp_path.glob("SensingData.xml*"))
     frames = sum(p.read_bytes().count(b"<Frame ") for p in tmp_path.glob("SensingData.xml*"))
     assert total > 2_000_000 and frames > 2000
+
+
+def test_the_truth_file_appears_whole(tmp_path, monkeypatch):
+    """A live run's reader opens the truth file as soon as it appears: it is written under a
+    hidden name and renamed into place, never seen half written."""
+    seen = []
+    rename = os.replace
+
+    def spy(src, dst):
+        seen.append((Path(dst).exists(), json.loads(Path(src).read_text())))
+        rename(src, dst)
+
+    monkeypatch.setattr(output.os, "replace", spy)
+    output.write_truth({"devices": [{"device": "1"}]}, tmp_path / "truth.json")
+    assert seen == [(False, {"devices": [{"device": "1"}]})]
+    assert [p.name for p in tmp_path.iterdir()] == ["truth.json"]
+    assert json.loads((tmp_path / "truth.json").read_text()) == {"devices": [{"device": "1"}]}

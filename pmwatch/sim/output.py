@@ -180,7 +180,11 @@ def write_batch(history: History, outdir: Path, rotate_bytes: int = 0) -> dict:
 
 
 def write_truth(truth: dict, path: Path) -> None:
-    path.write_text(json.dumps(truth, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    """Write the truth file whole or not at all: a live run's reader may open it the moment it
+    appears (it is written to a hidden name, then renamed)."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(truth, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
 
 
 class _LiveFile:
