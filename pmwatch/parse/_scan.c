@@ -29,6 +29,7 @@ static const double powers[23] = {
     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 };
 
+/* Per run of numeric characters: its offset and length, its value, and OK, BAD or SLOW. */
 typedef struct {
     int64_t *start, *length;
     double *value;
@@ -36,6 +37,7 @@ typedef struct {
     Py_ssize_t n, capacity;
 } Runs;
 
+/* Room for twice the runs (4096 at first). -1: out of memory; what was noted stays valid. */
 static int grow(Runs *r)
 {
     Py_ssize_t capacity = r->capacity ? 2 * r->capacity : 4096;
