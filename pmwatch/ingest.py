@@ -633,6 +633,11 @@ class DevicePipeline:
         self.faults.op(event, row["event_idx"] if row else None, row["pmi_idx"] if row else None)
 
     # --- committing --------------------------------------------------------------------------------------
+    def _channels_now(self) -> Channels:
+        """The device's channels as they are now, for a table built on the writer thread (the main
+        thread may add more meanwhile)."""
+        return Channels(list(self.channels.keys))
+
     def _stage_raw(self) -> None:
         out = self.indexer.out
         if not out.raw:
@@ -641,7 +646,7 @@ class DevicePipeline:
         out.raw = []
         self._fed["raw"] = 0
         self._raw_pending = 0
-        channels = Channels(list(self.channels.keys))  # as they are now: the main thread may add more meanwhile
+        channels = self._channels_now()
         for day, parts in days:
             self.store.stage_soon("raw", partial(raw_table, self.device, channels, parts), f"date={day}",
                                   min_ms=int(parts[0].t[0]), max_ms=int(parts[-1].t[-1]))
@@ -754,7 +759,7 @@ class DevicePipeline:
         per fault cost a file, an fsync and a later merge each)."""
         gathered, self._detected["fault_samples"] = self._detected["fault_samples"], []
         if gathered:
-            channels = Channels(list(self.channels.keys))  # as they are now: the main thread may add more meanwhile
+            channels = self._channels_now()
             self.store.stage_soon("fault_samples", lambda: pa.concat_tables(
                 [samples_table("fault_samples", self.device, channels, samples, fault_id=fault_id) for fault_id, samples in gathered]))
 
