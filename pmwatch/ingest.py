@@ -383,7 +383,7 @@ class DevicePipeline:
         if reader.finished:
             # a complete document: its parser (about 0.75 MB) goes; should the file grow after
             # all, a new reader takes it up from the committed offset, as after a restart
-            del self._readers[s.key]
+            self._readers.pop(s.key).close()
         self.indexer.advance(sensing_ended=self.sensing_ended())
         return len(data)
 

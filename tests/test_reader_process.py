@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import gzip
 import os
 import shutil
@@ -11,6 +12,7 @@ import subprocess
 import sys
 import threading
 import time
+import weakref
 from collections.abc import Callable
 from pathlib import Path
 
@@ -449,6 +451,24 @@ def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path
     assert len(started) == 1 and _ended(started[0].process)
     got, want = store_content(tmp_path / "early"), store_content(tmp_path / "here")
     assert differences(got, want) == []
+
+
+def test_a_released_reader_goes_at_once(logs):
+    """A file's reader goes when released, without waiting for the garbage collector: the
+    reading process reads a file a day for weeks, and held each day's parser until a full
+    collection (about 6 MB more over 16 files)."""
+    readers = InlineReaders()
+    path = sorted(logs.glob("SensingData-*.xml"))[0]
+    readers.open("k", "1", SensingFile(path.name, "1", None, 0, False, 10, 1 << 20, ()))
+    readers.submit("k", path.read_bytes())
+    assert readers.take("k").finished
+    gone = weakref.ref(readers._readers.readers["k"].stream)
+    gc.disable()
+    try:
+        readers.release("k")
+        assert gone() is None
+    finally:
+        gc.enable()
 
 
 def test_closing_with_chunks_in_flight_ends_the_reader_process_at_once(logs):

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import gc
 import time
 import tracemalloc
+import weakref
 
 import pytest
 from hypothesis import given, settings
@@ -47,6 +49,21 @@ def test_records_offsets_and_text():
     assert stream.committed == records[-1].end
     assert stream.root_attrs == {"device": "7"}
     assert stream.header == b'<?xml version="1.0" encoding="UTF-8"?>\n<OperationData device="7">'
+
+
+def test_a_closed_stream_is_freed_without_the_garbage_collector():
+    """A finished file's stream goes with its parser and buffers as soon as it is dropped (the
+    parser's handlers would otherwise hold it in a cycle until a full collection)."""
+    records, _, stream = _read_all(DOC + b"</OperationData>\n", [])
+    assert stream.finished and len(records) == 4
+    gone = weakref.ref(stream)
+    gc.disable()
+    try:
+        stream.close()
+        del stream
+        assert gone() is None
+    finally:
+        gc.enable()
 
 
 def test_half_written_record_is_held_until_complete():

@@ -68,6 +68,10 @@ class SensingReader:
         self.rel = start.rel
         self.refused = ""
 
+    def close(self) -> None:
+        """Let go of the file's parser now (see :meth:`RecordStream.close`)."""
+        self.stream.close()
+
     def feed(self, data: bytes) -> Parsed:
         """Read the next bytes of the file."""
         known = len(self.channels)

@@ -88,7 +88,9 @@ class _Readers:
         return self.readers[key].feed(data) if data is not None else None
 
     def release(self, key: str) -> None:
-        self.readers.pop(key, None)
+        reader = self.readers.pop(key, None)
+        if reader is not None:
+            reader.close()
 
 
 class InlineReaders:

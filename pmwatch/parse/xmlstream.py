@@ -95,6 +95,9 @@ def _tag_end(buf: bytes | bytearray, i: int) -> int:
     return -1
 
 
+_HANDLERS = ("StartDoctypeDeclHandler", "EntityDeclHandler", "StartElementHandler", "EndElementHandler", "CharacterDataHandler")
+
+
 @dataclass
 class RecordStream:
     """Incremental reader of one XML log file (see the module docstring).
@@ -142,11 +145,8 @@ class RecordStream:
         p.buffer_text = True
         p.ordered_attributes = True
         p.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-        p.StartDoctypeDeclHandler = self._refuse_dtd
-        p.EntityDeclHandler = self._refuse_entity
-        p.StartElementHandler = self._start
-        p.EndElementHandler = self._end
-        p.CharacterDataHandler = self._chars
+        for handler, method in zip(_HANDLERS, (self._refuse_dtd, self._refuse_entity, self._start, self._end, self._chars)):
+            setattr(p, handler, method)
         self._parser = p
         self._level = 0
         self._rec: Record | None = None
@@ -161,6 +161,13 @@ class RecordStream:
             p.Parse(self.header, False)
         else:
             self._delta = at
+
+    def close(self) -> None:
+        """Let go of the parser: its handlers are this stream's methods, a cycle that would keep
+        the parser and its buffers until the next full garbage collection. Nothing may be fed
+        after this."""
+        for handler in _HANDLERS:
+            setattr(self._parser, handler, None)
 
     def _refuse_dtd(self, *args: object) -> None:
         raise HostileDocument("document declares a DTD (<!DOCTYPE>); refused to avoid entity expansion")
