@@ -153,3 +153,67 @@ def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monk
         finally:
             ingest.close()
     assert seen.count(False) >= 8 and seen.count(True) >= 2
+
+
+def _runs_of_executions(runs: int, seed: int = 5) -> list[list]:
+    """Per program run, its executions of two PM_ids: PM_id 1 runs a few times a run, PM_id 2
+    many times; some executions saw a WARN (they never serve as history)."""
+    from pmwatch.detect.engine import Execution
+
+    rng = np.random.default_rng(seed)
+    out, pmi = [], 0
+    for run in range(1, runs + 1):
+        executions = []
+        for pm, repeats in ((1, int(rng.integers(1, 4))), (2, int(rng.integers(5, 9)))):
+            for it in range(1, repeats + 1):
+                pmi += 1
+                mean = np.array([1.0 + pm, 0.5]) * (1 + rng.normal(0, 0.01, 2))
+                row = {"pmi_idx": pmi, "pm_idx": (run - 1) * 2 + pm, "pm_id": pm, "motion_id": pm, "program_id": 1, "program_idx": run,
+                       "boot_idx": 1, "iteration": it, "start_ms": pmi * 2000, "end_ms": pmi * 2000 + 1000, "duration_ms": 1000 + int(rng.integers(-9, 9)),
+                       "n_warn": int(rng.random() < 0.15), "n_error": 0, "truncated": False}
+                profile = np.outer(mean, np.linspace(1, 2, 4)).astype(np.float32)
+                executions.append(Execution(row, np.array([0, 1], np.int32), np.array([50.0, 50.0]), mean, mean * 0.01, mean - 1, mean + 1,
+                                            mean * 0.001, profile))
+        out.append(executions)
+    return out
+
+
+def test_settled_history_keeps_only_what_a_reference_can_still_take():
+    """A settling engine fed run by run forgets settled executions that no later reference can
+    take (PM_id 2 repeats enough in the unsettled runs to need none), and every group's history
+    reference is still the one an engine that keeps everything computes."""
+    from pmwatch.detect.engine import DetectionEngine
+    from pmwatch.detectors.history_residual import HistoryResidual
+
+    window, after = 8, 3
+    runs = _runs_of_executions(14)
+    identities = ([{"program_id": 1, "name": "P", "version": "1"}], [{"motion_id": m, "name": f"M{m}", "command": "c"} for m in (1, 2)])
+
+    def engine(settle: int) -> DetectionEngine:
+        e = DetectionEngine("1", [HistoryResidual()], history_window=window, settle_after=settle)
+        e.set_channels([(1, "current"), (2, "current")])
+        e.add_identities(*identities, [])
+        return e
+
+    whole = engine(0)
+    settling = engine(after)
+    references: dict[int, tuple[list[int], np.ndarray]] = {}  # what each group had when it settled
+    settling.on_settle = lambda groups: references.update(
+        {g: (settling._reference_key(g).tolist(), settling.results["history_residual"][g].score) for g in groups})
+    for executions in runs:
+        pm_rows = [{k: e.row[k] for k in ("pm_idx", "pm_id", "motion_id", "program_id", "program_idx", "boot_idx")} for e in executions if e.row["iteration"] == 1]
+        closing = [{"program_idx": executions[0].row["program_idx"], "program_id": 1}]
+        for e in (whole, settling):
+            e.add_identities([], [], pm_rows)
+            e.add_executions(executions)
+            e.run()
+            e.add_runs(closing)
+            e.run()
+    assert len(references) == 2 * (len(runs) - after)
+    for g, (reference, score) in references.items():
+        assert reference == whole._reference_key(g).tolist()
+        np.testing.assert_array_equal(score, whole.results["history_residual"][g].score)
+    settled = {pm_id: [e.row["pmi_idx"] for e, r in zip(*held) if r in settling.settled_runs] for pm_id, held in settling._by_pm_id.items()}
+    assert settled[2] == []  # the unsettled runs hold more than a window of INFO-only executions
+    kept_before = [e for e, r in zip(*whole._by_pm_id[1]) if r in settling.settled_runs and e.row["n_warn"] == 0]
+    assert 0 < len(settled[1]) < window and settled[1] == [e.row["pmi_idx"] for e in kept_before][-len(settled[1]) :]
