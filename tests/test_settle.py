@@ -178,10 +178,12 @@ def _runs_of_executions(runs: int, seed: int = 5) -> list[list]:
     return out
 
 
-def test_settled_history_keeps_only_what_a_reference_can_still_take():
+@pytest.mark.parametrize("backlog", [False, True])
+def test_settled_history_keeps_only_what_a_reference_can_still_take(backlog):
     """A settling engine fed run by run forgets settled executions that no later reference can
-    take (PM_id 2 repeats enough in the unsettled runs to need none), and every group's history
-    reference is still the one an engine that keeps everything computes."""
+    take (live, PM_id 2 repeats enough in the unsettled runs to need none), and every group's
+    history reference is still the one an engine that keeps everything computes. A backlog
+    judges groups only as they settle: the unsettled runs' groups have not taken theirs yet."""
     from pmwatch.detect.engine import DetectionEngine
     from pmwatch.detectors.history_residual import HistoryResidual
 
@@ -206,14 +208,18 @@ def test_settled_history_keeps_only_what_a_reference_can_still_take():
         for e in (whole, settling):
             e.add_identities([], [], pm_rows)
             e.add_executions(executions)
-            e.run()
+            e.run(settle_only=backlog and e is settling)
             e.add_runs(closing)
-            e.run()
+            e.run(settle_only=backlog and e is settling)
+    settling.run()
     assert len(references) == 2 * (len(runs) - after)
     for g, (reference, score) in references.items():
         assert reference == whole._reference_key(g).tolist()
         np.testing.assert_array_equal(score, whole.results["history_residual"][g].score)
     settled = {pm_id: [e.row["pmi_idx"] for e, r in zip(*held) if r in settling.settled_runs] for pm_id, held in settling._by_pm_id.items()}
+    if backlog:
+        assert all(0 < len(tail) <= window for tail in settled.values())
+        return
     assert settled[2] == []  # the unsettled runs hold more than a window of INFO-only executions
     kept_before = [e for e, r in zip(*whole._by_pm_id[1]) if r in settling.settled_runs and e.row["n_warn"] == 0]
     assert 0 < len(settled[1]) < window and settled[1] == [e.row["pmi_idx"] for e in kept_before][-len(settled[1]) :]

@@ -464,22 +464,23 @@ class DetectionEngine:
                 self._settled_rows[name] = (count + 1, rows)
         self.settled_runs.add(run)
         self._supersede(run)
-        for g in self.groups:  # fixed before the history is cut (the same lists as computed later)
-            self._reference_of(g)
+        # the oldest run whose groups may still take a history reference: an open one, or one
+        # with a group in memory that has not taken its reference yet (a backlog judges groups
+        # only as they settle); a new run comes after every known one
+        waiting = {self._row(g)["program_idx"] for g in self.groups if g not in self._reference}
+        floor = min(self._open_runs | waiting, default=None)
         for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
-            self._keep_needed_history(pm_id)
+            self._keep_needed_history(pm_id, floor)
 
-    def _keep_needed_history(self, pm_id: int) -> None:
+    def _keep_needed_history(self, pm_id: int, floor: int | None) -> None:
         """Forget the settled executions of ``pm_id`` that no history reference can take any more.
 
-        Every group still to come belongs to a run that has not closed, or to a new one, whose
-        program_idx is higher than every known run's. The reference of a run R is the last
-        ``history_window`` INFO-only executions of runs before R; for the lowest such R, the
-        oldest run still open (or past every known run), it reaches furthest back, and the
-        reference of a later R holds no settled execution that this one does not. Of the settled
-        executions, only those in it are kept."""
+        A reference taken is kept with its group; every group still to take one is of run
+        ``floor`` or later (None: of a new run, later than every known one). The reference of a
+        run R is the last ``history_window`` INFO-only executions of runs before R: for R =
+        ``floor`` it reaches furthest back, and that of a later R holds no settled execution
+        that this one does not. Of the settled executions, only those in it are kept."""
         executions, runs = self._by_pm_id[pm_id]
-        floor = min(self._open_runs, default=None)
         trusted = [i for i, (e, r) in enumerate(zip(executions, runs)) if (floor is None or r < floor) and _info_only(e.row)]
         needed = set(trusted[max(0, len(trusted) - self.history_window) :])
         drop = {i for i, r in enumerate(runs) if r in self.settled_runs and i not in needed}
