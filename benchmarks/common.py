@@ -98,12 +98,14 @@ for line in sys.stdin:
 _launcher: subprocess.Popen | None = None
 
 
-def run_child(cmd: list[str], stdout: Path | None = None) -> tuple[float, float, int]:
+def run_child(cmd: list[str], stdout: Path | None = None, sample_s: float = 0.25) -> tuple[float, float, int]:
     """Run ``cmd`` (its stdout to the file ``stdout``, or nowhere); return its wall time (s),
     its peak memory (MB) and its exit status.
 
     The peak memory is the child's peak RSS (exact, from the kernel), or, if larger, the peak of
-    the proportional set size of the child and its own children together, sampled every 0.25 s:
+    the proportional set size of the child and its own children together, sampled every
+    ``sample_s`` (a sample of two processes takes about 4 ms; a short run sampled sparsely may
+    miss its highest moment):
     pmwatch may read in a second process, whose private memory counts, while the library pages
     the two share count once.
 
@@ -120,7 +122,7 @@ def run_child(cmd: list[str], stdout: Path | None = None) -> tuple[float, float,
     pid = json.loads(_launcher.stdout.readline())["pid"]
     peak = [0.0]
     done = threading.Event()
-    sampler = threading.Thread(target=_sample_tree_pss, args=(pid, peak, done), daemon=True)
+    sampler = threading.Thread(target=_sample_tree_pss, args=(pid, peak, done, sample_s), daemon=True)
     sampler.start()
     result = json.loads(_launcher.stdout.readline())
     done.set()
@@ -128,11 +130,11 @@ def run_child(cmd: list[str], stdout: Path | None = None) -> tuple[float, float,
     return result["elapsed"], max(result["maxrss_kb"] / 1024, peak[0]), os.waitstatus_to_exitcode(result["status"])  # KiB on Linux
 
 
-def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event) -> None:
-    """Every 0.25 s while ``pid`` has children of its own, the PSS of them all (reading
-    smaps_rollup walks every mapping: sampled sparingly, and not at all for one process,
-    whose peak RSS the kernel reports exactly)."""
-    while not done.wait(0.25):
+def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event, every: float) -> None:
+    """Every ``every`` seconds while ``pid`` has children of its own, the PSS of them all
+    (reading smaps_rollup walks every mapping: sampled sparingly, and not at all for one
+    process, whose peak RSS the kernel reports exactly)."""
+    while not done.wait(every):
         tree = descendants(pid)
         if len(tree) > 1:
             peak[0] = max(peak[0], sum(map(pss_mb, tree)))
@@ -161,10 +163,11 @@ def pss_mb(pid: int) -> float:
     return next((int(line.split()[1]) for line in rollup.splitlines() if line.startswith("Pss:")), 0) / 1024
 
 
-def once(logdir: Path, store: Path, config: Path | None = None) -> tuple[float, float]:
-    """``pmwatch LOGDIR --once`` from an empty store: wall time (s) and peak RSS (MB)."""
+def once(logdir: Path, store: Path, config: Path | None = None, sample_s: float = 0.25) -> tuple[float, float]:
+    """``pmwatch LOGDIR --once`` from an empty store: wall time (s) and peak RSS (MB), the
+    latter sampled every ``sample_s`` while two processes read (see :func:`run_child`)."""
     extra = ["--config", str(config)] if config is not None else []
-    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store), *extra])
+    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store), *extra], sample_s=sample_s)
     if code not in (0, 1, 2):  # 1 and 2: new anomalies (docs/operations.md); 3: could not run
         raise SystemExit(f"pmwatch --once failed with exit status {code}")
     return elapsed, rss

@@ -3,7 +3,10 @@
 The simulator writes frame-shape logs of ``--base-days`` × 1, 4 and 16 days (one robot, the same
 seed). Each is ingested from an empty store ``--runs`` times in a child process; the table gives the
 medians of the wall time and of the peak RSS, and the peak RSS relative to the 1× log. Peak RSS must
-stay flat: pmwatch holds a bounded window of samples, not the log.
+stay flat: pmwatch holds a bounded window of samples, not the log. While the reading process runs,
+the memory of both is sampled every ``--sample`` seconds (0.05: the 1-day log is read in about 2 s;
+over 8 runs of it its peak moved 180-197 MB sampled every 0.25 s, 183-191 MB every 0.05 s, with
+the same median; a sample costs about 4 ms).
 
     python benchmarks/memory_growth.py [--runs 3] [--base-days 1] [--factors 1 4 16] [--workdir DIR] [--keep]
 
@@ -28,6 +31,7 @@ def main() -> None:
     parser.add_argument("--base-days", type=int, default=1)
     parser.add_argument("--factors", type=int, nargs="+", default=[1, 4, 16])
     parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--sample", type=float, default=0.05, help="seconds between memory samples of the two processes")
     parser.add_argument("--workdir", type=Path, help="where to write the logs (default: a new temporary directory)")
     parser.add_argument("--keep", action="store_true", help="keep the generated logs")
     args = parser.parse_args()
@@ -42,7 +46,7 @@ def main() -> None:
             wall, rss = [], []
             for i in range(args.runs):
                 store = work / f"store-{factor}x-{i}"
-                elapsed, peak = once(logs, store)
+                elapsed, peak = once(logs, store, sample_s=args.sample)
                 shutil.rmtree(store)
                 wall.append(elapsed)
                 rss.append(peak)
@@ -50,7 +54,8 @@ def main() -> None:
                 shutil.rmtree(logs)  # before the next, larger one is written
             results.append({"factor": factor, "days": args.base_days * factor, "mb": size / 1e6, "ticks": n_ticks, "runs": args.runs,
                             "wall_s": statistics.median(wall), "s_per_100mb": statistics.median(wall) / size * 1e8,
-                            "peak_rss_mb": statistics.median(rss), "peak_rss_max_mb": max(rss), "wall_runs_s": wall, "rss_runs_mb": rss})
+                            "peak_rss_mb": statistics.median(rss), "peak_rss_max_mb": max(rss), "wall_runs_s": wall, "rss_runs_mb": rss,
+                            "sample_s": args.sample})
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
