@@ -11,10 +11,9 @@ Settling keeps memory and work bounded on a store that grows for weeks. With ``s
 are judged a last time against the population of the runs settled before it and its own (a set
 fixed by the logs, not by how or when they were read), handed to ``on_settle``, and forgotten.
 What stays of them is their population measures (later cuts still cover every PM_idx), their
-E_PMI level per channel (for drift) and, per PM_id, those of its last ``history_window``
-INFO-only executions that a history reference can still take (a motion repeated often in the
-runs that have not settled needs none of the settled ones). Settled verdicts are final: a later
-cut or threshold does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
+E_PMI level per channel (for drift) and, per PM_id, the last ``history_window`` INFO-only
+executions (for the history reference). Settled verdicts are final: a later cut or threshold
+does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
 """
 
 from __future__ import annotations
@@ -152,7 +151,6 @@ class DetectionEngine:
         self._by_pm_id: dict[int, tuple[list[Execution], list[int]]] = {}  # executions and their runs
         self._pm_idx_of: dict[int, int] = {}  # PMI_idx -> PM_idx
         self._run_groups: dict[int, list[int]] = {}  # program_idx -> its PM_idx
-        self._open_runs: set[int] = set()  # program_idx of runs with PM_idx that have not closed
         self._run_program: dict[int, int] = {}  # program_idx -> program_id of closed runs
         #: program_ids whose PM_ids keep no history of settled runs (a newer version settled)
         self.superseded: set[int] = set()
@@ -183,8 +181,6 @@ class DetectionEngine:
         for r in pm_idx:
             self.pm_rows[r["pm_idx"]] = r
             self._run_groups.setdefault(r["program_idx"], []).append(r["pm_idx"])
-            if r["program_idx"] not in self.closed_runs:
-                self._open_runs.add(r["program_idx"])
 
     def add_runs(self, runs: list[dict]) -> None:
         """Program runs that ended, in the order they ended, each once every execution of it has
@@ -195,7 +191,6 @@ class DetectionEngine:
                 continue
             self.closed_runs.add(run)
             self.closed_order.append(run)
-            self._open_runs.discard(run)
             self.revision += 1
             self._run_program[run] = r["program_id"]
             self._dirty.update(g for g in self._run_groups.get(run, ()) if g in self.groups)
@@ -464,27 +459,11 @@ class DetectionEngine:
                 self._settled_rows[name] = (count + 1, rows)
         self.settled_runs.add(run)
         self._supersede(run)
-        # the oldest run whose groups may still take a history reference: an open one, or one
-        # with a group in memory that has not taken its reference yet (a backlog judges groups
-        # only as they settle); a new run comes after every known one
-        waiting = {self._row(g)["program_idx"] for g in self.groups if g not in self._reference}
-        floor = min(self._open_runs | waiting, default=None)
         for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
-            self._keep_needed_history(pm_id, floor)
-
-    def _keep_needed_history(self, pm_id: int, floor: int | None) -> None:
-        """Forget the settled executions of ``pm_id`` that no history reference can take any more.
-
-        A reference taken is kept with its group; every group still to take one is of run
-        ``floor`` or later (None: of a new run, later than every known one). The reference of a
-        run R is the last ``history_window`` INFO-only executions of runs before R: for R =
-        ``floor`` it reaches furthest back, and that of a later R holds no settled execution
-        that this one does not. Of the settled executions, only those in it are kept."""
-        executions, runs = self._by_pm_id[pm_id]
-        trusted = [i for i, (e, r) in enumerate(zip(executions, runs)) if (floor is None or r < floor) and _info_only(e.row)]
-        needed = set(trusted[max(0, len(trusted) - self.history_window) :])
-        drop = {i for i, r in enumerate(runs) if r in self.settled_runs and i not in needed}
-        if drop:
+            executions, runs = self._by_pm_id[pm_id]
+            old = [i for i, r in enumerate(runs) if r in self.settled_runs]
+            keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
+            drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
 
     def _supersede(self, run: int) -> None:
