@@ -359,6 +359,8 @@ class DevicePipeline:
     def _read_operation(self, follower: Follower, s: Stream, chunk: int) -> int:
         reader = self._readers.get(s.key)
         if reader is None or s.moved:
+            if reader is not None:
+                reader.close()
             s.moved = False
             header = s.header if s.committed > 0 else None
             reader = RecordStream(s.rel, ("DataFrame",), header=header, offset=s.committed, max_record_bytes=self.max_record, damaged=s.damaged)

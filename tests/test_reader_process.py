@@ -454,17 +454,21 @@ def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path
 
 
 def test_a_released_reader_goes_at_once(logs):
-    """A file's reader goes when released, without waiting for the garbage collector: the
-    reading process reads a file a day for weeks, and held each day's parser until a full
-    collection (about 6 MB more over 16 files)."""
+    """A file's reader goes when released, or when its file moved and a new reader takes it up,
+    without waiting for the garbage collector: the reading process reads a file a day for
+    weeks, and held each day's parser until a full collection (about 6 MB more over 16 files)."""
     readers = InlineReaders()
     path = sorted(logs.glob("SensingData-*.xml"))[0]
-    readers.open("k", "1", SensingFile(path.name, "1", None, 0, False, 10, 1 << 20, ()))
+    start = SensingFile(path.name, "1", None, 0, False, 10, 1 << 20, ())
+    readers.open("k", "1", start)
     readers.submit("k", path.read_bytes())
     assert readers.take("k").finished
-    gone = weakref.ref(readers._readers.readers["k"].stream)
     gc.disable()
     try:
+        gone = weakref.ref(readers._readers.readers["k"].stream)
+        readers.open("k", "1", start)
+        assert gone() is None
+        gone = weakref.ref(readers._readers.readers["k"].stream)
         readers.release("k")
         assert gone() is None
     finally:

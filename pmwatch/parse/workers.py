@@ -82,6 +82,7 @@ class _Readers:
         self.channels: dict[str, Channels] = {}
 
     def open(self, key: str, device: str, start: SensingFile) -> None:
+        self.release(key)  # a moved file is read again by a new reader
         self.readers[key] = SensingReader(start, self.channels.setdefault(device, Channels()))
 
     def feed(self, key: str, data: bytes | None) -> Parsed | None:

@@ -31,8 +31,8 @@ KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
 SMALL_SEGMENT = 16 << 20
 # a merged segment at most (what a merge holds in memory): rows, and bytes of its inputs on disk
-# (1 M samples are 20-25 MB decompressed: the final commit of a 16-day log, merging fault
-# samples 0.9 M rows at a time, set the peak RSS of the run; 250 k hold 5-6 MB)
+# (1 M samples are 20-25 MB decompressed: merging fault samples 0.9 M rows at a time, the final
+# commit of a 16-day log took the main process 199 -> 221 MB; 250 k rows hold 5-6 MB)
 COMPACT_ROWS = 250_000
 COMPACT_BYTES = 8 << 20
 _STATE_SCHEMA = pa.schema([("t", pa.int64()), ("ch", pa.int32()), ("val", pa.float64())])
