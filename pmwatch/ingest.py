@@ -842,25 +842,25 @@ def samples_table(name: str, device: str, channels: Channels, samples: Samples, 
 
 def raw_days(parts: list[Samples]) -> list[tuple[str, list[Samples]]]:
     """Raw samples (in time order, as the indexer releases them, in parts) split by UTC day
-    (YYYY-MM-DD). Parts of one day are left as they are (:func:`raw_table` joins them); the
-    edges between days are found by bisection, not by a pass over every sample."""
-    parts = [p for p in parts if len(p)]
-    if not parts:
-        return []
+    (YYYY-MM-DD), as views of the parts: a part that spans midnight is cut where the day ends
+    (found by bisection), and none is copied."""
     day_ms = 86_400_000
-    first, last = int(parts[0].t[0]) // day_ms, int(parts[-1].t[-1]) // day_ms
-    if first == last:
-        days = [(first, parts)]
-    else:
-        samples = Samples.concat(parts)
-        edges = np.searchsorted(samples.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left").tolist()
-        days = [(day, [samples.take(slice(lo, hi))]) for day, lo, hi in zip(range(first, last + 1), [0, *edges], [*edges, len(samples)]) if hi > lo]
-    return [(datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d"), ps) for day, ps in days]
+    days: dict[int, list[Samples]] = {}
+    for part in parts:
+        if not len(part):
+            continue
+        first, last = int(part.t[0]) // day_ms, int(part.t[-1]) // day_ms
+        edges = np.searchsorted(part.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left").tolist()
+        for day, lo, hi in zip(range(first, last + 1), [0, *edges], [*edges, len(part)]):
+            if hi > lo:
+                days.setdefault(day, []).append(part if hi - lo == len(part) else part.take(slice(lo, hi)))
+    return [(datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d"), ps) for day, ps in sorted(days.items())]
 
 
 def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table:
-    """Samples of one day, in parts, as one table of the raw schema."""
-    return samples_table("raw", device, channels, Samples.concat(parts))
+    """Samples of one day, in parts, as one table of the raw schema: a chunk per part, so that
+    the samples are not copied once more (a commit's raw samples are about 11 MB a day of log)."""
+    return pa.concat_tables([samples_table("raw", device, channels, part) for part in parts])
 
 
 def execution(row: dict[str, Any], f: Features) -> Execution:

@@ -16,8 +16,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from pmwatch.channels import Channels
 from pmwatch.errors import PmwatchError
-from pmwatch.ingest import raw_days
+from pmwatch.ingest import raw_days, raw_table, samples_table
 from pmwatch.parse.sensing import Samples
 from pmwatch.store import device as store_device
 from pmwatch.store import segments
@@ -92,9 +93,28 @@ def test_raw_samples_split_by_day_as_each_sample_says(steps, cuts, first_day):
     samples = Samples(t, np.arange(len(t), dtype=np.int32), t.astype(float))
     bounds = sorted({min(c * 7, len(t)) for c in cuts} | {0, len(t)})
     parts = [samples.take(slice(lo, hi)) for lo, hi in zip(bounds, bounds[1:])]
-    got = {day: Samples.concat(ps).t.tolist() for day, ps in raw_days(parts)}
+    days = raw_days(parts)
+    assert all(np.shares_memory(piece.t, samples.t) for _, pieces in days for piece in pieces)  # views, not copies
+    got = {day: Samples.concat(ps).t.tolist() for day, ps in days}
     want: dict[str, list[int]] = {}
     for ms in t.tolist():
         want.setdefault(time.strftime("%Y-%m-%d", time.gmtime(ms // 1000)), []).append(ms)
     assert got == want
     assert list(got) == sorted(got)
+
+
+def test_a_days_raw_table_is_its_parts_without_a_copy():
+    """A day's raw samples are sealed from its parts as they are: the table holds the same rows
+    as the parts joined, and its values are the parts' own memory (a commit's raw samples are
+    about 10 MB, and were copied once more to be joined)."""
+    channels = Channels()
+    for key in ((1, "current"), (2, "angle")):
+        channels.id(*key)
+    rng = np.random.default_rng(4)
+    t = np.sort(rng.integers(0, DAY, 3000)).astype(np.int64)
+    samples = Samples(t, rng.integers(0, 2, 3000).astype(np.int32), rng.normal(0, 1, 3000))
+    parts = [samples.take(slice(lo, hi)) for lo, hi in ((0, 1000), (1000, 1001), (1001, 3000))]
+    table = raw_table("1", channels, parts)
+    assert table.equals(samples_table("raw", "1", channels, samples))
+    chunks = table["value"].chunks
+    assert [c.buffers()[1].address for c in chunks] == [p.val.ctypes.data for p in parts]
