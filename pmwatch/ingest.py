@@ -859,7 +859,7 @@ def raw_days(parts: list[Samples]) -> list[tuple[str, list[Samples]]]:
 
 def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table:
     """Samples of one day, in parts, as one table of the raw schema: a chunk per part, so that
-    the samples are not copied once more (a commit's raw samples are about 11 MB a day of log)."""
+    they are not copied once more (a staging holds about ``RAW_FLUSH_SAMPLES``, 10 MB)."""
     return pa.concat_tables([samples_table("raw", device, channels, part) for part in parts])
 
 
