@@ -191,12 +191,13 @@ class DevicePipeline:
 
     def _settings_now(self) -> dict[str, Any]:
         """What verdicts depend on besides the data: the detectors and their parameters, the
-        channels, the history window and settling (as JSON reads them back)."""
+        channels, the history and profile windows and settling (as JSON reads them back)."""
         engine = self.engine
         assert engine is not None
         return json.loads(json.dumps({
             "format": JUDGED_FORMAT, "pmwatch": __version__, "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
-            "channels": engine.channels, "history_window": engine.history_window, "settle_after": engine.settle_after,
+            "channels": engine.channels, "history_window": engine.history_window, "profile_window": engine.profile_window,
+            "settle_after": engine.settle_after,
         }))
 
     def _stored_intervals(self) -> pa.Table:

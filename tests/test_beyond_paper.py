@@ -226,3 +226,18 @@ def test_live_a_fault_in_the_first_iterations_is_flagged_when_its_end_arrives(tm
             follower.wait(timeout=30)
             writer.kill()
             writer.wait()
+
+
+def test_the_history_profile_is_the_median_of_the_last_profile_window_executions():
+    executions = _executions()
+    engine = _engine()
+    engine.profile_window = 4
+    engine.add_executions(executions)
+    engine.run()
+    h = engine.group(7).history  # run 4, PM_id 1: runs 1-3 are its history
+    reference = [e for e in executions if e.row["pm_id"] == 1 and e.row["program_idx"] < 4]
+    assert h is not None and h.n == len(reference) == 18
+    last = np.stack([e.profile for e in reference[-4:]])
+    assert np.array_equal(h.profile_median, np.median(last, axis=0))
+    assert np.array_equal(h.profile_mad, np.median(np.abs(last - np.median(last, axis=0)), axis=0))
+    assert np.array_equal(h.mean_median, np.median(np.stack([e.mean for e in reference]), axis=0))  # the rest over all 18

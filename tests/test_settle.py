@@ -68,6 +68,10 @@ def test_old_runs_leave_memory_and_keep_their_anomalies(settled_once):
     for executions, runs in engine._by_pm_id.values():
         old = [e for e, r in zip(executions, runs) if r in engine.settled_runs]
         assert len(old) <= engine.history_window and all(e.row["n_warn"] == 0 and e.row["n_error"] == 0 for e in old)
+        # only the last profile_window keep their profile (an execution without samples has none)
+        assert not any(e.profile.size for e in old[: -engine.profile_window])
+        assert all(e.profile.size for e in old[-engine.profile_window :] if e.count.size)
+    assert max(sum(r in engine.settled_runs for r in runs) for _, runs in engine._by_pm_id.values()) > engine.profile_window
     assert engine.settled["anomalies"] and any(r["program_idx"] in engine.settled_runs for r in map(json.loads, result["rows"]))
     assert result["drift"]  # levels of settled runs still make trends
 
@@ -117,6 +121,11 @@ def test_a_restart_loads_only_the_runs_that_have_not_settled(runs_log, settled_o
         assert len(engine.settled_runs) == 10 and held  # history tails only, besides the live runs
         again.run_once()
         assert again.pipelines["1"].read_bytes == 0
+        engine._fill()  # as a judgement that needs the history does: the older profiles go again
+        for executions, runs in engine._by_pm_id.values():
+            old = [e for e, r in zip(executions, runs) if r in engine.settled_runs]
+            assert not any(e.profile.size for e in old[: -engine.profile_window])
+            assert all(e.profile.size for e in old[-engine.profile_window :] if e.count.size)
         assert _result(again) == settled_once[1]
     finally:
         again.close()

@@ -12,8 +12,9 @@ are judged a last time against the population of the runs settled before it and 
 fixed by the logs, not by how or when they were read), handed to ``on_settle``, and forgotten.
 What stays of them is their population measures (later cuts still cover every PM_idx), their
 E_PMI level per channel (for drift) and, per PM_id, the last ``history_window`` INFO-only
-executions (for the history reference). Settled verdicts are final: a later cut or threshold
-does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
+executions (for the history reference), of which only the last ``profile_window`` keep their
+profile (the profile reference is made of no more). Settled verdicts are final: a later cut or
+threshold does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
 """
 
 from __future__ import annotations
@@ -114,6 +115,10 @@ class DetectionEngine:
     tick_ms: int = 10
     curve_source: Any = None
     history_window: int = 50
+    #: the profile's median and MAD are over the last this many executions of the history
+    #: reference: a profile is four fifths of what a history execution holds (30 channels × 32
+    #: bins), and it serves only runs with too few executions of their own
+    profile_window: int = 10
     settle_after: int = 0
     on_settle: Callable[[list[int]], None] | None = None
     level_runs: int = 50  # E_PMI levels kept per PM_id of settled runs (the drift window)
@@ -122,6 +127,8 @@ class DetectionEngine:
     features_source: Callable[[list[Execution]], None] | None = None
 
     def __post_init__(self) -> None:
+        if self.history_window < 1 or self.profile_window < 1:
+            raise ValueError("history_window and profile_window must be at least 1")
         self.detectors = dependency_order(self.detectors)
         self.channels: list[tuple[int, str]] = []
         self.groups: dict[int, list[Execution]] = {}
@@ -226,6 +233,7 @@ class DetectionEngine:
             assert self.features_source is not None, "executions were given without their features, and no features_source"
             unfilled, self._unfilled = self._unfilled, []
             self.features_source(unfilled)
+            self._drop_old_profiles({e.row["pm_id"] for e in unfilled if e.row["program_idx"] in self.settled_runs})
 
     def _file_by_pm_id(self, e: Execution) -> None:
         same, runs = self._by_pm_id.setdefault(e.row["pm_id"], ([], []))
@@ -349,10 +357,10 @@ class DetectionEngine:
             if cached is not None and cached[0] == c:
                 out[g] = cached[1]
                 continue
-            bins = next((e.profile.shape[1] for e in reference if e.profile.size), 1)
+            bins = next((e.profile.shape[1] for e in reference[-self.profile_window :] if e.profile.size), 1)
             due.setdefault((bins, len(reference)), []).append(g)
         for (bins, _), members in due.items():
-            for g, history in zip(members, _robust([self._reference_of(g) for g in members], c, bins)):
+            for g, history in zip(members, _robust([self._reference_of(g) for g in members], c, bins, self.profile_window)):
                 self._history_cache[g] = (c, history)
                 out[g] = history
         return out
@@ -465,6 +473,18 @@ class DetectionEngine:
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
+        self._drop_old_profiles({self.pm_rows[g]["pm_id"] for g in groups})
+
+    def _drop_old_profiles(self, pm_ids: Iterable[int]) -> None:
+        """Let the profiles of settled history executions go but for the last ``profile_window``
+        of each PM_id: no reference reads an older one. A reference is the last executions before
+        its group's run, and a device's runs follow each other (they settle in the order they
+        ran), so the settled part of a reference's last ``profile_window`` is among these."""
+        for pm_id in pm_ids:
+            executions, runs = self._by_pm_id.get(pm_id, ([], []))
+            settled = [e for e, r in zip(executions, runs) if r in self.settled_runs]
+            for e in settled[: -self.profile_window]:
+                e.profile = _NO_FEATURES
 
     def _supersede(self, run: int) -> None:
         """Forget the settled history of older versions of ``run``'s program that did not run in
@@ -694,9 +714,10 @@ def _padded(level: np.ndarray, width: int) -> np.ndarray:
     return out
 
 
-def _robust(references: list[list[Execution]], c: int, bins: int) -> list[History]:
+def _robust(references: list[list[Execution]], c: int, bins: int, profile_window: int) -> list[History]:
     """The :class:`History` of each reference, all of one length, on ``c`` channels and ``bins``
-    profile bins (those of the profile computed when first read)."""
+    profile bins (those of the profile computed when first read, over the reference's last
+    ``profile_window`` executions)."""
     executions = list({id(e): e for ref in references for e in ref}.values())  # shared by references
     at = {id(e): i for i, e in enumerate(executions)}
     picks = np.array([[at[id(e)] for e in ref] for ref in references], dtype=np.intp)  # (groups, length)
@@ -714,7 +735,8 @@ def _robust(references: list[list[Execution]], c: int, bins: int) -> list[Histor
         mad = nan_median(np.abs(stats[..., : 2 * c + 1] - median[:, None, : 2 * c + 1]), axis=1)  # not of the roughness
     mean, spread, duration, rough = slice(0, c), slice(c, 2 * c), 2 * c, slice(2 * c + 1, 3 * c + 1)
     return [History(len(ref), len({e.row["program_idx"] for e in ref}), median[k, mean], mad[k, mean], median[k, spread], mad[k, spread],
-                    median[k, rough], None, None, float(median[k, duration]), float(mad[k, duration]), partial(_profile_stats, ref, c, bins))
+                    median[k, rough], None, None, float(median[k, duration]), float(mad[k, duration]),
+                    partial(_profile_stats, ref[-profile_window:], c, bins))
             for k, ref in enumerate(references)]
 
 

@@ -40,9 +40,9 @@ def log_spread(std: np.ndarray) -> np.ndarray:
 
 class History:
     """The robust reference of a PM_id from earlier program runs: over its last ``n`` executions
-    that saw only INFO records (at most the configured window), per channel the median and MAD of
-    E_PMI, of the log spread (see :func:`log_spread`), of the roughness and of each profile bin,
-    and of the duration.
+    that saw only INFO records (at most the engine's ``history_window``), per channel the median
+    and MAD of E_PMI, of the log spread (see :func:`log_spread`) and of the roughness, and of the
+    duration; over the last of them (at most its ``profile_window``), of each profile bin.
 
     The profile's median and MAD, the costliest and the least used (a run with executions enough
     of its own does not need them), may be left None and given as ``profiles``: a function that
