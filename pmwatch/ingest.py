@@ -58,6 +58,8 @@ from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 #: (549 MB) the main process peaks at 254 MB with 1 M samples, 229 MB with 500 k (1-day log: 216
 #: and 188 MB), for the same CPU time and store size (the writer's segments are compacted later).
 RAW_FLUSH_SAMPLES = 500_000
+#: raw parts at least this large are sealed as they are; smaller ones in a row are joined first
+RAW_CHUNK_SAMPLES = 65_536
 #: fault samples are sealed (on the writer thread) once this many wait, not only at the commit:
 #: a 128 MB commit of the 16-day log gathered 4-12 MB of them
 FAULT_FLUSH_SAMPLES = 250_000
@@ -859,9 +861,11 @@ def raw_days(parts: list[Samples]) -> list[tuple[str, list[Samples]]]:
 
 
 def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table:
-    """Samples of one day, in parts, as one table of the raw schema: a chunk per part, so that
-    they are not copied once more (a staging holds about ``RAW_FLUSH_SAMPLES``, 10 MB)."""
-    return pa.concat_tables([samples_table("raw", device, channels, part) for part in parts])
+    """Samples of one day, in parts, as one table of the raw schema: a chunk per part of at least
+    ``RAW_CHUNK_SAMPLES``, so that a backlog's are not copied once more (a staging holds about
+    ``RAW_FLUSH_SAMPLES``, 10 MB); smaller ones in a row are joined into one, as live reading
+    releases a few frames at a time (thousands of tiny chunks took a second to seal)."""
+    return pa.concat_tables([samples_table("raw", device, channels, part) for part in coalesce(parts, RAW_CHUNK_SAMPLES)])
 
 
 def execution(row: dict[str, Any], f: Features) -> Execution:

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from pmwatch.channels import Channels
 from pmwatch.errors import PmwatchError
-from pmwatch.ingest import raw_days, raw_table, samples_table
+from pmwatch.ingest import RAW_CHUNK_SAMPLES, raw_days, raw_table, samples_table
 from pmwatch.parse.sensing import Samples
 from pmwatch.store import device as store_device
 from pmwatch.store import segments
@@ -103,18 +103,24 @@ def test_raw_samples_split_by_day_as_each_sample_says(steps, cuts, first_day):
     assert list(got) == sorted(got)
 
 
-def test_a_days_raw_table_is_its_parts_without_a_copy():
-    """A day's raw samples are sealed from its parts as they are: the table holds the same rows
-    as the parts joined, and its values are the parts' own memory (a commit's raw samples are
-    about 10 MB, and were copied once more to be joined)."""
+def test_a_days_raw_table_is_its_large_parts_without_a_copy_and_its_small_ones_joined():
+    """A day's raw samples are sealed from its large parts as they are (a commit's raw samples
+    are about 10 MB, and were copied once more to be joined), while the small parts live reading
+    releases, a few frames each, are joined: a chunk each made sealing take a second. The table
+    holds the same rows as the parts joined."""
     channels = Channels()
     for key in ((1, "current"), (2, "angle")):
         channels.id(*key)
     rng = np.random.default_rng(4)
-    t = np.sort(rng.integers(0, DAY, 3000)).astype(np.int64)
-    samples = Samples(t, rng.integers(0, 2, 3000).astype(np.int32), rng.normal(0, 1, 3000))
-    parts = [samples.take(slice(lo, hi)) for lo, hi in ((0, 1000), (1000, 1001), (1001, 3000))]
+    n = 3 * RAW_CHUNK_SAMPLES + 2001
+    t = np.sort(rng.integers(0, DAY, n)).astype(np.int64)
+    samples = Samples(t, rng.integers(0, 2, n).astype(np.int32), rng.normal(0, 1, n))
+    big = RAW_CHUNK_SAMPLES
+    cuts = [0, big, big + 1, *range(2 * big + 1, 2 * big + 2002, 40), n]  # large, 1, large, 50 of 40, large
+    parts = [samples.take(slice(lo, hi)) for lo, hi in zip(cuts, cuts[1:])]
     table = raw_table("1", channels, parts)
     assert table.equals(samples_table("raw", "1", channels, samples))
     chunks = table["value"].chunks
-    assert [c.buffers()[1].address for c in chunks] == [p.val.ctypes.data for p in parts]
+    assert [len(c) for c in chunks] == [big, 1, big, 2000, big]  # the 50 small parts are one chunk
+    assert chunks[0].buffers()[1].address == parts[0].val.ctypes.data  # large parts: their own memory
+    assert chunks[2].buffers()[1].address == parts[2].val.ctypes.data and chunks[4].buffers()[1].address == parts[-1].val.ctypes.data
