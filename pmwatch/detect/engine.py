@@ -467,13 +467,14 @@ class DetectionEngine:
                 self._settled_rows[name] = (count + 1, rows)
         self.settled_runs.add(run)
         self._supersede(run)
-        for pm_id in {self.pm_rows[g]["pm_id"] for g in groups}:
+        pm_ids = {self.pm_rows[g]["pm_id"] for g in groups}
+        for pm_id in pm_ids:
             executions, runs = self._by_pm_id[pm_id]
             old = [i for i, r in enumerate(runs) if r in self.settled_runs]
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
-        self._drop_old_profiles({self.pm_rows[g]["pm_id"] for g in groups})
+        self._drop_old_profiles(pm_ids)
 
     def _drop_old_profiles(self, pm_ids: Iterable[int]) -> None:
         """Let the profiles of settled history executions go but for the last ``profile_window``
