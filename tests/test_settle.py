@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
+from pmwatch.detect.engine import _HISTORY_KEYS
 from pmwatch.drift import drift_rows
 from pmwatch.ingest import Ingest
 from pmwatch.sim import SimOptions, simulate
@@ -50,6 +51,13 @@ def _once(logdir: Path, store: Path, after: int) -> Ingest:
     return ingest
 
 
+def _assert_slim(history: list) -> None:
+    """Settled history executions keep only what a reference reads."""
+    assert all(set(e.row) == set(_HISTORY_KEYS) for e in history)
+    assert not any(e.count.size or e.minimum.size or e.maximum.size for e in history)
+    assert any(e.mean.size for e in history) and all(len(e.channels) == len(e.mean) == len(e.std) == len(e.rough) for e in history)
+
+
 @pytest.fixture(scope="module")
 def settled_once(runs_log, tmp_path_factory):
     ingest = _once(runs_log, tmp_path_factory.mktemp("s") / "store", AFTER)
@@ -70,7 +78,8 @@ def test_old_runs_leave_memory_and_keep_their_anomalies(settled_once):
         assert len(old) <= engine.history_window and all(e.row["n_warn"] == 0 and e.row["n_error"] == 0 for e in old)
         # only the last profile_window keep their profile (an execution without samples has none)
         assert not any(e.profile.size for e in old[: -engine.profile_window])
-        assert all(e.profile.size for e in old[-engine.profile_window :] if e.count.size)
+        assert all(e.profile.size for e in old[-engine.profile_window :] if e.mean.size)
+        _assert_slim(old)
     assert max(sum(r in engine.settled_runs for r in runs) for _, runs in engine._by_pm_id.values()) > engine.profile_window
     assert engine.settled["anomalies"] and any(r["program_idx"] in engine.settled_runs for r in map(json.loads, result["rows"]))
     assert result["drift"]  # levels of settled runs still make trends
@@ -125,7 +134,8 @@ def test_a_restart_loads_only_the_runs_that_have_not_settled(runs_log, settled_o
         for executions, runs in engine._by_pm_id.values():
             old = [e for e, r in zip(executions, runs) if r in engine.settled_runs]
             assert not any(e.profile.size for e in old[: -engine.profile_window])
-            assert all(e.profile.size for e in old[-engine.profile_window :] if e.count.size)
+            assert all(e.profile.size for e in old[-engine.profile_window :] if e.mean.size)
+            _assert_slim(old)
         assert _result(again) == settled_once[1]
     finally:
         again.close()

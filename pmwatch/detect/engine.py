@@ -60,6 +60,8 @@ def dependency_order(detectors: list[Detector]) -> list[Detector]:
 
 
 _NO_FEATURES = np.empty(0)  # of an execution whose features are not given yet (shared: it has nothing to change)
+#: what a settled history execution keeps of its ``pmis`` row (see ``DetectionEngine._slim_history``)
+_HISTORY_KEYS = ("pmi_idx", "pm_id", "program_id", "program_idx", "duration_ms", "n_warn", "n_error", "truncated")
 
 
 def _unfilled() -> Any:
@@ -69,7 +71,8 @@ def _unfilled() -> Any:
 @dataclass
 class Execution:
     """One completed PMI: its ``pmis`` row (times in ms) and its features per channel id (given
-    later for one restored from the store: see ``DetectionEngine.features_source``)."""
+    later for one restored from the store: see ``DetectionEngine.features_source``). One kept
+    as history after its run settled keeps only part of them (see ``DetectionEngine._slim_history``)."""
 
     row: dict[str, Any]
     channels: np.ndarray = _unfilled()
@@ -233,7 +236,7 @@ class DetectionEngine:
             assert self.features_source is not None, "executions were given without their features, and no features_source"
             unfilled, self._unfilled = self._unfilled, []
             self.features_source(unfilled)
-            self._drop_old_profiles({e.row["pm_id"] for e in unfilled if e.row["program_idx"] in self.settled_runs})
+            self._slim_history({e.row["pm_id"] for e in unfilled if e.row["program_idx"] in self.settled_runs})
 
     def _file_by_pm_id(self, e: Execution) -> None:
         same, runs = self._by_pm_id.setdefault(e.row["pm_id"], ([], []))
@@ -474,16 +477,23 @@ class DetectionEngine:
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
             self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
-        self._drop_old_profiles(pm_ids)
+        self._slim_history(pm_ids)
 
-    def _drop_old_profiles(self, pm_ids: Iterable[int]) -> None:
-        """Let the profiles of settled history executions go but for the last ``profile_window``
-        of each PM_id: no reference reads an older one. A reference is the last executions before
-        its group's run, and a device's runs follow each other (they settle in the order they
-        ran), so the settled part of a reference's last ``profile_window`` is among these."""
+    def _slim_history(self, pm_ids: Iterable[int]) -> None:
+        """Keep of the settled history executions of these PM_ids only what a reference reads:
+        their row's :data:`_HISTORY_KEYS`, and their channels, means, spreads and roughness; the
+        profile only of the last ``profile_window`` of each PM_id. A reference is the last
+        executions before its group's run, and a device's runs follow each other (they settle in
+        the order they ran), so the settled part of a reference's last ``profile_window`` is among
+        these. A history execution holds a quarter of what it held (its row's file name and poses,
+        its counts, minima and maxima, and most profiles, are in the store)."""
         for pm_id in pm_ids:
             executions, runs = self._by_pm_id.get(pm_id, ([], []))
             settled = [e for e, r in zip(executions, runs) if r in self.settled_runs]
+            for e in settled:
+                if len(e.row) > len(_HISTORY_KEYS):
+                    e.row = {k: e.row[k] for k in _HISTORY_KEYS}  # a new row: the indexer's may be shared
+                e.count = e.minimum = e.maximum = _NO_FEATURES
             for e in settled[: -self.profile_window]:
                 e.profile = _NO_FEATURES
 
