@@ -260,12 +260,15 @@ class DevicePipeline:
         for i, key in enumerate(zip(*columns.values())):
             latest[key] = i
         times, widths = table["time_ms"].to_numpy(), table["width"].to_numpy()
-        for (kind, pm_idx, pm_id, run), i in latest.items():
+        measures: dict[str, list[np.ndarray]] = {}
+        for (kind, _, pm_id, run), i in latest.items():
             numbers = np.array(flat[offsets[i] : offsets[i + 1]], dtype=np.float64)
-            if kind.startswith("measure:") and kind[8:] in engine.measures:
-                engine.measures[kind[8:]][pm_idx] = numbers.reshape(-1, widths[i]) if widths[i] >= 0 else numbers
+            if kind.startswith("measure:"):
+                measures.setdefault(kind[8:], []).append(numbers.reshape(-1, widths[i]) if widths[i] >= 0 else numbers)
             elif kind == "level":
                 engine.levels.setdefault(pm_id, []).append((run, int(times[i]), numbers))
+        for name, stacked in measures.items():
+            engine.add_settled_measures(name, stacked)
         for pm_id, levels in engine.levels.items():
             engine.levels[pm_id] = sorted(levels, key=lambda x: x[0])[-engine.level_runs :]
 

@@ -142,18 +142,24 @@ def test_a_restart_loads_only_the_runs_that_have_not_settled(runs_log, settled_o
 
 
 def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monkeypatch):
-    """The measures of settled groups are kept stacked as runs settle, not gathered from every
-    group at each judgement: every population must still hold exactly the measures of its runs
-    (settling: the settled runs and the one settling; otherwise every group), across a restart."""
+    """The measures of settled groups are kept only stacked, as runs settle: every population must
+    still hold exactly the measures of its runs (settling: the settled runs and the one settling;
+    otherwise every group), across a restart, and a settled group's measure is not kept twice."""
     from pmwatch.detect.engine import DetectionEngine
 
     seen = []
-    population = DetectionEngine._population
+    settled: dict[tuple[str, int], np.ndarray] = {}  # the measure of each group, as it settled
+    population, settle = DetectionEngine._population, DetectionEngine._settle
+
+    def recording(self, run, groups):
+        settled.update({(name, g): store[g] for name, store in self.measures.items() for g in groups if g in store})
+        settle(self, run, groups)
+        assert not any(g in store for store in self.measures.values() for g in groups)
 
     def checked(self, name, runs):
         got = population(self, name, runs)
-        store = self.measures[name]
-        want = self._stack(v for g, v in store.items() if runs is None or self.pm_rows[g]["program_idx"] in runs)
+        live = [v for g, v in self.measures[name].items() if runs is None or self.pm_rows[g]["program_idx"] in runs]
+        want = self._stack([v for (n, g), v in settled.items() if n == name and self.pm_rows[g]["program_idx"] in self.settled_runs] + live)
         assert got.shape == want.shape
         order = lambda m: m[np.lexsort(np.nan_to_num(m, nan=np.inf).T[::-1])] if len(m) else m  # noqa: E731
         np.testing.assert_array_equal(order(got), order(want))
@@ -161,6 +167,7 @@ def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monk
         return got
 
     monkeypatch.setattr(DetectionEngine, "_population", checked)
+    monkeypatch.setattr(DetectionEngine, "_settle", recording)
     store = tmp_path / "store"
     for budget in (400_000, None):  # a commit part way, then a restart that reads on
         ingest = _ingest(runs_log, store)

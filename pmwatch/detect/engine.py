@@ -10,7 +10,7 @@ Settling keeps memory and work bounded on a store that grows for weeks. With ``s
 = h > 0, when a program run closes, the run that closed h runs earlier is *settled*: its groups
 are judged a last time against the population of the runs settled before it and its own (a set
 fixed by the logs, not by how or when they were read), handed to ``on_settle``, and forgotten.
-What stays of them is their population measures (later cuts still cover every PM_idx), their
+What stays of them is their population measures, one row each (later cuts still cover every PM_idx), their
 E_PMI level per channel (for drift) and, per PM_id, the last ``history_window`` INFO-only
 executions (for the history reference), of which only the last ``profile_window`` keep their
 profile (the profile reference is made of no more). Settled verdicts are final: a later cut or
@@ -171,8 +171,9 @@ class DetectionEngine:
         self.revision = 0
         self._unfilled: list[Execution] = []  # given without their features (see features_source)
         self._levels_cache: dict[int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]] = {}  # per group: ((executions, channels), level)
-        #: per population detector: (settled runs it holds, the measures of their groups as rows)
-        self._settled_rows: dict[str, tuple[int, _Rows]] = {}
+        #: per population detector: the measures of the groups of settled runs, as rows (they are
+        #: kept only so: a settled group's measure is one row of the population, for ever)
+        self._settled_rows: dict[str, _Rows] = {}
 
     # --- input -----------------------------------------------------------------------------------
     def set_channels(self, channels: list[tuple[int, str]]) -> None:
@@ -271,10 +272,10 @@ class DetectionEngine:
         Verdicts that end up the same are not reported as changes."""
         self.detectors = dependency_order(detectors)
         self.results = {d.name: {} for d in self.detectors}
-        self.measures = {d.name: {g: m for g, m in self.measures.get(d.name, {}).items() if g not in self.groups}
-                         for d in self.detectors if d.population}
+        population = {d.name for d in self.detectors if d.population}
+        self.measures = {name: {} for name in population}
         self.summaries = {}
-        self._settled_rows = {}
+        self._settled_rows = {name: rows for name, rows in self._settled_rows.items() if name in population}
         self.verdicts = {k: v for k, v in self.verdicts.items() if k[0] in self.results}
         self._dirty.update(self.groups)
         self.revision += 1
@@ -463,11 +464,8 @@ class DetectionEngine:
                 res.pop(g, None)
             for cache in (self.groups, self._built, self._reference, self._history_cache, self._outlines, self._levels_cache):
                 cache.pop(g, None)
-        for name, (count, rows) in list(self._settled_rows.items()):
-            if count == len(self.settled_runs) and name in self.measures:
-                store = self.measures[name]
-                rows.extend(self._stack(store[g] for g in groups if g in store))
-                self._settled_rows[name] = (count + 1, rows)
+        for name, store in self.measures.items():
+            self._settled_rows.setdefault(name, _Rows()).extend(self._stack([store.pop(g) for g in groups if g in store]))
         self.settled_runs.add(run)
         self._supersede(run)
         pm_ids = {self.pm_rows[g]["pm_id"] for g in groups}
@@ -529,27 +527,20 @@ class DetectionEngine:
 
     def _population(self, name: str, runs: set[int] | None) -> np.ndarray:
         """The measures of detector ``name`` of the groups of program ``runs`` (None: of every
-        group) as rows, in no particular order: those of settled runs as they were stacked when
-        each settled (a population of a settling run holds every settled run), then the rest."""
+        group; else the settled runs and the one settling) as rows, in no particular order: those
+        of settled runs as they were stacked when each settled, then the rest."""
         store = self.measures[name]
-        if runs is not None and not self.settled_runs <= runs:
-            return self._stack(v for g, v in store.items() if self.pm_rows[g]["program_idx"] in runs)
         if runs is None:
             rest = [g for g in self.groups if g in store]
         else:
             rest = [g for r in sorted(runs - self.settled_runs) for g in self._run_groups.get(r, ()) if g in store and g in self.groups]
-        return self._settled_measures(name).joined(self._stack(store[g] for g in rest))
+        return self._settled_rows.setdefault(name, _Rows()).joined(self._stack(store[g] for g in rest))
 
-    def _settled_measures(self, name: str) -> _Rows:
-        """The stacked measures of detector ``name`` of every settled group (kept up to date by
-        :meth:`_settle`; stacked afresh if the settled runs changed otherwise, as on a restart)."""
-        kept = self._settled_rows.get(name)
-        if kept is None or kept[0] != len(self.settled_runs):
-            rows = _Rows()
-            if self.settled_runs:
-                rows.extend(self._stack(v for g, v in self.measures[name].items() if self.pm_rows[g]["program_idx"] in self.settled_runs))
-            kept = self._settled_rows[name] = (len(self.settled_runs), rows)
-        return kept[1]
+    def add_settled_measures(self, name: str, measures: Iterable[np.ndarray]) -> None:
+        """The measures of detector ``name`` of groups of settled runs (a restart's), in the order
+        they settled."""
+        if name in self.measures:
+            self._settled_rows.setdefault(name, _Rows()).extend(self._stack(measures))
 
     def _stack(self, measures: Iterable[np.ndarray]) -> np.ndarray:
         """Groups' measures as rows: a (C,) measure is one row, an (m, k) one m rows."""
