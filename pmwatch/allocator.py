@@ -1,4 +1,5 @@
-"""glibc's allocator, tuned for flat memory in the main process (nothing elsewhere: musl, macOS).
+"""glibc's allocator, tuned for flat memory in pmwatch's processes, the reading one included
+(nothing elsewhere: musl, macOS).
 
 Freed memory stays in glibc's heap unless it is returned; long-lived small objects pin what lies
 around them, so a long backlog's peak memory grows with fragmentation (docs/performance.md)."""
@@ -51,6 +52,7 @@ def tune_allocator() -> None:
 
 
 def release_freed_memory() -> None:
-    """Give the free pages of glibc's heap back to the system (after a commit)."""
+    """Give the free pages of glibc's heap back to the system (after a commit, and after each
+    chunk the reading process reads)."""
     if _LIBC is not None:
         _LIBC.malloc_trim(0)

@@ -37,6 +37,7 @@ from collections import defaultdict, deque
 from typing import Protocol
 
 from pmwatch import arrow_without_pandas
+from pmwatch.allocator import release_freed_memory, tune_allocator
 from pmwatch.channels import Channels
 from pmwatch.parse.process import Channel, Started, start
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
@@ -255,6 +256,7 @@ def serve(inbox: Channel, outbox: Channel) -> None:
                 continue
             try:
                 answers.put(("ok", readers.feed(message[1], message[2])))
+                release_freed_memory()
             finally:
                 if message[3]:  # read here
                     room.release()
@@ -284,6 +286,7 @@ def _read(lent: Lent, fd: int) -> bytes | None:
 
 def _main(argv: list[str]) -> None:
     arrow_without_pandas.install()
+    tune_allocator()
     serve(Channel(socket.socket(fileno=int(argv[0]))), Channel(socket.socket(fileno=int(argv[1]))))
 
 
