@@ -328,6 +328,10 @@ class DevicePipeline:
             if not got:
                 break
             read += got
+            if got >= chunk:
+                # before the next chunk's arrays are made: what this one's freed is not resident
+                # beside them (16-day log, six interleaved runs: peak 201 -> 193 MB)
+                release_freed_memory()
         if read:
             self._read_ahead(follower, chunk, now)
             self._hand_on()
