@@ -10,10 +10,10 @@ Settling keeps memory and work bounded on a store that grows for weeks. With ``s
 = h > 0, when a program run closes, the run that closed h runs earlier is *settled*: its groups
 are judged a last time against the population of the runs settled before it and its own (a set
 fixed by the logs, not by how or when they were read), handed to ``on_settle``, and forgotten.
-What stays of them is their population measures, one row each (later cuts still cover every PM_idx), their
-E_PMI level per channel (for drift) and, per PM_id, the last ``history_window`` INFO-only
-executions (for the history reference), of which only the last ``profile_window`` keep their
-profile (the profile reference is made of no more). Settled verdicts are final: a later cut or
+What stays of them is their population measures, one row each (later cuts still cover every
+PM_idx), their E_PMI level per channel (for drift) and, per PM_id, what the history reference
+reads of the last ``history_window`` INFO-only executions, of which only the last
+``profile_window`` keep their profile (the profile reference is made of no more). Settled verdicts are final: a later cut or
 threshold does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
 """
 
@@ -483,8 +483,8 @@ class DetectionEngine:
         profile only of the last ``profile_window`` of each PM_id. A reference is the last
         executions before its group's run, and a device's runs follow each other (they settle in
         the order they ran), so the settled part of a reference's last ``profile_window`` is among
-        these. A history execution holds a quarter of what it held (its row's file name and poses,
-        its counts, minima and maxima, and most profiles, are in the store)."""
+        these. A history execution keeps about half of what it held, and no profile but for those
+        last ones (the rest is in the store)."""
         for pm_id in pm_ids:
             executions, runs = self._by_pm_id.get(pm_id, ([], []))
             settled = [e for e, r in zip(executions, runs) if r in self.settled_runs]
