@@ -11,7 +11,7 @@ PMI to the time of its END record, and the latency of a PMI is
 Both clocks are ``time.time()`` on the same machine. Prints the median, p99 and max per
 configuration as a table and a JSON line.
 
-    python benchmarks/live_latency.py [--seconds 90] [--configs 1x1 1x10 8x1]
+    python benchmarks/live_latency.py [--seconds 90] [--configs 1x1 1x10 8x1] [--workdir DIR] [--keep]
 
 A configuration ``DxS`` is D devices at S × real time. Not a test: see docs/performance.md.
 """
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -105,14 +106,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seconds", type=float, default=90.0, help="how long the robots write, per configuration")
     parser.add_argument("--configs", nargs="+", default=["1x1", "1x10", "8x1"], help="DEVICESxSPEED, e.g. 8x1")
-    parser.add_argument("--workdir", type=Path)
+    parser.add_argument("--workdir", type=Path, help="where to write the logs and stores (default: a new temporary directory)")
+    parser.add_argument("--keep", action="store_true", help="keep the logs and stores written (about 90 MB a run)")
     args = parser.parse_args()
     work = args.workdir or Path(tempfile.mkdtemp(prefix="pmwatch-latency-bench-"))
     work.mkdir(parents=True, exist_ok=True)
     results = []
-    for config in args.configs:
-        devices, speed = config.split("x")
-        results.append(measure(int(devices), float(speed), args.seconds, work))
+    try:
+        for config in args.configs:
+            devices, speed = config.split("x")
+            results.append(measure(int(devices), float(speed), args.seconds, work))
+    finally:
+        if not args.keep:
+            shutil.rmtree(work, ignore_errors=True)
     print("END record flushed → first verdict line on pmwatch --jsonl (ms)")
     print(f"{'devices':>7} {'speed':>5} {'PMIs':>5} | {'median':>7} {'p99':>7} {'max':>7}")
     for r in results:
