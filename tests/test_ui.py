@@ -244,3 +244,14 @@ async def test_a_refresh_while_the_app_closes_is_skipped(tmp_path):
         app._fresh = True
         app._render_snapshot()  # the interval timer's call: nothing to draw on, no error
         assert app._fresh
+
+
+async def test_a_refresh_after_the_last_screen_is_gone_is_skipped(tmp_path, monkeypatch):
+    app = app_for(tmp_path)
+    async with app.run_test(size=(100, 34)) as pilot:
+        await settled(pilot)
+        with monkeypatch.context() as m:
+            m.setattr(type(app), "screen_stack", property(lambda self: []))  # as when the app has popped its screens
+            app._fresh = True
+            app._render_snapshot()  # the interval timer's last call: no screen, no error
+            assert app._fresh

@@ -105,6 +105,8 @@ class PmwatchApp(App):
             if self.threshold is None:
                 self.threshold = p.threshold
         elif isinstance(p, TraceView):
+            if not self.screen_stack:
+                return  # a traceback asked for just before the app closed
             screen = self.screen
             if isinstance(screen, TraceScreen):
                 screen.show(p)
@@ -135,8 +137,11 @@ class PmwatchApp(App):
     def _render_snapshot(self, force: bool = False) -> None:
         if not (self._fresh or force) or self.snapshot is None:
             return
-        if self.screen is not self.screen_stack[0]:
-            return  # the help or a traceback is on top: the main screen is drawn when it is back
+        stack = self.screen_stack
+        if not stack or self.screen is not stack[0]:
+            # closing (the timer can fire once more after the last screen is gone), or the help
+            # or a traceback is on top: the main screen is drawn when it is back
+            return
         try:
             status, progress = self.query_one(StatusBar), self.query_one(ProgressBar)
         except NoMatches:
