@@ -328,9 +328,10 @@ class DevicePipeline:
             if not got:
                 break
             read += got
-            if got >= chunk:
+            if got >= chunk and read < budget:
                 # before the next chunk's arrays are made: what this one's freed is not resident
-                # beside them (16-day log, six interleaved runs: peak 201 -> 193 MB)
+                # beside them (16-day log, six interleaved runs: peak 201 -> 193 MB); after the
+                # last, the hand-on below frees more, and is followed by a release of its own
                 release_freed_memory()
         if read:
             self._read_ahead(follower, chunk, now)

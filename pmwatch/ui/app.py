@@ -137,8 +137,7 @@ class PmwatchApp(App):
     def _render_snapshot(self, force: bool = False) -> None:
         if not (self._fresh or force) or self.snapshot is None:
             return
-        stack = self.screen_stack
-        if not stack or self.screen is not stack[0]:
+        if len(self.screen_stack) != 1:
             # closing (the timer can fire once more after the last screen is gone), or the help
             # or a traceback is on top: the main screen is drawn when it is back
             return
