@@ -1040,10 +1040,10 @@ class Ingest:
         read = 0
         for p in list(self.pipelines.values()):
             read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
+            if not self.following:
+                p.changes.clear()  # nobody reads the verdict changes of a --once run (7 k between commits)
             if p.bytes_since_commit >= self.commit_bytes:
                 p.commit(self.follower, self.raw_days, snapshots=self.following, read_ahead=self.chunk)
-                if not self.following:
-                    p.changes.clear()  # nobody reads the verdict changes of a --once run
         return read
 
     def _read_sensing_with(self, readers: SensingReaders) -> None:

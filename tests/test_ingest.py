@@ -404,3 +404,29 @@ def test_cli_once_json(tmp_path, small_log):
     assert set(doc["devices"][0]["counts"]) == {"boot_idx", "program_id", "program_idx", "motion_id", "motion_idx", "pm_id", "pm_idx", "pmi_idx"}
     readable = subprocess.run([sys.executable, "-m", "pmwatch", str(small_log), "--once", "--store", str(tmp_path / "s")], capture_output=True, text=True)
     assert readable.returncode == 0 and "motion executions" in readable.stdout  # 0: nothing new since the first run
+
+
+def test_a_backlog_keeps_no_verdict_changes_between_its_reads(small_log, tmp_path, monkeypatch):
+    """Runs settle while a --once backlog is read, and each settling makes verdict changes that
+    only live output reads: a backlog lets them go after every read, not at the next commit
+    (thousands of them on a 128 MB commit)."""
+    from pmwatch.config import load_config
+    from pmwatch.detect.configure import build_detectors
+    from pmwatch.detect.engine import DetectionEngine
+    from pmwatch.store import Store
+
+    made: list[int] = []
+    run = DetectionEngine.run
+    monkeypatch.setattr(DetectionEngine, "run", lambda self, *a, **k: (made.append(len(out := run(self, *a, **k))), out)[1])
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1})
+    ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None))
+    ingest.chunk = 65536  # many reads, one commit at the end
+    kept: list[int] = []
+    step = ingest.step
+    monkeypatch.setattr(ingest, "step", lambda budget: (n := step(budget), kept.append(sum(len(p.changes) for p in ingest.pipelines.values())), n)[0])
+    try:
+        ingest.run_once()
+    finally:
+        ingest.close()
+    assert len(kept) > 3 and sum(made[:-1]) > 0  # runs settled, with verdicts, before the final judging
+    assert kept == [0] * len(kept)
