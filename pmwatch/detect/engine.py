@@ -31,6 +31,7 @@ import numpy as np
 from pmwatch.channels import by_channel
 from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
+from pmwatch.detect.pmrows import PMRows
 from pmwatch.errors import PmwatchError
 from pmwatch.store.schema import RowLog
 
@@ -135,7 +136,7 @@ class DetectionEngine:
         self.detectors = dependency_order(self.detectors)
         self.channels: list[tuple[int, str]] = []
         self.groups: dict[int, list[Execution]] = {}
-        self.pm_rows: dict[int, dict[str, Any]] = {}
+        self.pm_rows = PMRows()  # of every PM_idx seen, settled ones included
         self.programs: dict[int, tuple[str, str]] = {}
         self.motions: dict[int, tuple[str, str]] = {}
         self.closed_runs: set[int] = set()
@@ -190,7 +191,7 @@ class DetectionEngine:
         for m in motions:
             self.motions[m["motion_id"]] = (m["name"], m["command"])
         for r in pm_idx:
-            self.pm_rows[r["pm_idx"]] = r
+            self.pm_rows.add(r)
             self._run_groups.setdefault(r["program_idx"], []).append(r["pm_idx"])
 
     def add_runs(self, runs: list[dict]) -> None:
