@@ -31,7 +31,7 @@ class PMRows:
         """Keep ``row`` (the one of its PM_idx kept before, if any, is replaced)."""
         g = row["pm_idx"]
         at = len(self._keys)
-        if at and self._keys[-1] >= g:  # not the newest: a restart's, given again
+        if at and self._keys[-1] >= g:  # given again, or out of order: its place among the others
             at = bisect.bisect_left(self._keys, g)
             if self._keys[at] == g:
                 for name, column in self._columns.items():
