@@ -53,6 +53,6 @@ def tune_allocator() -> None:
 
 def release_freed_memory() -> None:
     """Give the free pages of glibc's heap back to the system (after a commit, and after each
-    chunk the reading process reads)."""
+    full chunk of a backlog, in the main process and in the reading one)."""
     if _LIBC is not None:
         _LIBC.malloc_trim(0)

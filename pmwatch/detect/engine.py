@@ -13,8 +13,9 @@ fixed by the logs, not by how or when they were read), handed to ``on_settle``, 
 What stays of them is their population measures, one row each (later cuts still cover every
 PM_idx), their E_PMI level per channel (for drift) and, per PM_id, what the history reference
 reads of the last ``history_window`` INFO-only executions, of which only the last
-``profile_window`` keep their profile (the profile reference is made of no more). Settled verdicts are final: a later cut or
-threshold does not change them. ``settle_after`` = 0 keeps every group (evaluation, traces).
+``profile_window`` keep their profile (the profile reference is made of no more). Settled
+verdicts are final: a later cut or threshold does not change them. ``settle_after`` = 0 keeps
+every group (evaluation, traces).
 """
 
 from __future__ import annotations
