@@ -289,7 +289,9 @@ class DetectionEngine:
         n, c = len(execs), len(self.channels)
         arrays = {k: np.full((n, c), np.nan) for k in ("mean", "std", "count", "minimum", "maximum", "rough")}
         bins = next((e.profile.shape[1] for e in execs if e.profile.size), 1)
-        profile = np.full((n, c, bins), np.nan)
+        # in float32, as the executions hold it: every group in memory stays built between
+        # rounds, and a float64 copy doubled what their profiles take (paper scale: 16 → 8 MB)
+        profile = np.full((n, c, bins), np.nan, np.float32)
         for i, e in enumerate(execs):
             for name in arrays:
                 arrays[name][i, e.channels] = getattr(e, name)

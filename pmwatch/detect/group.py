@@ -100,7 +100,7 @@ class PMGroup:
     minimum: np.ndarray
     maximum: np.ndarray
     rough: np.ndarray | None = None  # (n, C); NaN when not given
-    profile: np.ndarray | None = None  # (n, C, bins): each curve resampled to equal time bins
+    profile: np.ndarray | None = None  # (n, C, bins), float32: each curve resampled to equal time bins
     closed: bool = False
     history: History | None = None
     results: dict[str, Verdicts] = field(default_factory=dict)

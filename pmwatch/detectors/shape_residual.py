@@ -49,22 +49,22 @@ class ShapeResidual(Detector):
         self.min_rate_hz, self.min_run = min_rate_hz, min_run
         self.floors = dict(floors or {})
 
-    def _reference(self, group: PMGroup) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _reference(self, group: PMGroup, profile: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per channel: the reference profile (C, bins), roughness (C,) and sample count (C,)."""
         n, c = group.mean.shape
         trusted = group.info_only
         with quiet_nan():
             if trusted.sum() >= self.min_run:
-                return (nan_median(group.profile[trusted]), nan_median(group.rough[trusted]),
+                return (nan_median(profile[trusted]), nan_median(group.rough[trusted]),
                         nan_median(group.count[trusted]))
         h = group.history
-        if h is not None and h.profile_median.shape == (c, group.profile.shape[2]):
+        if h is not None and h.profile_median.shape == (c, profile.shape[2]):
             return h.profile_median, h.rough_median, np.full(c, np.nan)
-        return np.full((c, group.profile.shape[2]), np.nan), np.full(c, np.nan), np.full(c, np.nan)
+        return np.full((c, profile.shape[2]), np.nan), np.full(c, np.nan), np.full(c, np.nan)
 
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
-        ref_profile, ref_rough, ref_count = self._reference(group)
-        profile = group.profile
+        profile = np.asarray(group.profile, np.float64)  # the engine's is float32: medians and bin means in float64
+        ref_profile, ref_rough, ref_count = self._reference(group, profile)
         # samples behind a bin: the fewer of the execution's and the reference's
         counts = np.fmin(group.count, np.where(np.isnan(ref_count), group.count, ref_count[None]))
         fewest = np.fmin.reduce(counts, axis=None) if counts.size else 0  # np.nanmin, without its all-NaN check
