@@ -102,7 +102,7 @@ def main() -> None:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
     for r in results:
-        print(f"{r['factor']}x ({r['days']} days): per stretch between commits, PSS in MB (the last stretch ends with the final judging and commit)")
+        print(f"{r['factor']}x ({r['days']} days): per stretch between commits, PSS in MB (the last is the summary after the final commit)")
         print(f"{'stretch':>7} | {'both, max':>9} | {'main, max':>9} {'main, min':>9} = {'files':>5} {'heap':>5} {'anon':>5} | {'reading, max':>12}")
         for i, s in enumerate(r["stretches"]):
             kinds = s.get("main_min_by_kind") or {}
