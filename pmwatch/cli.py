@@ -424,7 +424,7 @@ def _run_jsonl(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = _resolve_logdir(args, config)
-    ingest = Ingest(logdir, _open_store(args, config, logdir), config, detectors)
+    ingest = Ingest(logdir, _open_store(args, config, logdir), config, detectors, verdict_changes=True)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())

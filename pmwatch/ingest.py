@@ -82,6 +82,9 @@ class DevicePipeline:
     store: DeviceStore
     detectors: DetectorSet | None = None
     settle_after_runs: int | None = None  # None: the config's detection.settle_after_runs
+    #: keep the verdict changes in ``changes`` for live output, which takes them as it prints
+    #: (``--jsonl``); without a reader they would pile up for as long as pmwatch runs
+    keep_changes: bool = False
     problems: ProblemLog = field(default_factory=ProblemLog)
     notes: list[str] = field(default_factory=list)
 
@@ -116,7 +119,7 @@ class DevicePipeline:
         self._settled_rows: list[dict[str, Any]] = []  # rows of the settled table not yet staged
         self._settled_tables: dict[str, list[pa.Table]] = {}  # settled anomalies and variances not yet staged
         self._fed: dict[str, int] = {}
-        self.changes: list[Change] = []  # verdicts first made or changed, for live output
+        self.changes: list[Change] = []  # verdicts first made or changed, for live output (``keep_changes``)
         self._detected: dict[str, list] = {"intervals": [], "faults": [], "fault_records": [], "fault_samples": []}
         self._staged_revision: int | None = None  # the engine's revision the store's detection snapshots hold
         self._judged_settings: dict[str, Any] | None = None  # what the store's ``judged`` table was made with
@@ -188,7 +191,7 @@ class DevicePipeline:
         except (Unreadable, OSError, ValueError) as exc:
             self.notes.append(f"the verdicts saved at the last commit cannot be used ({exc}); the PM_idx in memory are judged again")
             return
-        self.changes.extend(engine.take_judged(summaries, judged))
+        self.changes.extend(engine.take_judged(summaries, judged, report=self.keep_changes))
         self._staged_revision = engine.revision  # the store's snapshots hold these verdicts
 
     def _settings_now(self) -> dict[str, Any]:
@@ -552,7 +555,7 @@ class DevicePipeline:
             # runs settle as soon as they are due, while the reading goes on (not all at the next
             # commit or at the end of a --once run), and leave memory; the rest is judged by the
             # next judge() (a live round, or the end of a --once run)
-            self.changes.extend(engine.run(settle_only=True))
+            self._keep(engine.run(settle_only=True))
 
     def _release_runs(self, sense_upto: int) -> None:
         """Give the engine, in order, the ended runs whose executions are all released."""
@@ -568,8 +571,12 @@ class DevicePipeline:
         if self.engine is None:
             return []
         changes = self.engine.run()
-        self.changes.extend(changes)
+        self._keep(changes)
         return changes
+
+    def _keep(self, changes: list[Change]) -> None:
+        if self.keep_changes:
+            self.changes.extend(changes)
 
     def _settled(self, groups: list[int]) -> None:
         """Keep what settling groups leave for reports and for the next start (see the engine)."""
@@ -957,10 +964,11 @@ class Ingest:
     """Follows one log directory into one store (see the module docstring)."""
 
     def __init__(self, logdir: Path, store: Store, config: Config, detectors: DetectorSet | None = None,
-                 settle_after_runs: int | None = None, reading_process: Started | None = None) -> None:
+                 settle_after_runs: int | None = None, reading_process: Started | None = None, verdict_changes: bool = False) -> None:
         """``reading_process``: one started before pmwatch was loaded, for a backlog (see
         :func:`~pmwatch.parse.process.start_for_backlog`); the first look at the backlog takes it
-        up or ends it, and :meth:`close` ends it if nothing looked."""
+        up or ends it, and :meth:`close` ends it if nothing looked. ``verdict_changes``: keep each
+        device's verdict changes for live output, which takes them (:func:`pmwatch.report.live_lines`)."""
         if not logdir.is_dir():
             raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
         try:
@@ -977,7 +985,8 @@ class Ingest:
         self.commit_bytes = int(config.get("ingest.commit_bytes"))
         self.raw_days = int(config.get("retention.raw_days"))
         self.settle_after_runs = settle_after_runs
-        self.following = False  # follow() runs: verdict changes are read as they come
+        self.following = False  # follow() runs: its commits stage the detection snapshots
+        self.verdict_changes = verdict_changes
         self.sensing: SensingReaders = InlineReaders()  # every device's sensing readers
         self._starting: ProcessReaders | None = None  # a second process, until it has started
         self._early = reading_process
@@ -989,7 +998,7 @@ class Ingest:
         p = self.pipelines.get(device)
         if p is None:
             p = self.pipelines[device] = DevicePipeline(device, self.config, self.rules, self.store.device(device), self.detectors,
-                                                        self.settle_after_runs)
+                                                        self.settle_after_runs, keep_changes=self.verdict_changes)
             p.sensing = self.sensing
             persisted = p.load()
             self.follower.restore(persisted)
@@ -1040,8 +1049,6 @@ class Ingest:
         read = 0
         for p in list(self.pipelines.values()):
             read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
-            if not self.following:
-                p.changes.clear()  # nobody reads the verdict changes of a --once run (7 k between commits)
             if p.bytes_since_commit >= self.commit_bytes:
                 p.commit(self.follower, self.raw_days, snapshots=self.following, read_ahead=self.chunk)
         return read

@@ -408,8 +408,7 @@ def test_cli_once_json(tmp_path, small_log):
 
 def test_a_backlog_keeps_no_verdict_changes_between_its_reads(small_log, tmp_path, monkeypatch):
     """Runs settle while a --once backlog is read, and each settling makes verdict changes that
-    only live output reads: a backlog lets them go after every read, not at the next commit
-    (thousands of them on a 128 MB commit)."""
+    only live output reads: a run without it keeps none (thousands on a 128 MB commit)."""
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
     from pmwatch.detect.engine import DetectionEngine
@@ -430,3 +429,43 @@ def test_a_backlog_keeps_no_verdict_changes_between_its_reads(small_log, tmp_pat
         ingest.close()
     assert len(kept) > 3 and sum(made[:-1]) > 0  # runs settled, with verdicts, before the final judging
     assert kept == [0] * len(kept)
+
+
+@pytest.mark.parametrize("live_output", [False, True])
+def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(small_log, tmp_path, live_output):
+    """The live UI follows the logs but reads verdicts from the engine: the changes of every
+    round piled up for as long as it ran (1,766 after three rounds of the sample logs). Only
+    ``--jsonl`` keeps them, and printing takes them; a restart makes none for the verdicts it
+    takes over unless they are printed."""
+    from pmwatch.config import load_config
+    from pmwatch.detect.configure import build_detectors
+    from pmwatch.report import live_lines
+    from pmwatch.store import Store
+
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1})
+    for attempt in ("first", "restart"):  # the restart takes over the verdicts the first run saved
+        ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None),
+                        verdict_changes=live_output)
+        stop, kept = threading.Event(), []
+
+        def every_round(ing: Ingest, stop: threading.Event = stop, kept: list[int] = kept) -> bool:
+            kept.append(sum(len(p.changes) for p in ing.pipelines.values()))
+            if len(kept) > 3 and not ing.backlog_bytes():
+                stop.set()  # the logs read, judged and committed
+            return True
+
+        follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"control": every_round})
+        follower.start()
+        follower.join(timeout=60)
+        stop.set()
+        try:
+            engine = ingest.pipelines["1"].engine
+            assert engine is not None and engine.verdicts  # judged either way
+            if live_output:
+                lines = live_lines(ingest, {})
+                assert max(kept) > 0 and sum(line["type"] == "verdict" for line in lines) >= max(kept)
+                assert all(not p.changes for p in ingest.pipelines.values())  # printed, so taken
+            else:
+                assert kept and kept == [0] * len(kept), attempt
+        finally:
+            ingest.close()

@@ -557,7 +557,9 @@ class DetectionEngine:
             at += len(r)
         return out
 
-    def _changes(self, groups: set[int]) -> list[Change]:
+    def _changes(self, groups: set[int], report: bool = True) -> list[Change]:
+        """Note the PMI verdicts of ``groups`` that are new or changed since last noted; return
+        them as changes, in PMI order (none without ``report``: the notes alone)."""
         out = []
         verdicts = self.verdicts
         for det in self.detectors:
@@ -572,7 +574,8 @@ class DetectionEngine:
                     now = (a, None if s != s else s)  # None: not judged (a NaN never equals itself)
                     if verdicts.get((name, pmi)) != now:
                         verdicts[name, pmi] = now
-                        out.append(Change(name, pmi, g, a, now[1]))
+                        if report:
+                            out.append(Change(name, pmi, g, a, now[1]))
         out.sort(key=attrgetter("pmi_idx", "detector"))
         return out
 
@@ -590,12 +593,12 @@ class DetectionEngine:
                             {d.name: self.measures[d.name][g] for d in self.detectors if d.population}, self._level(g))
         return dict(self.summaries), out
 
-    def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged]) -> list[Change]:
+    def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged], report: bool = True) -> list[Change]:
         """Take over the verdicts of groups judged before a restart by the same detectors (see
         :meth:`judged`) whose executions, closing and history reference are the same now; the
         other groups are judged by the next :meth:`run` (which judges every group again if the
         population's summary has moved, as it would have without the restart). Returns the
-        verdicts taken, as changes."""
+        verdicts taken, as changes (none without ``report``, for a run with no live output)."""
         names = {d.name for d in self.detectors}
         population = {d.name for d in self.detectors if d.population}
         taken = set()
@@ -615,7 +618,7 @@ class DetectionEngine:
         self.summaries.update({name: summary for name, summary in summaries.items() if name in population})
         self._dirty -= taken
         self.revision += 1
-        return self._changes(taken)
+        return self._changes(taken, report)
 
     def _reference_key(self, g: int) -> np.ndarray:
         return np.array([e.row["pmi_idx"] for e in self._reference_of(g)], dtype=np.int64)
