@@ -5,10 +5,11 @@ two commits the main process rises from what the last one left (its *floor*) to 
 the reading process parses the sensing logs beside it. This script runs ``pmwatch --once`` from
 an empty store on frame-shape logs of ``--base-days`` × each factor (the memory benchmark's
 logs: same seed), samples the proportional set size of both processes every ``--sample``
-seconds, tells the commits apart by the number of the store's newest checkpoint (so pmwatch runs as
-shipped, untouched), and prints, per stretch between commits: the highest sum of both, the main
-process's highest and lowest, and the reading process's highest. A run's peak is the highest
-stretch; a log that rises from stretch to stretch grows with its length.
+seconds, tells the commits apart by the number of the store's newest checkpoint (so pmwatch runs
+as shipped, untouched), and prints, per stretch between commits: the highest sum of both, the
+main process's highest and lowest (and what the lowest is made of), and the reading process's
+highest. A run's peak is the highest stretch; a log whose stretches rise one after another grows
+with its length.
 
     python benchmarks/memory_profile.py [--factors 1 16] [--base-days 1] [--workdir DIR] [--keep]
 
@@ -25,6 +26,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from common import descendants, machine, pss_mb, simulate
 
@@ -48,12 +50,12 @@ def pss_by_kind(pid: int) -> dict[str, float]:
     return out
 
 
-def profile(logdir: Path, store: Path, every: float) -> list[dict[str, float]]:
+def profile(logdir: Path, store: Path, every: float) -> list[dict[str, Any]]:
     """``pmwatch LOGDIR --once`` from an empty store, sampled: per stretch between commits, the
     highest PSS of both processes together, of the main one and of the reading one, and the main
     one's lowest (MB), split by kind of mapping."""
     child = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store)], stdout=subprocess.DEVNULL)
-    stretches: list[dict[str, float]] = []
+    stretches: list[dict[str, Any]] = []
     while child.poll() is None:
         commits = max((int(p.stem) for p in store.glob("devices/*/checkpoints/*.json") if p.stem.isdigit()), default=0)
         main = pss_mb(child.pid)
