@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import statistics
 import subprocess
@@ -49,7 +50,13 @@ def simulate_days(logdir: Path, days: int) -> None:
 
 
 def restarts(logdir: Path, store: Path, runs: int) -> dict[str, object]:
-    """``runs`` restarts on ``store``: their wall times (and median), peak RSS and bytes read."""
+    """``runs`` restarts on ``store``: their wall times (and median), peak RSS and bytes read.
+
+    The benchmark's own writes go to disk first (``os.sync``), so that the restarts do not share
+    the disk and the CPU with writing them back: the backlog just indexed leaves 1.6 GB of store
+    in the page cache, the simulator up to 8 GB of logs (a run without it timed 1.11 s on the
+    15-day store right after writing it, and 0.87 s, median of seven, on the same store later)."""
+    os.sync()
     timed = [once_json(logdir, store) for _ in range(runs)]
     return {"restart_s": statistics.median(r[0] for r in timed), "restart_runs_s": [r[0] for r in timed],
             "restart_rss_mb": max(r[1] for r in timed), "restart_read_bytes": [r[2]["devices"][0]["read_bytes"] for r in timed]}
