@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import platform
@@ -45,6 +46,24 @@ def simulate(out: Path, shape: str, seed: int, days: int, boots: str) -> None:
         return
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     made.write_text(" ".join(cmd[3:]))
+
+
+def add_sized_log_arguments(parser: argparse.ArgumentParser, factors: list[int]) -> None:
+    """The options that choose the memory benchmarks' logs: one robot's frame-shape logs of
+    ``--base-days`` × each of ``--factors`` days."""
+    parser.add_argument("--factors", type=int, nargs="+", default=factors)
+    parser.add_argument("--base-days", type=int, default=1)
+    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--workdir", type=Path, help="where to write the logs (default: a new temporary directory)")
+    parser.add_argument("--keep", action="store_true", help="keep the generated logs")
+
+
+def sized_logs(work: Path, factor: int, args: argparse.Namespace) -> Path:
+    """The log directory of ``factor`` × ``--base-days`` days under ``work`` (written unless an
+    earlier run kept it)."""
+    logs = work / f"logs-{factor}x"
+    simulate(logs, "frame", args.seed, args.base_days * factor, "3-10")
+    return logs
 
 
 def xml_files(logdir: Path) -> list[Path]:

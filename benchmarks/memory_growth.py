@@ -22,26 +22,21 @@ import statistics
 import tempfile
 from pathlib import Path
 
-from common import log_bytes, machine, once, simulate, ticks
+from common import add_sized_log_arguments, log_bytes, machine, once, sized_logs, ticks
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--runs", type=int, default=3)
-    parser.add_argument("--base-days", type=int, default=1)
-    parser.add_argument("--factors", type=int, nargs="+", default=[1, 4, 16])
-    parser.add_argument("--seed", type=int, default=3)
+    add_sized_log_arguments(parser, [1, 4, 16])
     parser.add_argument("--sample", type=float, default=0.05, help="seconds between memory samples of the two processes")
-    parser.add_argument("--workdir", type=Path, help="where to write the logs (default: a new temporary directory)")
-    parser.add_argument("--keep", action="store_true", help="keep the generated logs")
     args = parser.parse_args()
     work = args.workdir or Path(tempfile.mkdtemp(prefix="pmwatch-memory-bench-"))
     work.mkdir(parents=True, exist_ok=True)
     results = []
     try:
         for factor in args.factors:
-            logs = work / f"logs-{factor}x"
-            simulate(logs, "frame", args.seed, args.base_days * factor, "3-10")
+            logs = sized_logs(work, factor, args)
             size, n_ticks = log_bytes(logs), ticks(logs, "frame")
             wall, rss = [], []
             for i in range(args.runs):

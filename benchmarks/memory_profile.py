@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from common import descendants, machine, pss_mb, simulate
+from common import add_sized_log_arguments, descendants, machine, pss_mb, sized_logs
 
 
 def pss_by_kind(pid: int) -> dict[str, float]:
@@ -79,20 +79,15 @@ def profile(logdir: Path, store: Path, every: float) -> list[dict[str, Any]]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--factors", type=int, nargs="+", default=[1, 16])
-    parser.add_argument("--base-days", type=int, default=1)
-    parser.add_argument("--seed", type=int, default=3)
+    add_sized_log_arguments(parser, [1, 16])
     parser.add_argument("--sample", type=float, default=0.02, help="seconds between samples of the two processes")
-    parser.add_argument("--workdir", type=Path, help="where to write the logs (default: a new temporary directory)")
-    parser.add_argument("--keep", action="store_true", help="keep the generated logs")
     args = parser.parse_args()
     work = args.workdir or Path(tempfile.mkdtemp(prefix="pmwatch-memory-profile-"))
     work.mkdir(parents=True, exist_ok=True)
     results = []
     try:
         for factor in args.factors:
-            logs = work / f"logs-{factor}x"
-            simulate(logs, "frame", args.seed, args.base_days * factor, "3-10")
+            logs = sized_logs(work, factor, args)
             store = work / f"profile-store-{factor}x"
             shutil.rmtree(store, ignore_errors=True)
             stretches = profile(logs, store, args.sample)
