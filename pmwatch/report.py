@@ -35,7 +35,8 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if p.engine is not None:
             anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
             variances.append(variance_table(p.engine))
-            texts.extend(variance_texts(p.engine, p.store.read("settled_variance", SCHEMAS["settled_variance"]), variances[-1]).chunks)
+            stored = p.store.read("settled_variance", SCHEMAS["settled_variance"], columns=["program_idx", "pm_idx", "joint", "parameter", "json"])
+            texts.extend(variance_texts(p.engine, stored, variances[-1]).chunks)
             drift.extend(drift_rows(p.engine, ingest.config.data.get("floors", {}), int(ingest.config.get("drift.min_runs")),
                                     float(ingest.config.get("drift.min_change")), int(ingest.config.get("drift.window"))))
             if scores:

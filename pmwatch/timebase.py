@@ -12,6 +12,8 @@ from datetime import UTC, datetime, timedelta, timezone, tzinfo
 from functools import lru_cache
 from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 
+import numpy as np
+
 from pmwatch.errors import PmwatchError
 
 _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
@@ -72,6 +74,13 @@ def iso_utc(ms: int) -> str:
     """ISO 8601 UTC with milliseconds, e.g. ``2020-09-18T05:53:07.700Z``."""
     moment = _EPOCH + timedelta(milliseconds=ms)
     return moment.strftime("%Y-%m-%dT%H:%M:%S.") + f"{moment.microsecond // 1000:03d}Z"
+
+
+def iso_utc_many(ms: np.ndarray | list[int]) -> list[str]:
+    """:func:`iso_utc` of many times at once (numpy's conversion: a report's thousands of times
+    cost a few ms instead of tens)."""
+    moments = np.asarray(ms, dtype=np.int64).astype("datetime64[ms]")
+    return np.datetime_as_string(moments, unit="ms", timezone="UTC").tolist()
 
 
 def parse_iso_ms(text: str) -> int:

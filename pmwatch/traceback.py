@@ -18,7 +18,7 @@ import pyarrow.compute as pc
 from pmwatch.detect.engine import DetectionEngine
 from pmwatch.parse.operation import LEVEL_NAMES
 from pmwatch.store.schema import rows_to_table, table_rows
-from pmwatch.timebase import iso_utc
+from pmwatch.timebase import iso_utc, iso_utc_many
 
 _DETAIL_FIELDS = ("e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual")
 
@@ -85,12 +85,15 @@ def variance_texts(engine: DetectionEngine, stored: pa.Table, table: pa.Table) -
     return pa.chunked_array([*stored["json"].chunks, pa.nulls(table.num_rows - n, pa.string())], pa.string())
 
 
-def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None) -> list[dict[str, Any]]:
-    """Every current anomaly of the PM detectors as a row of the ``anomalies`` table (times in
-    ms): of settled groups, then of the groups in memory (or only of ``groups``)."""
-    rows = [row for row, _ in settled_anomalies(engine)] if groups is None else []
+def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None, detectors: set[str] | None = None) -> list[dict[str, Any]]:
+    """Every current anomaly of the PM detectors (of ``detectors`` only, if given) as a row of
+    the ``anomalies`` table (times in ms): of settled groups, then of the groups in memory (or
+    only of ``groups``)."""
+    rows = [row for row, _ in settled_anomalies(engine, detectors=detectors)] if groups is None else []
     wanted = None if groups is None else set(groups)
     for det in engine.detectors:
+        if detectors is not None and det.name not in detectors:
+            continue
         for g, verdict in sorted(engine.results[det.name].items()):
             if not verdict.anomalous.any() or (wanted is not None and g not in wanted):
                 continue
@@ -136,14 +139,34 @@ def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", gr
 
 def events_near(engine: DetectionEngine, start_ms: int, end_ms: int, before_ms: int, after_ms: int, pmi_idx: int | None = None) -> list[dict[str, Any]]:
     """WARN/ERROR events inside the execution or within the fault window around it."""
-    out = []
+    return events_near_each(engine, [(start_ms, end_ms, pmi_idx)], before_ms, after_ms)[0]
+
+
+def events_near_each(engine: DetectionEngine, spans: list[tuple[int, int, int | None]], before_ms: int, after_ms: int) -> list[list[dict[str, Any]]]:
+    """:func:`events_near` of each (start_ms, end_ms, pmi_idx) of ``spans``, in the events' order,
+    found by bisection in the events sorted by time (a report's thousands of anomalies each
+    compared every event before)."""
     times, pmis = engine.event_index()
-    inside = pmis == (-2 if pmi_idx is None else pmi_idx)
-    for at in np.flatnonzero(inside | ((times >= start_ms - before_ms) & (times < end_ms + after_ms))).tolist():
-        e = engine.events[at]
-        out.append({"event_idx": e["event_idx"], "time": iso_utc(e["t_ms"]), "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
-                    "identifier": e["identifier"], "message": e["message"], "pmi_idx": e.get("pmi_idx"), "inside": bool(inside[at])})
-    return out
+    if not len(times) or not spans:
+        return [[] for _ in spans]
+    order = np.argsort(times, kind="stable")
+    bounds = np.array([(start - before_ms, end + after_ms) for start, end, _ in spans], np.int64)
+    first, last = (np.searchsorted(times[order], bounds[:, k]).tolist() for k in (0, 1))
+    of_pmi: dict[int, list[int]] = {}
+    for at in np.flatnonzero(pmis >= 0).tolist():
+        of_pmi.setdefault(int(pmis[at]), []).append(at)
+    found = []  # per span: the events near it, and those inside it
+    for (_, _, pmi_idx), lo, hi in zip(spans, first, last):
+        inside = of_pmi.get(pmi_idx, [])
+        found.append((sorted({*order[lo:hi].tolist(), *inside}), inside))
+    needed = sorted({at for near, _ in found for at in near})
+    made = {at: _event_record(engine.events[at], time) for at, time in zip(needed, iso_utc_many(times[needed]))}
+    return [[dict(made[at], inside=at in inside) for at in near] for near, inside in found]
+
+
+def _event_record(e: dict[str, Any], time: str) -> dict[str, Any]:
+    return {"event_idx": e["event_idx"], "time": time, "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
+            "identifier": e["identifier"], "message": e["message"], "pmi_idx": e.get("pmi_idx")}
 
 
 def default_detectors(engine: DetectionEngine) -> set[str] | None:
@@ -192,8 +215,10 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
     tick = engine.tick_ms
     found = settled_anomalies(engine, groups, detectors)
     live = sorted(engine.groups if groups is None else groups & engine.groups.keys())
-    found += [(row, _why(engine, row)) for row in anomaly_rows(engine, live) if detectors is None or row["detector"] in detectors]
-    for row, why in found:
+    found += [(row, _why(engine, row)) for row in anomaly_rows(engine, live, detectors)]
+    events = events_near_each(engine, [(row["start_ms"], row["end_ms"], row["pmi_idx"]) for row, _ in found], before_ms, after_ms)
+    starts, ends = iso_utc_many([row["start_ms"] for row, _ in found]), iso_utc_many([row["end_ms"] for row, _ in found])
+    for (row, why), near, start, end in zip(found, events, starts, ends):
         if why is not None:
             row = dict(row, reasons=why)
             per_channel = [r for r in why if "joint" in r]
@@ -203,9 +228,7 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
         program, version = engine.programs.get(row["program_id"], ("", ""))
         motion, command = engine.motions.get(row["motion_id"], ("", ""))
         record = {"device": engine.device, **row, "program": program, "version": version, "motion": motion, "command": command,
-                  "start": iso_utc(row["start_ms"]), "end": iso_utc(row["end_ms"]),
-                  "start_tick": row["start_ms"] // tick, "end_tick": row["end_ms"] // tick}
-        record["events"] = events_near(engine, row["start_ms"], row["end_ms"], before_ms, after_ms, row["pmi_idx"])
+                  "start": start, "end": end, "start_tick": row["start_ms"] // tick, "end_tick": row["end_ms"] // tick, "events": near}
         out.append(record)
     for i in _intervals(engine, detectors) if groups is None else ():
         out.append({"device": engine.device, "detector": i["detector"], "joint": i["joint"], "parameter": i["parameter"],
