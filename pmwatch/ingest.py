@@ -48,6 +48,7 @@ from pmwatch.store.judged import Unreadable, judged_table, read_judged
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, settled_variance_table, table_rows
 from pmwatch.store.segments import read_table
+from pmwatch.store.settled import read_settled, settled_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
 from pmwatch.tail.watch import Wakeup
@@ -255,25 +256,10 @@ class DevicePipeline:
         for kind, (_, schema) in _SETTLED_KINDS.items():
             engine.settled[kind] = RowLog(schema, self.device, self._stored_settled(kind))
         table = self.store.read("settled", SCHEMAS["settled"])
-        table = table.filter(pc.is_in(table["program_idx"], value_set=keep))
-        values = table["values"].combine_chunks()
-        flat, offsets = values.values.to_numpy(zero_copy_only=False), values.offsets.to_numpy()
-        latest: dict[tuple, int] = {}
-        columns = table.select(["kind", "pm_idx", "pm_id", "program_idx"]).to_pydict()
-        for i, key in enumerate(zip(*columns.values())):
-            latest[key] = i
-        times, widths = table["time_ms"].to_numpy(), table["width"].to_numpy()
-        measures: dict[str, list[np.ndarray]] = {}
-        for (kind, _, pm_id, run), i in latest.items():
-            numbers = np.array(flat[offsets[i] : offsets[i + 1]], dtype=np.float64)
-            if kind.startswith("measure:"):
-                measures.setdefault(kind[8:], []).append(numbers.reshape(-1, widths[i]) if widths[i] >= 0 else numbers)
-            elif kind == "level":
-                engine.levels.setdefault(pm_id, []).append((run, int(times[i]), numbers))
-        for name, stacked in measures.items():
-            engine.add_settled_measures(name, stacked)
-        for pm_id, levels in engine.levels.items():
-            engine.levels[pm_id] = sorted(levels, key=lambda x: x[0])[-engine.level_runs :]
+        measures, levels = read_settled(table.filter(pc.is_in(table["program_idx"], value_set=keep)))
+        for name, rows in measures.items():
+            engine.add_settled_rows(name, rows)
+        engine.levels = {pm_id: sorted(kept, key=lambda x: x[0])[-engine.level_runs :] for pm_id, kept in levels.items()}
 
     def add_stream(self, s: Stream) -> None:
         if s not in self.streams:
@@ -913,14 +899,6 @@ def _history_tail(pmis: pa.Table, window: int) -> pa.Table:
     ends = np.searchsorted(pm_id[order], pm_id[order], "right")  # where each one's PM_id ends
     keep = np.sort(pmi[order][ends - np.arange(len(order)) <= window])
     return pmis.filter(pc.is_in(pmis["pmi_idx"], value_set=pa.array(keep, pa.int32())))
-
-
-def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
-    """Rows of the ``settled`` table (see the store schema)."""
-    schema = SCHEMAS["settled"]
-    columns = {f.name: [r[f.name] for r in rows] for f in schema if f.name != "device"}
-    columns["device"] = [device] * len(rows)
-    return pa.Table.from_pydict({f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}).cast(schema)
 
 
 def fill_features(executions: list[Execution], features: pa.Table, channels: Channels) -> None:

@@ -540,11 +540,11 @@ class DetectionEngine:
             rest = [g for r in sorted(runs - self.settled_runs) for g in self._run_groups.get(r, ()) if g in store and g in self.groups]
         return self._settled_rows.setdefault(name, _Rows()).joined(self._stack(store[g] for g in rest))
 
-    def add_settled_measures(self, name: str, measures: Iterable[np.ndarray]) -> None:
-        """The measures of detector ``name`` of groups of settled runs (a restart's), in the order
-        they settled."""
+    def add_settled_rows(self, name: str, rows: np.ndarray) -> None:
+        """The measures of detector ``name`` of groups of settled runs (a restart's), as the rows
+        of :meth:`_stack`, in the order they settled."""
         if name in self.measures:
-            self._settled_rows.setdefault(name, _Rows()).extend(self._stack(measures))
+            self._settled_rows.setdefault(name, _Rows()).extend(rows)
 
     def _stack(self, measures: Iterable[np.ndarray]) -> np.ndarray:
         """Groups' measures as rows: a (C,) measure is one row, an (m, k) one m rows."""
