@@ -256,10 +256,9 @@ class DevicePipeline:
         for kind, (_, schema) in _SETTLED_KINDS.items():
             engine.settled[kind] = RowLog(schema, self.device, self._stored_settled(kind))
         table = self.store.read("settled", SCHEMAS["settled"])
-        measures, levels = read_settled(table.filter(pc.is_in(table["program_idx"], value_set=keep)))
+        measures, engine.levels = read_settled(table.filter(pc.is_in(table["program_idx"], value_set=keep)), engine.level_runs)
         for name, rows in measures.items():
             engine.add_settled_rows(name, rows)
-        engine.levels = {pm_id: sorted(kept, key=lambda x: x[0])[-engine.level_runs :] for pm_id, kept in levels.items()}
 
     def add_stream(self, s: Stream) -> None:
         if s not in self.streams:

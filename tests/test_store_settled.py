@@ -11,9 +11,10 @@ from pmwatch.detect.engine import DetectionEngine
 from pmwatch.store.settled import read_settled, settled_table
 
 
-def _row_by_row(rows: list[dict]) -> tuple[dict[str, np.ndarray], dict[int, list]]:
+def _row_by_row(rows: list[dict], level_runs: int) -> tuple[dict[str, np.ndarray], dict[int, list]]:
     """The definition: the newest row of each key, in the order keys first appear; measures as
-    their arrays stacked as the engine stacks a settling run's."""
+    their arrays stacked as the engine stacks a settling run's; a PM_id's last ``level_runs``
+    levels by run."""
     latest: dict[tuple, dict] = {}
     for r in rows:
         latest[(r["kind"], r["pm_idx"], r["pm_id"], r["program_idx"])] = r
@@ -26,7 +27,8 @@ def _row_by_row(rows: list[dict]) -> tuple[dict[str, np.ndarray], dict[int, list
         elif kind == "level":
             levels.setdefault(pm_id, []).append((run, r["time_ms"], numbers))
     engine = DetectionEngine("1", [])
-    return {name: engine._stack(arrays) for name, arrays in measures.items()}, levels
+    return {name: engine._stack(arrays) for name, arrays in measures.items()}, {
+        pm_id: sorted(kept, key=lambda x: x[0])[-level_runs:] for pm_id, kept in levels.items()}
 
 
 @st.composite
@@ -45,10 +47,10 @@ def _settled_rows(draw) -> list[dict]:
 
 
 @settings(max_examples=300, deadline=None)
-@given(_settled_rows())
-def test_read_settled_is_the_newest_row_of_each_key_decoded_row_by_row(rows):
-    measures, levels = read_settled(settled_table("1", rows))
-    expected_measures, expected_levels = _row_by_row(rows)
+@given(_settled_rows(), st.integers(1, 3))
+def test_read_settled_is_the_newest_row_of_each_key_decoded_row_by_row(rows, level_runs):
+    measures, levels = read_settled(settled_table("1", rows), level_runs)
+    expected_measures, expected_levels = _row_by_row(rows, level_runs)
     assert measures.keys() == expected_measures.keys()
     for name, expected in expected_measures.items():
         got = measures[name]
@@ -64,4 +66,4 @@ def test_read_settled_is_the_newest_row_of_each_key_decoded_row_by_row(rows):
 
 
 def test_read_settled_of_no_rows_is_empty():
-    assert read_settled(settled_table("1", [])) == ({}, {})
+    assert read_settled(settled_table("1", []), 50) == ({}, {})

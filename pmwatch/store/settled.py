@@ -29,10 +29,10 @@ def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
     return pa.Table.from_pydict({f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}).cast(schema)
 
 
-def read_settled(table: pa.Table) -> tuple[dict[str, np.ndarray], Levels]:
-    """The newest row of each (kind, PM_idx, PM_id, program_idx) of a ``settled`` table, in the
-    order they first settled: per population detector its groups' measures as rows (NaN where a
-    row is narrower than the widest), and per PM_id its levels.
+def read_settled(table: pa.Table, level_runs: int) -> tuple[dict[str, np.ndarray], Levels]:
+    """The newest row of each (kind, PM_idx, PM_id, program_idx) of a ``settled`` table: per
+    population detector its groups' measures as rows, in the order they first settled (NaN where
+    a row is narrower than the widest), and per PM_id the levels of its last ``level_runs`` runs.
 
     Decoded with numpy, not row by row: a 15-day store has 15 k rows, a Python loop over them
     took 30 ms of a restart's 0.8 s."""
@@ -41,10 +41,11 @@ def read_settled(table: pa.Table) -> tuple[dict[str, np.ndarray], Levels]:
     kinds = pc.dictionary_encode(table["kind"]).combine_chunks()
     code = kinds.indices.to_numpy().astype(np.int64)
     pm_idx, pm_id, run, width = (table[n].to_numpy().astype(np.int64) for n in ("pm_idx", "pm_id", "program_idx", "width"))
-    keys = np.stack([code, pm_idx, pm_id, run], axis=1)
-    _, first = np.unique(keys, axis=0, return_index=True)
-    _, last_reversed = np.unique(keys[::-1], axis=0, return_index=True)
-    newest = (len(keys) - 1 - last_reversed)[np.argsort(first, kind="stable")]
+    order = np.lexsort((run, pm_id, pm_idx, code))  # stable: a key's rows stay in stored order
+    keys = np.stack([code, pm_idx, pm_id, run], axis=1)[order]
+    starts = np.flatnonzero(np.r_[True, (keys[1:] != keys[:-1]).any(axis=1)])
+    ends = np.r_[starts[1:], len(keys)] - 1
+    newest = order[ends][np.argsort(order[starts], kind="stable")]
     values = table["values"].combine_chunks()
     flat, offsets = values.values.to_numpy(zero_copy_only=False).astype(np.float64), values.offsets.to_numpy()
     measures: dict[str, np.ndarray] = {}
@@ -54,6 +55,8 @@ def read_settled(table: pa.Table) -> tuple[dict[str, np.ndarray], Levels]:
         if kind.startswith("measure:"):
             measures[kind[8:]] = _measure_rows(flat, offsets[rows], offsets[rows + 1], width[rows])
         elif kind == "level":
+            rows = rows[np.lexsort((run[rows], pm_id[rows]))]  # per PM_id, by run
+            rows = rows[np.searchsorted(pm_id[rows], pm_id[rows], side="right") - np.arange(len(rows)) <= level_runs]
             times = table["time_ms"].to_numpy()
             for i in rows.tolist():
                 levels.setdefault(int(pm_id[i]), []).append((int(run[i]), int(times[i]), flat[offsets[i] : offsets[i + 1]].copy()))
