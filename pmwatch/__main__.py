@@ -1,5 +1,5 @@
 """Run pmwatch as ``python -m pmwatch``."""
 
-from pmwatch.cli import main
+from pmwatch.cli import entry
 
-raise SystemExit(main())
+entry()

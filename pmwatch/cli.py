@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import contextlib
 import io
 import json
@@ -10,7 +11,7 @@ import os
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NoReturn
 
 from pmwatch import __version__
 from pmwatch.errors import PmwatchError
@@ -579,6 +580,31 @@ def _could_not_run(message: str, args_list: list[str], started_ms: int) -> int:
 
         print(json.dumps(error_document(message, args_list, started_ms), indent=1))
     return EXIT_USAGE
+
+
+def entry() -> NoReturn:
+    """The ``pmwatch`` console script and ``python -m pmwatch``: :func:`main`, then the exit
+    without the interpreter's teardown.
+
+    Python exits as usual up to its last step: it joins every thread and runs every other exit
+    handler (registered after this one, so they run before it). Then the output is flushed and
+    the process ends, without freeing the run's objects one by one, which took 50-70 ms of a
+    0.8 s restart (docs/performance.md). If main() does not return, Python exits as it would."""
+    status: list[int] = []
+    atexit.register(_exit_without_teardown, status)
+    status.append(main())
+    raise SystemExit(status[0])
+
+
+def _exit_without_teardown(status: list[int]) -> None:
+    if not status:
+        return
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # a closed or broken output: Python's own exit reports it
+        return
+    os._exit(status[0])
 
 
 def main(argv: Sequence[str] | None = None) -> int:

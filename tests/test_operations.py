@@ -323,3 +323,22 @@ def test_one_pmwatch_at_a_time_per_store(growing, tmp_path):
     finally:
         held.release()
     assert _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config).returncode == 0
+
+
+def test_the_command_exits_with_its_status_its_whole_output_and_every_other_exit_handler(tmp_path):
+    # the command ends without the interpreter's teardown (cli.entry): a plugin's exit handler,
+    # registered while it runs, still runs, and a large report still reaches the pipe whole
+    flag = tmp_path / "handler-ran"
+    script = (
+        "import atexit, sys\n"
+        "from pmwatch import cli\n"
+        "def main(argv=None):\n"
+        "    atexit.register(lambda: open(sys.argv[1], 'w').write('ran'))\n"
+        "    sys.stdout.write('x' * 3_000_000)\n"
+        "    return 2\n"
+        "cli.main = main\n"
+        "cli.entry()\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script, str(flag)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and done.stdout == "x" * 3_000_000 and done.stderr == ""
+    assert flag.read_text() == "ran"
