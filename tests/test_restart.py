@@ -209,15 +209,35 @@ def test_a_row_log_lets_stored_rows_go_and_reads_them_back_only_when_asked():
     stored.extend(rows[4:7])  # the next commit, without letting go: the store holds more than was let go
     log.add_table(rows_to_table("intervals", "1", rows[7:9]))
     assert log.rows() == rows[:9] and reads == [7] and len(log) == 9
+    assert log.rows(2) == rows[2:9] and reads == [7, 7]  # read for the call, not kept
+    assert table_rows(log.in_memory()) == rows[4:9] and reads == [7, 7]
     stored.extend(rows[7:9])
     log.leave(store)
     log.leave(store)  # nothing in memory: nothing read
     log.extend(rows[9:])
-    assert reads == [7] and table_rows(log.table()) == rows and reads == [7, 9]
+    assert reads == [7, 7] and table_rows(log.table()) == rows and reads == [7, 7, 9]
+    assert log.rows(1) == rows[1:] and reads == [7, 7, 9]  # kept by table()
     log.leave(store)
     stored.clear()  # a store that lost rows: said, not read as fewer
     with pytest.raises(ValueError, match="holds 0 rows of intervals, not the 12"):
         log.table()
+
+
+def test_a_row_log_left_with_rows_to_keep_keeps_the_newest_as_a_copy():
+    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(20)]
+    stored: list[dict] = []
+    log = RowLog("intervals", "1", rows_to_table("intervals", "1", rows[:12]))
+    log.extend(rows[12:15])
+    stored.extend(rows[:15])
+    log.leave(lambda: rows_to_table("intervals", "1", stored), keep=4)
+    held = log.in_memory()
+    assert table_rows(held) == rows[11:15] and len(log) == 15
+    assert held["score"].chunks[0].buffers()[1].size < 12 * 8  # not a view of the table it was cut from
+    log.extend(rows[15:])
+    assert log.rows(13) == rows[13:] and table_rows(log.since(2)) == rows[2:] and table_rows(log.in_memory()) == rows[11:]
+    stored.extend(rows[15:])
+    log.leave(lambda: rows_to_table("intervals", "1", stored), keep=100)  # more than memory holds: all of it
+    assert table_rows(log.in_memory()) == rows[11:] and table_rows(log.table()) == rows
 
 
 def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, first, tmp_path, monkeypatch):
@@ -226,16 +246,16 @@ def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, fir
     let_go: list[tuple[str, int, int]] = []  # (table, rows, rows still in memory after)
     leave = RowLog.leave
 
-    def spy(self, stored):
+    def spy(self, stored, keep=0):
         rows = len(self)
-        leave(self, stored)
+        leave(self, stored, keep)
         let_go.append((self.name, rows, self._rows + len(self._pending)))
 
     monkeypatch.setattr(RowLog, "leave", spy)
     assert _once(logs, tmp_path / "store") == first[1]
     assert {name for name, rows, _ in let_go if rows} == {"settled_anomalies", "pm_variance", "intervals"}
     assert len(let_go) > 3 * 10 and all(kept == 0 for _, _, kept in let_go)  # at each of the backlog's commits
-    monkeypatch.setattr(RowLog, "leave", lambda self, stored: None)
+    monkeypatch.setattr(RowLog, "leave", lambda self, stored, keep=0: None)
     assert _once(logs, tmp_path / "kept") == first[1]
 
 

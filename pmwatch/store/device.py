@@ -65,6 +65,7 @@ class DeviceStore:
         self.extra: dict[str, Any] = {}  # the rest of the checkpoint (indexer state, files, …)
         self._staged: dict[str, list[dict[str, Any]]] = {}
         self._replaced: set[str] = set()
+        self._replaced_current: set[str] = set()  # tables whose current part the next commit replaces
         self._counter = 0
         self._writing: list[tuple[str, Future[dict[str, Any] | None]]] = []  # (table, its entry), in the order staged
         self.failed = ""  # why an earlier write failed (then no more writes are tried)
@@ -192,15 +193,22 @@ class DeviceStore:
         if self.failed:
             raise PmwatchError(self.failed)
 
-    def stage(self, table: str, data: pa.Table, partition: str | None = None, replace: bool = False, **meta: Any) -> None:
+    def stage(self, table: str, data: pa.Table, partition: str | None = None, replace: bool = False, current: bool = False,
+              **meta: Any) -> None:
         """Seal a segment of ``table`` now; it becomes part of the store at the next commit.
 
-        With ``replace`` the segment replaces the whole table at that commit (a snapshot)."""
+        With ``replace`` the segment replaces the whole table at that commit (a snapshot). With
+        ``current`` it is the table's *current part*: it replaces the segment staged so before
+        (a snapshot's rows that change), and the table's other segments stay."""
         self._check_writable()
         self._finish_writes()
         if replace:
             self._replaced.add(table)
             self._staged.pop(table, None)
+        if current:
+            self._replaced_current.add(table)
+            self._staged[table] = [e for e in self._staged.get(table, []) if not e.get("current")]
+            meta = dict(meta, current=True)
         entry = self._seal(table, self._name(partition), data, meta)
         if entry is not None:
             self._staged.setdefault(table, []).append(entry)
@@ -243,7 +251,7 @@ class DeviceStore:
     @property
     def has_staged(self) -> bool:
         """Is anything staged for the next commit (or being sealed in the background)?"""
-        return bool(self._staged or self._replaced or self._writing)
+        return bool(self._staged or self._replaced or self._replaced_current or self._writing)
 
     def commit(self, checkpoint: dict[str, Any], held: dict[str, Samples]) -> None:
         """Seal the held samples (by part) and a checkpoint listing every segment; clean up."""
@@ -252,9 +260,11 @@ class DeviceStore:
         seq = self.seq + 1
         for table in self._replaced:
             self.manifest[table] = []
+        for table in self._replaced_current:
+            self.manifest[table] = [e for e in self.manifest.get(table, []) if not e.get("current")]
         for table, entries in self._staged.items():
             self.manifest.setdefault(table, []).extend(entries)
-        self._staged, self._counter, self._replaced = {}, 0, set()
+        self._staged, self._counter, self._replaced, self._replaced_current = {}, 0, set(), set()
         document = dict(checkpoint)
         document.update(store_schema=SCHEMA_VERSION, seq=seq, device=self.device, segments=self.manifest)
         document["held"] = {}
@@ -306,6 +316,8 @@ class DeviceStore:
     def segments(self, table: str) -> list[dict[str, Any]]:
         self._finish_writes()
         committed = [] if table in self._replaced else list(self.manifest.get(table, []))
+        if table in self._replaced_current:
+            committed = [e for e in committed if not e.get("current")]
         return committed + list(self._staged.get(table, []))
 
     def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None,
@@ -340,7 +352,7 @@ def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> li
     out: list[list[dict[str, Any]]] = [[]]
     rows = size = 0
     for e in entries:
-        if e["size"] >= SMALL_SEGMENT:
+        if e["size"] >= SMALL_SEGMENT or e.get("current"):  # (a current part is replaced whole)
             out.append([])
             rows = size = 0
             continue

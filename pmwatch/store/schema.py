@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+import numpy as np
 import pyarrow as pa
 
 from pmwatch.tablerows import row_texts
@@ -170,8 +171,10 @@ class RowLog:
     """Rows of one table's schema kept columnar (a few bytes a row), appended in order: rows
     given as the indexer's dictionaries are converted a batch at a time.
 
-    The first rows may be in the store only, read when first needed: those a restart found
-    there (``first``), or those a commit stored and :meth:`leave` let go."""
+    The first rows may be in the store only: those a restart found there (``first``), or those a
+    commit stored and :meth:`leave` let go. :meth:`table` reads them back and keeps them (a
+    report reads every row, often more than once); :meth:`since` and :meth:`rows` read them for
+    the call only, and :meth:`in_memory` never."""
 
     BATCH = 4096
     MAX_PARTS = 64  # then the parts are copied into one table (a table of many tiny chunks is slow to use)
@@ -185,14 +188,20 @@ class RowLog:
         self._first = first
         self._first_rows: int | None = None  # how many ``first`` gives, if known
 
+    def _stored(self) -> pa.Table:
+        """The rows only the store holds, read now."""
+        assert self._first is not None
+        table = self._first()
+        if self._first_rows is not None:
+            if table.num_rows < self._first_rows:
+                raise ValueError(f"the store holds {table.num_rows} rows of {self.name}, not the {self._first_rows} it was given")
+            table = table.slice(0, self._first_rows)  # rows stored since are in memory too
+        return table
+
     def _load(self) -> None:
         if self._first is not None:
-            table, self._first = self._first(), None
-            if self._first_rows is not None:
-                if table.num_rows < self._first_rows:
-                    raise ValueError(f"the store holds {table.num_rows} rows of {self.name}, not the {self._first_rows} it was given")
-                table = table.slice(0, self._first_rows)  # rows stored since are in memory too
-            self._first_rows = None
+            table = self._stored()
+            self._first, self._first_rows = None, None
             if table.num_rows:
                 self._parts.insert(0, table)
                 self._rows += table.num_rows
@@ -200,7 +209,7 @@ class RowLog:
     def _count_first(self) -> None:
         """Load the first rows if their number is not known (rows added before them could not be
         told from rows the store holds twice)."""
-        if self._first_rows is None:
+        if self._first is not None and self._first_rows is None:
             self._load()
 
     def _in_store_only(self) -> int:
@@ -211,13 +220,19 @@ class RowLog:
         self._count_first()
         return self._in_store_only() + self._rows + len(self._pending)
 
-    def leave(self, stored: Callable[[], pa.Table]) -> None:
-        """Let every row go from memory: the store holds them all, in order, at the head of what
-        ``stored`` gives, which reads them back when they are next needed (a ``--once`` backlog
-        asks for them only at its end: 40 MB at paper scale)."""
+    def leave(self, stored: Callable[[], pa.Table], keep: int = 0) -> None:
+        """Let the rows go from memory but the newest ``keep`` (of those in memory): the store
+        holds them all, in order, at the head of what ``stored`` gives, which reads them back
+        when they are next needed (a ``--once`` backlog asks for them only at its end: 40 MB at
+        paper scale; a live run keeps what its views show)."""
         n = len(self)
-        self._parts, self._pending, self._rows = [], [], 0
-        self._first, self._first_rows = (stored, n) if n else (None, None)
+        self._flush()
+        kept = min(keep, self._rows)
+        tail = pa.concat_tables(self._parts).slice(self._rows - kept) if kept else None
+        # a copy: a slice would hold on to every buffer it was cut from
+        self._parts = [tail.take(pa.array(np.arange(kept)))] if tail is not None else []
+        self._rows = kept
+        self._first, self._first_rows = (stored, n - kept) if n - kept else (None, None)
 
     def extend(self, rows: list[dict]) -> None:
         self._count_first()
@@ -248,21 +263,40 @@ class RowLog:
         if len(self._parts) > self.MAX_PARTS:
             self._parts = [pa.concat_tables(self._parts).combine_chunks()]
 
-    def table(self) -> pa.Table:
-        """Every row, as one table of the schema (its parts as chunks: not copied into one at
-        every call, which at paper scale copied 23 MB of settled anomalies at every commit)."""
-        self._load()
-        self._flush()
+    def _in_memory_table(self) -> pa.Table:
         if not self._parts:
             return SCHEMAS[self.name].empty_table()
         return pa.concat_tables(self._parts) if len(self._parts) > 1 else self._parts[0]
 
+    def table(self) -> pa.Table:
+        """Every row, as one table of the schema, kept in memory from now on (its parts as
+        chunks: not copied into one at every call, which at paper scale copied 23 MB of settled
+        anomalies at every commit)."""
+        self._load()
+        self._flush()
+        return self._in_memory_table()
+
+    def since(self, start: int) -> pa.Table:
+        """The rows from ``start`` on, as one table; those only the store holds are read for this
+        call and not kept."""
+        self._flush()
+        stored = self._in_store_only()
+        mine = self._in_memory_table()
+        if start >= stored:
+            return mine.slice(start - stored)
+        return pa.concat_tables([self._stored().slice(start), mine])
+
+    def in_memory(self) -> pa.Table:
+        """The rows memory holds (the newest; all of them, unless :meth:`leave` let some go)."""
+        self._count_first()
+        return self.since(self._in_store_only())
+
     def rows(self, start: int = 0) -> list[dict]:
-        """Rows from ``start`` on (see :func:`table_rows`)."""
+        """Rows from ``start`` on (see :func:`table_rows`), read as :meth:`since` reads them."""
         n = len(self)
         if start >= n:
             return []
         before = self._in_store_only() + self._rows
         if start >= before:
             return [dict(r) for r in self._pending[start - before :]]
-        return table_rows(self.table().slice(start))
+        return table_rows(self.since(start))
