@@ -42,6 +42,7 @@ from pmwatch.parse.sensing_reader import Parsed, SensingFile
 from pmwatch.parse.workers import InlineReaders, ProcessReaders, ReaderLost, SensingReaders
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, ProblemLog, skipped_record
+from pmwatch.settled_view import SettledAnomalies
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.judged import Unreadable, judged_table, read_judged
@@ -71,6 +72,14 @@ JUDGED_FORMAT = 1  # of the ``judged`` table (pmwatch/store/judged.py)
 _ROW_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "events")
 #: the engine's settled rows by kind: the store's table, and the schema of the columns it keeps
 _SETTLED_KINDS = {"anomalies": ("settled_anomalies", "settled_anomalies"), "variance": ("settled_variance", "pm_variance")}
+#: the detection snapshots that settled rows are part of, and their kind
+_SNAPSHOTS = {"anomalies": "anomalies", "pm_variance": "variance"}
+#: what a live run keeps in memory of the rows settled groups left (the rest is in the store): the
+#: newest anomalies of each detector, and the newest variance rows and intervals (the views show
+#: 2,000 of each)
+LIVE_ANOMALIES = 2_000
+LIVE_VARIANCE_ROWS = 60_000
+LIVE_INTERVALS = 2_000
 
 
 @dataclass
@@ -123,6 +132,10 @@ class DevicePipeline:
         self.changes: list[Change] = []  # verdicts first made or changed, for live output (``keep_changes``)
         self._detected: dict[str, list] = {"intervals": [], "faults": [], "fault_records": [], "fault_samples": []}
         self._staged_revision: int | None = None  # the engine's revision the store's detection snapshots hold
+        #: per detection snapshot, how many settled rows the store's holds (None: not known, an older store's)
+        self._snapshot_settled: dict[str, int | None] = dict.fromkeys(_SNAPSHOTS, 0)
+        self.settled_view: SettledAnomalies | None = None  # a live run's (see :meth:`start_following`)
+        self.settled_records: list[dict[str, Any]] = []  # ``--jsonl``: the anomaly records of groups settled since taken
         self._judged_settings: dict[str, Any] | None = None  # what the store's ``judged`` table was made with
 
     # --- state -------------------------------------------------------------------------------------
@@ -177,6 +190,8 @@ class DevicePipeline:
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
                 engine.stream_state[name] = {int(c): st for c, st in per_channel.items()}
+        known = state.get("snapshot_settled", {})
+        self._snapshot_settled = {name: known.get(name, None if self.store.segments(name) else 0) for name in _SNAPSHOTS}
         self._take_judged(state.get("judged"))
 
     def _take_judged(self, settings: dict[str, Any] | None) -> None:
@@ -221,13 +236,22 @@ class DevicePipeline:
         ours = pc.is_in(table["program_idx"], value_set=pa.array(sorted(self.engine.settled_runs), pa.int32()))
         return table if pc.all(ours).as_py() is not False else table.filter(ours)  # (all, but for a crash)
 
-    def _leave_stored_rows(self) -> None:
+    def _leave_stored_rows(self, live: bool) -> None:
         """Let the rows the store now holds for reports go from memory until a report asks for
-        them: what settled runs left, and the intervals."""
+        them: what settled runs left, and the intervals (``live``: but the newest, which the live
+        views show)."""
         assert self.engine is not None
-        for kind, log in self.engine.settled.items():
-            log.leave(partial(self._stored_settled, kind))
-        self.engine.intervals.leave(self._stored_intervals)
+        self.engine.settled["anomalies"].leave(partial(self._stored_settled, "anomalies"))
+        self.engine.settled["variance"].leave(partial(self._stored_settled, "variance"), keep=LIVE_VARIANCE_ROWS if live else 0)
+        self.engine.intervals.leave(self._stored_intervals, keep=LIVE_INTERVALS if live else 0)
+
+    def start_following(self) -> None:
+        """From now on the logs are followed (the UI, ``--jsonl``): keep in memory only what the
+        live views show of the rows settled groups left."""
+        if self.engine is not None and self.settled_view is None:
+            self.settled_view = SettledAnomalies(LIVE_ANOMALIES)
+            self.settled_view.add(self.engine.settled["anomalies"].table())
+            self._leave_stored_rows(live=True)
 
     def _fill_features(self, executions: list[Execution]) -> None:
         """Give executions restored from the ``pmis`` table their features (the engine's
@@ -570,6 +594,13 @@ class DevicePipeline:
         engine = self.engine
         assert engine is not None
         left = {"anomalies": settled_anomaly_table(engine, groups), "variance": settled_variance_table(self.device, variance_rows(engine, groups=groups))}
+        if self.settled_view is not None:
+            self.settled_view.add(left["anomalies"])
+        if self.keep_changes:  # their records, for the changes their last judging made: the rows leave memory at the next commit
+            from pmwatch.traceback import anomaly_records
+
+            before, after = int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms"))
+            self.settled_records.extend(anomaly_records(engine, before, after, groups=set(groups)))
         for kind, table in left.items():
             engine.settled[kind].add_table(table.drop_columns(["json"]) if kind == "variance" else table)  # the texts stay in the store
             self._settled_tables.setdefault(f"settled_{kind}", []).append(table)
@@ -693,8 +724,8 @@ class DevicePipeline:
         self.store.compact()
         checkpoint, held = self._checkpoint(streams)
         self.store.commit(checkpoint, held)
-        if not snapshots and self.engine is not None:
-            self._leave_stored_rows()  # read back for the snapshots of the last commit
+        if self.engine is not None and (not snapshots or self.settled_view is not None):
+            self._leave_stored_rows(live=self.settled_view is not None)  # (a backlog's report reads them back after its last commit)
         self.indexer.out = Outbox()
         self._fed = {}
         self.bytes_since_commit = 0
@@ -715,7 +746,7 @@ class DevicePipeline:
             "faults": fault_state,
             "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in self.engine.stream_state.items()},
                           "settled_runs": sorted(self.engine.settled_runs), "superseded": sorted(self.engine.superseded),
-                          "judged": self._judged_settings} if self.engine else {},
+                          "judged": self._judged_settings, "snapshot_settled": self._snapshot_settled} if self.engine else {},
         }
         return checkpoint, {"join": held, **fault_held}
 
@@ -752,12 +783,30 @@ class DevicePipeline:
             self.store.stage(name, pa.concat_tables(tables).combine_chunks())
         self._settled_tables = {}
         if snapshots and self.engine is not None and self.engine.revision != self._staged_revision:
-            from pmwatch.traceback import anomaly_table, variance_table
+            from pmwatch.traceback import anomaly_rows, variance_rows
 
-            self.store.stage("anomalies", anomaly_table(self.engine), replace=True)
-            self.store.stage("pm_variance", variance_table(self.engine), replace=True)
-            self.store.stage("judged", judged_table(self.engine), replace=True)
-            self._judged_settings, self._staged_revision = self._settings_now(), self.engine.revision
+            engine = self.engine
+            live = sorted(engine.groups)
+            self._stage_snapshot("anomalies", rows_to_table("anomalies", self.device, anomaly_rows(engine, live)))
+            self._stage_snapshot("pm_variance", rows_to_table("pm_variance", self.device, variance_rows(engine, groups=live)))
+            self.store.stage("judged", judged_table(engine), replace=True)
+            self._judged_settings, self._staged_revision = self._settings_now(), engine.revision
+
+    def _stage_snapshot(self, name: str, live: pa.Table) -> None:
+        """Stage a detection snapshot (``anomalies``, ``pm_variance``): the rows settled groups
+        left since the last one, appended (they do not change), then the rows of the groups in
+        memory as the table's current part. A snapshot that does not say how many settled rows
+        it holds (an older store's), or holds more than settled here, is written whole."""
+        assert self.engine is not None
+        settled = self.engine.settled[_SNAPSHOTS[name]]
+        held = self._snapshot_settled[name]
+        whole = held is None or held > len(settled)
+        start = 0 if whole else held
+        # a live run holds the rows since the last snapshot; a backlog's report reads them all next
+        rows = settled.since(start) if self.settled_view is not None else settled.table().slice(start)
+        self.store.stage(name, rows.select(SCHEMAS[name].names), replace=whole)
+        self.store.stage(name, live, current=True)
+        self._snapshot_settled[name] = len(settled)
 
     def _stage_fault_samples(self) -> None:
         """Seal the fault samples gathered so far as one segment, on the writer thread (a segment
@@ -981,6 +1030,8 @@ class Ingest:
             self.follower.restore(persisted)
             for d in persisted:
                 p.add_stream(self.follower.streams[d["key"]])
+            if self.following:
+                p.start_following()
         return p
 
     def scan(self) -> None:
@@ -1129,6 +1180,8 @@ class Ingest:
         caller's own requests, such as a new threshold, are served there). :meth:`nudge` wakes
         a waiting round at once."""
         self.following = True
+        for p in self.pipelines.values():
+            p.start_following()
         wake = self._wake = Wakeup(self.logdir, float(self.config.get("ingest.poll_interval_s")))
         interval = float(self.config.get("ingest.commit_interval_s"))
         last_scan = time.monotonic()

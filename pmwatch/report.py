@@ -187,6 +187,7 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
         if p.engine is None:
             continue
         changes, p.changes = p.changes, []
+        settled, p.settled_records = p.settled_records, []  # those of groups that settled (and left memory) meanwhile
         records = None
         wanted = default_detectors(p.engine)
         for c in changes:
@@ -197,8 +198,8 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
             if c.anomalous:
                 if records is None:
                     records = {}
-                    wanted_groups = {c.pm_idx for c in changes if c.anomalous}
-                    for a in anomaly_records(p.engine, before, after, groups=wanted_groups):
+                    wanted_groups = {c.pm_idx for c in changes if c.anomalous} & p.engine.groups.keys()
+                    for a in [*settled, *anomaly_records(p.engine, before, after, groups=wanted_groups)]:
                         records.setdefault((a["detector"], a.get("pmi_idx")), []).append(a)
                 line["anomalies"] = records.get((c.detector, c.pmi_idx), [])
             lines.append(line)

@@ -16,6 +16,7 @@ import numpy as np
 import pyarrow.compute as pc
 
 from pmwatch.ingest import DevicePipeline, Ingest
+from pmwatch.store.schema import table_rows
 from pmwatch.traceback import reasons, settled_anomalies_of, trace
 
 MAX_ANOMALY_ROWS = 2000
@@ -130,7 +131,7 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                 sigma, candidate = (), ()
             pm_rows.append(PMRow(g, row["pm_id"], program, version, row["program_idx"], motion, command, len(engine.groups[g]), sigma, candidate))
         main = "verdict" if "verdict" in engine.results else "pm_method"
-        settled, anomalous_pmis = _settled_anomalies(engine, main)
+        settled, anomalous_pmis = _settled_anomalies(p, main)
         anomalies.extend(settled)
         for g, verdict in engine.results.get(main, {}).items():
             if not verdict.anomalous.any():
@@ -163,27 +164,22 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                       tuple(str(m) for m in p.problems.messages[-50:]), backlog, p.indexer.join.sense_wm)
 
 
-def _settled_anomalies(engine: Any, main: str) -> tuple[list[AnomalyRow], int]:
-    """The newest settled anomalies of the ``main`` detector as rows (as many as can be shown),
-    and how many executions they flag in all."""
-    table = engine.settled["anomalies"].table()
-    table = table.filter(pc.equal(table["detector"], main))
-    flagged = pc.count_distinct(table["pmi_idx"]).as_py() if table.num_rows else 0
-    if table.num_rows > MAX_ANOMALY_ROWS:  # the newest rows, and any that tie with the last of them
-        order = pc.sort_indices(table, [("start_time", "descending"), ("pmi_idx", "descending")])
-        last = order[MAX_ANOMALY_ROWS - 1].as_py()
-        t, pmi = table["start_time"][last], table["pmi_idx"][last]
-        newer = pc.or_(pc.greater(table["start_time"], t), pc.and_(pc.equal(table["start_time"], t), pc.greater_equal(table["pmi_idx"], pmi)))
-        table = table.filter(newer)
+def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
+    """The newest settled anomalies of the ``main`` detector as rows (as many as can be shown:
+    a live run keeps no more), and how many executions they flag in all."""
+    engine, view = p.engine, p.settled_view
+    table = view.newest(main) if view is not None else None
+    if table is None:
+        return [], view.flagged.get(main, 0) if view is not None else 0
     rows = []
-    for a, why in settled_anomalies_of(table):
+    for a, why in settled_anomalies_of(table.slice(0, MAX_ANOMALY_ROWS)):
         top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
         rows.append(AnomalyRow(main, a["start_ms"], a["pmi_idx"], a["joint"] if a["joint"] is not None else top.get("joint"),
                                a["parameter"] or top.get("parameter"), a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
                                a["score"], program, motion, command, a["boot_idx"], a["program_idx"], tuple(r["detector"] for r in why or ())))
-    return rows, flagged
+    return rows, view.flagged.get(main, 0)
 
 
 #: per settled-variance log: (its length and the channel count, the rows built from it)
@@ -191,7 +187,8 @@ _SETTLED_PM_ROWS: weakref.WeakKeyDictionary[Any, tuple[tuple[int, int], list[PMR
 
 
 def _settled_pm_rows(engine: Any) -> list[PMRow]:
-    """The variance table's rows of settled PM_idx (built again only when more have settled)."""
+    """The variance table's rows of the newest settled PM_idx, those a live run keeps (built
+    again only when more have settled)."""
     log = engine.settled["variance"]
     key = (len(log), len(engine.channels))
     cached = _SETTLED_PM_ROWS.get(log)
@@ -201,10 +198,15 @@ def _settled_pm_rows(engine: Any) -> list[PMRow]:
 
 
 def _build_settled_pm_rows(engine: Any) -> list[PMRow]:
-    """The variance table's rows of settled PM_idx, from what they left (see the engine)."""
+    """The variance table's rows of the settled PM_idx whose rows memory holds, from what they
+    left (see the engine)."""
     column = {key: c for c, key in enumerate(engine.channels)}
     by_group: dict[int, list[dict[str, Any]]] = {}
-    for r in engine.settled["variance"].rows():
+    log = engine.settled["variance"]
+    held = log.in_memory()
+    if held.num_rows < len(log) and held.num_rows:  # the oldest PM_idx held may have lost some of its rows
+        held = held.filter(pc.not_equal(held["pm_idx"], held["pm_idx"][0]))
+    for r in table_rows(held):
         by_group.setdefault(r["pm_idx"], []).append(r)
     out = []
     for g, rows in sorted(by_group.items()):

@@ -213,8 +213,11 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
     those PM_idx (and leaves the stream detectors' intervals out)."""
     out = []
     tick = engine.tick_ms
-    found = settled_anomalies(engine, groups, detectors)
-    live = sorted(engine.groups if groups is None else groups & engine.groups.keys())
+    if groups is None:
+        found, live = settled_anomalies(engine, None, detectors), sorted(engine.groups)
+    else:
+        gone = groups - engine.groups.keys()
+        found, live = settled_anomalies(engine, gone, detectors) if gone else [], sorted(groups & engine.groups.keys())
     found += [(row, _why(engine, row)) for row in anomaly_rows(engine, live, detectors)]
     events = events_near_each(engine, [(row["start_ms"], row["end_ms"], row["pmi_idx"]) for row, _ in found], before_ms, after_ms)
     starts, ends = iso_utc_many([row["start_ms"] for row, _ in found]), iso_utc_many([row["end_ms"] for row, _ in found])

@@ -89,7 +89,8 @@ def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tm
 
 def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_log, tmp_path, monkeypatch):
     """The commits inside a --once backlog leave the snapshots (current anomalies, variances,
-    saved verdicts) to the last one: nobody reads them before, and they were rewritten whole."""
+    saved verdicts) to the last one: nobody reads them before. It writes each once: what settled
+    (appended), then the current part."""
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
     from pmwatch.ingest import Ingest
@@ -108,7 +109,7 @@ def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_
         ingest.close()
     commits = {seq for name, seq in staged if name == "pmis"}
     assert len(commits) > 3
-    assert [name for name, _ in staged if name in ("anomalies", "pm_variance", "judged")] == ["anomalies", "pm_variance", "judged"]
+    assert [name for name, _ in staged if name in ("anomalies", "pm_variance", "judged")] == ["anomalies"] * 2 + ["pm_variance"] * 2 + ["judged"]
     assert {seq for name, seq in staged if name == "anomalies"} == {max(seq for _, seq in staged)}
 
 
@@ -467,5 +468,68 @@ def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(s
                 assert all(not p.changes for p in ingest.pipelines.values())  # printed, so taken
             else:
                 assert kept and kept == [0] * len(kept), attempt
+        finally:
+            ingest.close()
+
+
+def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_a_backlog_does(tmp_path, monkeypatch):
+    """Following the logs for months must not keep every settled run's rows (0.9-2.9 MB a day of
+    a robot), nor rewrite them at every commit: a live run keeps the newest, as the views show
+    them, and appends what settles to the snapshots, whose current part alone is rewritten. The
+    snapshots, the report and the UI's count of flagged executions stay those of a backlog."""
+    from pmwatch import ingest as ingest_module
+    from pmwatch.config import load_config
+    from pmwatch.detect.configure import build_detectors
+    from pmwatch.snapshot import RateMeter, build_snapshot
+    from pmwatch.store import Store
+    from pmwatch.store.device import DeviceStore
+
+    logs = tmp_path / "logs"  # runs of 6 iterations and some faults: settled runs with verdicts
+    simulate(logs, SimOptions(seed=23, boots_per_day=(3, 3), runs_per_boot=(2, 2), iterations=(6, 6), fault_rate=0.15, power_loss_rate=0.0))
+    for name, rows in (("LIVE_ANOMALIES", 3), ("LIVE_VARIANCE_ROWS", 40), ("LIVE_INTERVALS", 5)):
+        monkeypatch.setattr(ingest_module, name, rows)
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1, "ingest.commit_interval_s": 0.05})
+
+    def stores_snapshots(store: Path) -> dict[str, list]:
+        device = DeviceStore(store, "1")
+        device.load()
+        return {name: device.read(name).to_pylist() for name in ("anomalies", "pm_variance")}
+
+    backlog = Ingest(logs, Store(tmp_path / "backlog", logs), config, build_detectors(config, None, None))
+    backlog.run_once()
+    want, want_doc = stores_snapshots(tmp_path / "backlog"), summary(backlog)
+    flagged = len({a["pmi_idx"] for a in want_doc["anomalies"]})  # the combined verdict's, one per execution
+    assert want["anomalies"] and want["pm_variance"] and flagged and len(backlog.pipelines["1"].engine.settled_runs) > 3
+    backlog.close()
+
+    for attempt in ("first", "restart"):
+        ingest = Ingest(logs, Store(tmp_path / "live", logs), config, build_detectors(config, None, None))
+        ingest.chunk = 65536  # below what the configuration allows: many rounds, and commits between them
+        stop, rounds = threading.Event(), []
+
+        def every_round(ing: Ingest, stop: threading.Event = stop, rounds: list[int] = rounds) -> bool:
+            rounds.append(1)
+            if len(rounds) > 3 and not ing.backlog_bytes():
+                stop.set()
+            return True
+
+        follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"control": every_round})
+        follower.start()
+        follower.join(timeout=60)
+        stop.set()
+        try:
+            ingest.commit()
+            p = ingest.pipelines["1"]
+            settled = p.engine.settled
+            assert len(settled["anomalies"]) > 3 and settled["anomalies"].in_memory().num_rows == 0, attempt
+            assert settled["variance"].in_memory().num_rows <= 40 < len(settled["variance"])
+            assert p.engine.intervals.in_memory().num_rows <= 5
+            view = build_snapshot(ingest, RateMeter()).devices[0]
+            settled_shown = [a for a in view.anomalies if a.program_idx in p.engine.settled_runs]
+            assert 0 < len(settled_shown) <= 3 and view.anomalous_pmis == flagged
+            assert stores_snapshots(tmp_path / "live") == want, attempt
+            assert summary(ingest)["anomalies"] == want_doc["anomalies"]
+            entries = p.store.segments("anomalies")
+            assert [e.get("current", False) for e in entries].count(True) == 1 and len({e["seq"] for e in entries if not e.get("current")}) > 1  # appended at two commits
         finally:
             ingest.close()

@@ -228,10 +228,11 @@ class RowLog:
         n = len(self)
         self._flush()
         kept = min(keep, self._rows)
-        tail = pa.concat_tables(self._parts).slice(self._rows - kept) if kept else None
-        # a copy: a slice would hold on to every buffer it was cut from
-        self._parts = [tail.take(pa.array(np.arange(kept)))] if tail is not None else []
-        self._rows = kept
+        if kept < self._rows:
+            tail = pa.concat_tables(self._parts).slice(self._rows - kept)
+            # a copy: a slice would hold on to every buffer it was cut from
+            self._parts = [tail.take(pa.array(np.arange(kept)))] if kept else []
+            self._rows = kept
         self._first, self._first_rows = (stored, n - kept) if n - kept else (None, None)
 
     def extend(self, rows: list[dict]) -> None:
