@@ -168,11 +168,11 @@ def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], 
     """The newest settled anomalies of the ``main`` detector as rows (as many as can be shown:
     a live run keeps no more), and how many executions they flag in all."""
     engine, view = p.engine, p.settled_view
-    table = view.newest(main) if view is not None else None
-    if table is None:
-        return [], view.flagged.get(main, 0) if view is not None else 0
+    if view is None:
+        return [], 0
+    table = view.newest(main)
     rows = []
-    for a, why in settled_anomalies_of(table.slice(0, MAX_ANOMALY_ROWS)):
+    for a, why in settled_anomalies_of(table.slice(0, MAX_ANOMALY_ROWS)) if table is not None else []:
         top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
