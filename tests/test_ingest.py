@@ -432,6 +432,25 @@ def test_a_backlog_keeps_no_verdict_changes_between_its_reads(small_log, tmp_pat
     assert kept == [0] * len(kept)
 
 
+def _follow_to_the_end(ingest: Ingest, each_round: Callable[[Ingest], Any] | None = None) -> None:
+    """Follow the logs as the live modes do until they are read, judged and committed (a few
+    rounds and no backlog left), calling ``each_round`` at every round."""
+    stop, rounds = threading.Event(), []
+
+    def control(ing: Ingest) -> bool:
+        if each_round is not None:
+            each_round(ing)
+        rounds.append(1)
+        if len(rounds) > 3 and not ing.backlog_bytes():
+            stop.set()
+        return True
+
+    follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"control": control})
+    follower.start()
+    follower.join(timeout=60)
+    stop.set()
+
+
 @pytest.mark.parametrize("live_output", [False, True])
 def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(small_log, tmp_path, live_output):
     """The live UI follows the logs but reads verdicts from the engine: the changes of every
@@ -447,18 +466,8 @@ def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(s
     for attempt in ("first", "restart"):  # the restart takes over the verdicts the first run saved
         ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None),
                         verdict_changes=live_output)
-        stop, kept = threading.Event(), []
-
-        def every_round(ing: Ingest, stop: threading.Event = stop, kept: list[int] = kept) -> bool:
-            kept.append(sum(len(p.changes) for p in ing.pipelines.values()))
-            if len(kept) > 3 and not ing.backlog_bytes():
-                stop.set()  # the logs read, judged and committed
-            return True
-
-        follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"control": every_round})
-        follower.start()
-        follower.join(timeout=60)
-        stop.set()
+        kept: list[int] = []
+        _follow_to_the_end(ingest, lambda ing, kept=kept: kept.append(sum(len(p.changes) for p in ing.pipelines.values())))
         try:
             engine = ingest.pipelines["1"].engine
             assert engine is not None and engine.verdicts  # judged either way
@@ -505,18 +514,7 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     for attempt in ("first", "restart"):
         ingest = Ingest(logs, Store(tmp_path / "live", logs), config, build_detectors(config, None, None))
         ingest.chunk = 65536  # below what the configuration allows: many rounds, and commits between them
-        stop, rounds = threading.Event(), []
-
-        def every_round(ing: Ingest, stop: threading.Event = stop, rounds: list[int] = rounds) -> bool:
-            rounds.append(1)
-            if len(rounds) > 3 and not ing.backlog_bytes():
-                stop.set()
-            return True
-
-        follower = threading.Thread(target=ingest.follow, args=(stop,), kwargs={"control": every_round})
-        follower.start()
-        follower.join(timeout=60)
-        stop.set()
+        _follow_to_the_end(ingest)
         try:
             ingest.commit()
             p = ingest.pipelines["1"]
