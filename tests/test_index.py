@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 from pathlib import Path
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -12,6 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import motion_sections, operation_records, sensing_samples
 
+from pmwatch.index import join
 from pmwatch.index.join import NEVER, PROFILE_BINS, features
 from pmwatch.parse.sensing import Samples
 
@@ -220,7 +222,10 @@ def test_a_robot_cell_with_several_devices(simulated, tmp_path):
 @settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.lists(st.tuples(st.sampled_from([0, 1, 2, 3, 40, 300]), st.integers(0, 2000), st.sampled_from([1, 6, 31])), min_size=1, max_size=8),
        st.integers(0, 2**32 - 1))
-def test_features_of_several_executions_at_once_equal_each_computed_alone(shapes, seed):
+@pytest.mark.parametrize("compiled", [True, False], ids=["C module", "numpy"])
+def test_features_of_several_executions_at_once_equal_each_computed_alone(compiled, shapes, seed):
+    if compiled and join._features is None:
+        pytest.skip("pmwatch was built without its C modules")
     rng = np.random.default_rng(seed)
     windows = []
     for n, span, n_channels in shapes:
@@ -230,7 +235,8 @@ def test_features_of_several_executions_at_once_equal_each_computed_alone(shapes
         if n > 3:
             val[int(rng.integers(0, n))] = np.nan
         windows.append((Samples(t, rng.integers(0, n_channels, n).astype(np.int32), val), start, start + span))
-    together = features(windows)
+    with mock.patch.object(join, "_features", join._features if compiled else None):
+        together = features(windows)
     for (samples, start, end), got in zip(windows, together):
         want = _one_execution(samples, start, end)
         for name in ("channels", "count", "sum", "sumsq", "min", "max", "rough", "profile"):
@@ -272,3 +278,21 @@ def test_the_checkpoint_state_of_a_motion_is_every_field_of_it():
     motion = OpenMotion(7, 2, 1, "pick", "MoveL", 1_000, "op.xml", 123, 1_500, "p1", "p2", 1, 2, 3, 4, 5, 6, 9)
     assert _flat(motion) == asdict(motion)
     assert all(isinstance(getattr(motion, f.name), (int, str, type(None))) for f in fields(motion))
+
+
+@pytest.mark.skipif(join._features is None, reason="pmwatch was built without its C modules")
+def test_compiled_features_refuse_what_would_write_outside_their_outputs():
+    def call(ch, offsets, size=2, bins=1, keys=2):
+        n = len(offsets) - 1
+        zeros = [np.zeros(n * size * (bins if i >= 6 else 1), np.int64 if i in (0, 6) else np.float64) for i in range(8)]
+        join._features.accumulate(np.array(ch, np.int32), np.zeros(len(ch), np.int64), np.zeros(len(ch)), np.array(offsets, np.int64),
+                                  np.zeros(n * (bins - 1), np.int64), size, bins, *zeros)
+
+    call([0, 1], [0, 2])  # well formed
+    for ch, offsets, message in (([0, 2], [0, 2], "channel id 2"), ([0, -1], [0, 2], "channel id -1"), ([0, 1], [0, 3], "offsets"),
+                                 ([0, 1], [0, 2, 1], "offsets")):
+        with pytest.raises(ValueError, match=message):
+            call(ch, offsets)
+    with pytest.raises(ValueError, match="count"):
+        join._features.accumulate(np.zeros(1, np.int32), np.zeros(1, np.int64), np.zeros(1), np.array([0, 1], np.int64), np.zeros(0, np.int64),
+                                  2, 1, np.zeros(1, np.int64), *[np.zeros(2)] * 5, np.zeros(2, np.int64), np.zeros(2))

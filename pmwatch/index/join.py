@@ -16,6 +16,11 @@ import numpy as np
 from pmwatch.channels import by_channel
 from pmwatch.parse.sensing import Samples
 
+try:
+    from pmwatch.index import _features
+except ImportError:  # built without a C compiler: the numpy passes
+    _features = None
+
 NEVER = np.iinfo(np.int64).min // 4
 
 
@@ -63,12 +68,55 @@ def features(windows: list[tuple[Samples, int, int]], bins: int = PROFILE_BINS) 
 
 def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Features]:
     """:func:`features` of PMIs that all have samples."""
-    n = len(windows)
     lengths = np.array([len(s) for s, _, _ in windows])
-    pmi = np.repeat(np.arange(n), lengths)
     ch = np.concatenate([s.ch for s, _, _ in windows])
     val = np.concatenate([s.val for s, _, _ in windows])
     size = int(ch.max()) + 1
+    # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins, that
+    # is with t >= start + ceil(b·span/bins)
+    start = np.array([w[1] for w in windows], np.int64)
+    span = np.maximum(1, np.array([w[2] for w in windows], np.int64) - start)
+    edges = start[:, None] + (np.arange(1, bins, dtype=np.int64) * span[:, None] + bins - 1) // bins
+    sums = _accumulated if _features is not None else _sorted_sums
+    count, total, squares, lo, hi, s_rough, n_cell, s_cell = sums(windows, lengths, ch, val, edges, size, bins)
+    n_rough = np.maximum(count - 2, 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
+        profile = (s_cell / n_cell).astype(np.float32)
+    out = []
+    for i, (s, _, _) in enumerate(windows):
+        present = np.flatnonzero(count[i])
+        out.append(Features(present.astype(np.int32), count[i, present], total[i, present], squares[i, present], lo[i, present],
+                            hi[i, present], rough[i, present], profile[i, present], int(s.t[-1])))
+    return out
+
+
+_Sums = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _accumulated(windows: list[tuple[Samples, int, int]], lengths: np.ndarray, ch: np.ndarray, val: np.ndarray,
+                 edges: np.ndarray, size: int, bins: int) -> _Sums:
+    """Per (PMI, channel): count, sum, sum of squares, minimum, maximum and the sum of absolute
+    second differences, (n, size); per profile cell its count and sum, (n, size, bins): one
+    pass of the C module over the samples."""
+    assert _features is not None
+    n = len(windows)
+    count, n_cell = np.zeros((n, size), np.int64), np.zeros((n, size, bins), np.int64)
+    total, squares, s_rough, s_cell = np.zeros((n, size)), np.zeros((n, size)), np.zeros((n, size)), np.zeros((n, size, bins))
+    lo, hi = np.full((n, size), np.inf), np.full((n, size), -np.inf)
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    t = np.concatenate([s.t for s, _, _ in windows]).astype(np.int64, copy=False)
+    _features.accumulate(ch.astype(np.int32, copy=False), t, val.astype(np.float64, copy=False), offsets, np.ascontiguousarray(edges),
+                         size, bins, count, total, squares, lo, hi, s_rough, n_cell, s_cell)
+    return count, total, squares, lo, hi, s_rough, n_cell, s_cell
+
+
+def _sorted_sums(windows: list[tuple[Samples, int, int]], lengths: np.ndarray, ch: np.ndarray, val: np.ndarray,
+                 edges: np.ndarray, size: int, bins: int) -> _Sums:
+    """:func:`_accumulated` in numpy passes (pmwatch built without its C modules): the samples
+    sorted stably by (PMI, channel), every sum a bincount in their time order."""
+    n = len(windows)
+    pmi = np.repeat(np.arange(n), lengths)
     key = pmi * size + ch
     count = np.bincount(key, minlength=n * size).reshape(n, size)
     total = np.bincount(key, weights=val, minlength=n * size).reshape(n, size)
@@ -89,16 +137,8 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     second += v_sorted[:-2]
     np.abs(second, out=second)
     second[k_sorted[2:] != k_sorted[:-2]] = 0.0
-    n_rough = np.maximum(count - 2, 0)
     s_rough = np.bincount(k_sorted[2:], weights=second, minlength=n * size).reshape(n, size)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
-    # profile: bin b holds the samples with start + b·span/bins <= t < start + (b+1)·span/bins, that
-    # is with t >= start + ceil(b·span/bins); each PMI's samples are in time order, so its bins are
-    # runs found by bisection at those edges
-    start = np.array([w[1] for w in windows], np.int64)
-    span = np.maximum(1, np.array([w[2] for w in windows], np.int64) - start)
-    edges = start[:, None] + (np.arange(1, bins, dtype=np.int64) * span[:, None] + bins - 1) // bins
+    # each PMI's samples are in time order, so its profile bins are runs found by bisection
     ends = np.cumsum(lengths)
     cuts = np.empty((n, bins + 1), np.int64)
     cuts[:, 0], cuts[:, -1] = ends - lengths, ends
@@ -108,15 +148,7 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     cell = key.astype(np.int64) * bins + b
     n_cell = np.bincount(cell, minlength=n * size * bins).reshape(n, size, bins)
     s_cell = np.bincount(cell, weights=val, minlength=n * size * bins).reshape(n, size, bins)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        profile = (s_cell / n_cell).astype(np.float32)
-    lo, hi = lo.reshape(n, size), hi.reshape(n, size)
-    out = []
-    for i, (s, _, _) in enumerate(windows):
-        present = np.flatnonzero(count[i])
-        out.append(Features(present.astype(np.int32), count[i, present], total[i, present], squares[i, present], lo[i, present],
-                            hi[i, present], rough[i, present], profile[i, present], int(s.t[-1])))
-    return out
+    return count, total, squares, lo.reshape(n, size), hi.reshape(n, size), s_rough, n_cell, s_cell
 
 
 @dataclass
