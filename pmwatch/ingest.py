@@ -13,6 +13,7 @@ import re
 import sys
 import threading
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -223,16 +224,20 @@ class DevicePipeline:
 
     def _stored_intervals(self) -> pa.Table:
         """The stored intervals of the stream detectors that run."""
+        return self._of_stream_detectors(self.store.read("intervals", SCHEMAS["intervals"]))
+
+    def _of_stream_detectors(self, intervals: pa.Table) -> pa.Table:
         assert self.engine is not None
-        intervals = self.store.read("intervals", SCHEMAS["intervals"])
         return intervals.filter(pc.is_in(intervals["detector"], value_set=pa.array(sorted(self.engine.stream_state), pa.string())))
 
     def _stored_settled(self, kind: str) -> pa.Table:
         """What the settled runs left of ``kind`` (``anomalies``, ``variance``) in the store, in
         the columns the engine keeps."""
-        assert self.engine is not None
         name, schema = _SETTLED_KINDS[kind]
-        table = self.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names)  # a variance row's text: read by a report
+        return self._of_settled_runs(self.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names))  # a variance row's text: read by a report
+
+    def _of_settled_runs(self, table: pa.Table) -> pa.Table:
+        assert self.engine is not None
         ours = pc.is_in(table["program_idx"], value_set=pa.array(sorted(self.engine.settled_runs), pa.int32()))
         return table if pc.all(ours).as_py() is not False else table.filter(ours)  # (all, but for a crash)
 
@@ -247,11 +252,46 @@ class DevicePipeline:
 
     def start_following(self) -> None:
         """From now on the logs are followed (the UI, ``--jsonl``): keep in memory only what the
-        live views show of the rows settled groups left."""
-        if self.engine is not None and self.settled_view is None:
-            self.settled_view = SettledAnomalies(LIVE_ANOMALIES)
-            self.settled_view.add(self.engine.settled["anomalies"].table())
-            self._leave_stored_rows(live=True)
+        live views show of the rows settled groups left. A restart's rows, which only the store
+        holds, are read one segment at a time, never all at once: a store of months holds
+        millions of them."""
+        engine = self.engine
+        if engine is None or self.settled_view is not None:
+            return
+        view = self.settled_view = SettledAnomalies(LIVE_ANOMALIES)
+        anomalies, variance = engine.settled["anomalies"], engine.settled["variance"]
+        if anomalies.unread:
+            engine.settled["anomalies"] = self._newest_stored("settled_anomalies", "settled_anomalies", self._of_settled_runs, 0,
+                                                              partial(self._stored_settled, "anomalies"), view.add)
+        else:
+            view.add(anomalies.table())
+        if variance.unread:
+            engine.settled["variance"] = self._newest_stored("settled_variance", "pm_variance", self._of_settled_runs, LIVE_VARIANCE_ROWS,
+                                                             partial(self._stored_settled, "variance"))
+        if engine.intervals.unread:
+            engine.intervals = self._newest_stored("intervals", "intervals", self._of_stream_detectors, LIVE_INTERVALS, self._stored_intervals)
+        self._leave_stored_rows(live=True)
+
+    def _newest_stored(self, name: str, schema: str, ours: Callable[[pa.Table], pa.Table], keep: int, stored: Callable[[], pa.Table],
+                       each: Callable[[pa.Table], None] | None = None) -> RowLog:
+        """A :class:`RowLog` of schema ``schema`` of the rows of table ``name`` that ``ours``
+        keeps, read one segment at a time (``each`` sees every one, in order): it holds the
+        newest ``keep`` of them, and ``stored`` reads the rest when they are next needed."""
+        count, held, newest = 0, 0, deque[pa.Table]()
+        columns = SCHEMAS[schema].names
+        for entry in self.store.segments(name):
+            part = ours(self.store.read(name, SCHEMAS[name], where=lambda e, at=entry["name"]: e["name"] == at, columns=columns))
+            if each is not None:
+                each(part)
+            count += part.num_rows
+            newest.append(part)
+            held += part.num_rows
+            while newest and held - newest[0].num_rows >= keep:
+                held -= newest.popleft().num_rows
+        kept = min(keep, held)
+        tail = pa.concat_tables(newest).slice(held - kept) if kept else None
+        # a copy: a slice would hold on to every buffer it was cut from
+        return RowLog(schema, self.device, tail.take(pa.array(np.arange(kept))) if tail is not None else None, first=stored, first_rows=count - kept)
 
     def _fill_features(self, executions: list[Execution]) -> None:
         """Give executions restored from the ``pmis`` table their features (the engine's
@@ -278,7 +318,7 @@ class DevicePipeline:
         engine.settled_runs = set(runs)
         keep = pa.array(sorted(runs), pa.int32())
         for kind, (_, schema) in _SETTLED_KINDS.items():
-            engine.settled[kind] = RowLog(schema, self.device, self._stored_settled(kind))
+            engine.settled[kind] = RowLog(schema, self.device, first=partial(self._stored_settled, kind))  # read when first needed
         table = self.store.read("settled", SCHEMAS["settled"])
         measures, engine.levels = read_settled(table.filter(pc.is_in(table["program_idx"], value_set=keep)), engine.level_runs)
         for name, rows in measures.items():

@@ -511,14 +511,37 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     assert want["anomalies"] and want["pm_variance"] and flagged and len(backlog.pipelines["1"].engine.settled_runs) > 3
     backlog.close()
 
+    # what the start of following reads of the store: a restart's settled rows and intervals, a
+    # segment at a time (a store of months holds millions of them)
+    reads: list[tuple[str, int]] = []
+    read, start_following = DeviceStore.read, ingest_module.DevicePipeline.start_following
+
+    def recorded_read(self, table, *args, **kwargs):
+        got = read(self, table, *args, **kwargs)
+        reads.append((table, got.num_rows))
+        return got
+
+    def recorded_start(self):
+        monkeypatch.setattr(DeviceStore, "read", recorded_read)
+        try:
+            start_following(self)
+        finally:
+            monkeypatch.setattr(DeviceStore, "read", read)
+
+    monkeypatch.setattr(ingest_module.DevicePipeline, "start_following", recorded_start)
     for attempt in ("first", "restart"):
         ingest = Ingest(logs, Store(tmp_path / "live", logs), config, build_detectors(config, None, None))
         ingest.chunk = 65536  # below what the configuration allows: many rounds, and commits between them
+        reads.clear()
         _follow_to_the_end(ingest)
         try:
             ingest.commit()
             p = ingest.pipelines["1"]
             settled = p.engine.settled
+            if attempt == "restart":
+                for stored, log in (("settled_anomalies", settled["anomalies"]), ("settled_variance", settled["variance"]), ("intervals", p.engine.intervals)):
+                    mine = [rows for name, rows in reads if name == stored]
+                    assert sum(mine) == len(log) and len(mine) == len(p.store.segments(stored)) > 1 and max(mine) < len(log), stored
             assert len(settled["anomalies"]) > 3 and settled["anomalies"].in_memory().num_rows == 0, attempt
             assert settled["variance"].in_memory().num_rows <= 40 < len(settled["variance"])
             assert p.engine.intervals.in_memory().num_rows <= 5
@@ -529,5 +552,8 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
             assert summary(ingest)["anomalies"] == want_doc["anomalies"]
             entries = p.store.segments("anomalies")
             assert [e.get("current", False) for e in entries].count(True) == 1 and len({e["seq"] for e in entries if not e.get("current")}) > 1  # appended at two commits
+            for log in (settled["variance"], p.engine.intervals):  # the newest rows, as they are in the store
+                newest = log.in_memory()
+                assert newest.num_rows and newest.equals(log.table().slice(len(log) - newest.num_rows))
         finally:
             ingest.close()

@@ -179,14 +179,22 @@ class RowLog:
     BATCH = 4096
     MAX_PARTS = 64  # then the parts are copied into one table (a table of many tiny chunks is slow to use)
 
-    def __init__(self, name: str, device: str, table: pa.Table | None = None, first: Callable[[], pa.Table] | None = None) -> None:
-        """``table``: the first rows; or ``first``, which gives them when they are first needed."""
+    def __init__(self, name: str, device: str, table: pa.Table | None = None, first: Callable[[], pa.Table] | None = None,
+                 first_rows: int | None = None) -> None:
+        """``table``: rows in memory; ``first``, which gives the rows before them (only the store
+        holds those) when they are first needed, the first ``first_rows`` of what it reads if
+        given (else all)."""
         self.name, self.device = name, device
         self._parts: list[pa.Table] = [table] if table is not None and table.num_rows else []
         self._pending: list[dict] = []
         self._rows = sum(t.num_rows for t in self._parts)
-        self._first = first
-        self._first_rows: int | None = None  # how many ``first`` gives, if known
+        self._first = first if first_rows != 0 else None
+        self._first_rows = first_rows if first_rows else None  # how many ``first`` gives, if known
+
+    @property
+    def unread(self) -> bool:
+        """Every row is in the store only, and how many there are is not known yet (a restart's)."""
+        return self._first is not None and self._first_rows is None and not self._parts and not self._pending
 
     def _stored(self) -> pa.Table:
         """The rows only the store holds, read now."""
