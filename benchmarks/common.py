@@ -107,7 +107,7 @@ for line in sys.stdin:
     request = json.loads(line)
     out = open(request["stdout"], "wb") if request["stdout"] else subprocess.DEVNULL
     started = time.perf_counter()
-    child = subprocess.Popen(request["cmd"], stdout=out)
+    child = subprocess.Popen(request["cmd"], stdout=out, env=request["env"])
     print(json.dumps({"pid": child.pid}), flush=True)
     _, status, usage = os.wait4(child.pid, 0)
     print(json.dumps({"elapsed": time.perf_counter() - started, "maxrss_kb": usage.ru_maxrss, "status": status}), flush=True)
@@ -131,12 +131,14 @@ def run_child(cmd: list[str], stdout: Path | None = None, sample_s: float = 0.25
     The children are started by a small launcher process, not by this script: Python starts
     a child with vfork, so until its exec the child runs in this script's address space, and
     the kernel counts that space's peak (the script's own peak, e.g. a whole log read to count
-    its ticks) into the child's peak RSS. That made a 128 MB run show as 317 MB."""
+    its ticks) into the child's peak RSS. That made a 128 MB run show as 317 MB. The child gets
+    this script's environment as it is at the call (the launcher's is that of the first call: an
+    A/B of two checkouts by PYTHONPATH timed the first one twice)."""
     global _launcher
     if _launcher is None:
         _launcher = subprocess.Popen([sys.executable, "-c", _LAUNCHER], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
     assert _launcher.stdin is not None and _launcher.stdout is not None
-    _launcher.stdin.write(json.dumps({"cmd": cmd, "stdout": str(stdout) if stdout else None}) + "\n")
+    _launcher.stdin.write(json.dumps({"cmd": cmd, "stdout": str(stdout) if stdout else None, "env": dict(os.environ)}) + "\n")
     _launcher.stdin.flush()
     pid = json.loads(_launcher.stdout.readline())["pid"]
     peak = [0.0]
