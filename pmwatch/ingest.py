@@ -254,7 +254,8 @@ class DevicePipeline:
         """From now on the logs are followed (the UI, ``--jsonl``): keep in memory only what the
         live views show of the rows settled groups left. A restart's rows, which only the store
         holds, are read one segment at a time, never all at once: a store of months holds
-        millions of them."""
+        millions of them. (The view counts each segment's executions as new: an execution's rows
+        settle together, a commit stages them in one segment, and a merge never splits one.)"""
         engine = self.engine
         if engine is None or self.settled_view is not None:
             return
