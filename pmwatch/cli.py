@@ -156,6 +156,7 @@ def _main_parser() -> argparse.ArgumentParser:
         "  import SOURCE CSV OUTDIR convert a real robot data set into pmwatch logs\n"
         "  export [LOGDIR] OUT      write the store's tables as Parquet or CSV (docs/querying.md)\n"
         "  config --show            the effective configuration and where each value came from\n"
+        "  schema                   the JSON Schema of the --once --json document\n"
         "exit status of --once: 0 nothing new, 1 new anomalies, 2 a new critical one, 3 could not run\n"
         "(pmwatch COMMAND --help for each)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -549,6 +550,20 @@ def _run_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _schema_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("schema", help="print the JSON Schema of the --once --json document",
+                       description="Print the JSON Schema (draft 2020-12) that every --once --json document of this "
+                       "pmwatch validates against, as shipped inside the installation (docs/operations.md).")
+    p.set_defaults(run=_run_schema)
+
+
+def _run_schema(args: argparse.Namespace) -> int:
+    from pmwatch import package_files
+
+    sys.stdout.write(package_files.read_text("report.schema.json"))
+    return 0
+
+
 SUBCOMMANDS: dict[str, Callable[[argparse._SubParsersAction], None]] = {
     "config": _config_parser,
     "export": _export_parser,
@@ -556,6 +571,7 @@ SUBCOMMANDS: dict[str, Callable[[argparse._SubParsersAction], None]] = {
     "trace": _trace_parser,
     "plugins": _plugins_parser,
     "evaluate": _evaluate_parser,
+    "schema": _schema_parser,
     "import": lambda sub: __import__("pmwatch.importers.cli", fromlist=["add_parser"]).add_parser(sub),
 }
 

@@ -13,15 +13,14 @@ import os
 import re
 import tomllib
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from pmwatch import package_files
 from pmwatch.errors import PmwatchError
 from pmwatch.parse.rules import ACTIONS
 
 SYSTEM_CONFIG = Path("/etc/pmwatch.toml")
-
 
 
 @dataclass(frozen=True)
@@ -87,7 +86,7 @@ def user_config_path() -> Path:
 @functools.cache
 def _defaults_text() -> str:
     """The shipped defaults, read once per process like the code they come with."""
-    return resources.files("pmwatch").joinpath("defaults.toml").read_text(encoding="utf-8")
+    return package_files.read_text("defaults.toml")
 
 
 def _defaults() -> dict[str, Any]:

@@ -17,10 +17,11 @@ import jsonschema
 import pytest
 from prometheus_client.parser import text_string_to_metric_families
 
+from pmwatch import package_files
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store.reported import anomaly_key
 
-SCHEMA = json.loads((Path(__file__).parents[1] / "docs" / "report.schema.json").read_text())
+SCHEMA = json.loads(package_files.read_text("report.schema.json"))
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA, format_checker=jsonschema.FormatChecker())
 
 

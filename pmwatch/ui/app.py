@@ -12,6 +12,7 @@ from textual.containers import Container
 from textual.css.query import NoMatches
 from textual.widgets import DataTable, Footer, Input, ProgressBar, Static
 
+from pmwatch import package_files
 from pmwatch.snapshot import DeviceView, Snapshot, TraceView
 from pmwatch.ui.messages import PipelineNews
 from pmwatch.ui.pipeline import PipelineFailed, PipelineThread, ThresholdApplied
@@ -29,7 +30,7 @@ WIDE = 150  # columns from which the two tables stand side by side
 class PmwatchApp(App):
     """The app; build it with :func:`pmwatch.ui.make_app` (the CLI and the tests do)."""
 
-    CSS_PATH = "pmwatch.tcss"
+    CSS = package_files.read_text("ui/pmwatch.tcss")
     TITLE = "pmwatch"
     BINDINGS = [
         Binding("q", "quit", "quit"),
