@@ -407,10 +407,12 @@ def _run_ui(args: argparse.Namespace) -> int:
     if not logdir.is_dir():
         raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
     store = _open_store(args, config, logdir)
-    from pmwatch.ui import make_app
+    from pmwatch.ui import make_app, run
 
-    make_app(logdir, store, config, detectors, selected=args.detector).run()
-    return 0
+    status, problem = run(make_app(logdir, store, config, detectors, selected=args.detector))
+    if problem is not None:
+        print(f"pmwatch: {problem}", file=sys.stderr)
+    return status
 
 
 def _run_jsonl(args: argparse.Namespace) -> int:
@@ -648,6 +650,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.run(args)
     except PmwatchError as exc:
         return _could_not_run(str(exc), args_list, started)
+    except KeyboardInterrupt:
+        print("pmwatch: interrupted", file=sys.stderr)
+        return 130
     except BrokenPipeError:  # e.g. `pmwatch … | head`: the reader has what it wanted
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
@@ -660,11 +665,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         lines = usage.getvalue().strip().splitlines()
         sys.stderr.write("".join(line + "\n" for line in lines[:-1]))
         return _could_not_run(lines[-1].partition("error: ")[2] if lines else "invalid arguments", args_list, started)
-    except Exception as exc:  # a bug: keep its traceback for the report, but exit 3 ("could not run"), never 1
-        import traceback
+    except Exception as exc:  # a bug: its traceback goes to a crash report; exit 3 ("could not run"), never 1
+        from pmwatch import crash
 
-        traceback.print_exc()
-        return _could_not_run(f"internal error, please report it: {type(exc).__name__}: {exc}", args_list, started)
+        return _could_not_run(crash.one_line(f"{type(exc).__name__}: {exc}", crash.write_report(exc, args_list)), args_list, started)
     finally:
         while _LOCKS:
             _LOCKS.pop().release()

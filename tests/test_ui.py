@@ -4,18 +4,19 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import pytest
+from terminal import ANOMALY_ROW, Terminal, needs_tmux, walk_the_ui
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
+from pmwatch.ingest import Ingest
 from pmwatch.store import Store
-from pmwatch.ui import make_app
+from pmwatch.ui import make_app, outcome
 from pmwatch.ui.screens.trace import TraceScreen
 from pmwatch.ui.widgets.anomaly_table import AnomalyTable
 from pmwatch.ui.widgets.pm_table import PMTable
@@ -186,54 +187,50 @@ def test_traceback_screen_snapshot(snap_compare, tmp_path):
 
 # --- a real terminal -----------------------------------------------------------------------------
 
-@pytest.mark.skipif(shutil.which("tmux") is None, reason="needs tmux (.ci/run installs it)")
+@needs_tmux
 def test_real_terminal_follows_a_live_log(tmp_path):
-    logs, session = tmp_path / "logs", f"pmwatch-test-{time.time_ns()}"
+    logs = tmp_path / "logs"
     writer = subprocess.Popen([sys.executable, "-m", "pmwatch", "simulate", str(logs), "--seed", "44", "--boots", "1-1", "--runs", "3-3",
                                "--iterations", "5-5", "--fault-rate", "0.1", "--power-loss-rate", "0", "--live", "--speed", "20"])
     try:
         while not (logs / "SensingData.xml").exists():
             time.sleep(0.05)
-        # the terminal's own size, not one inherited from the test runner's environment
-        status_file = tmp_path / "exit-status"
-        command = f"env -u COLUMNS -u LINES {sys.executable} -m pmwatch {logs} --store {tmp_path / 'store'}; echo $? > {status_file}"
-        subprocess.run(["tmux", "new-session", "-d", "-s", session, "-x", "120", "-y", "36", command], check=True)
-        subprocess.run(["tmux", "set-option", "-t", session, "remain-on-exit", "on"], check=True)
+        command = f"{sys.executable} -m pmwatch {logs} --store {tmp_path / 'store'}"
+        with Terminal(command, tmp_path, tmp_path / "exit-status") as term:
+            first = term.wait_for(lambda s: "PM_idx variances" in s and "device 1" in s)
 
-        def screen() -> str:
-            return subprocess.run(["tmux", "capture-pane", "-p", "-t", session], capture_output=True, text=True).stdout
+            def anomalous(s: str) -> int:
+                m = re.search(r"anomalous (\d+)", s)
+                return int(m.group(1)) if m else 0
 
-        def wait_for(predicate, timeout: float = 90.0) -> str:
-            deadline = time.monotonic() + timeout
-            while time.monotonic() < deadline:
-                text = screen()
-                if predicate(text):
-                    return text
-                time.sleep(0.2)
-            raise AssertionError("the terminal never showed what was expected:\n" + screen())
-
-        first = wait_for(lambda s: "PM_idx variances" in s and "device 1" in s)
-
-        def anomalous(s: str) -> int:
-            m = re.search(r"anomalous (\d+)", s)
-            return int(m.group(1)) if m else 0
-
-        later = wait_for(lambda s: anomalous(s) > 0 and re.search(r"\d\d:\d\d:\d\d +\d+ ", s) is not None)  # anomaly rows appeared while the log grew
-        assert later != first
-        subprocess.run(["tmux", "send-keys", "-t", session, "Enter"], check=True)
-        trace = wait_for(lambda s: "motion command" in s and "PMI_idx" in s and "boot_idx" in s)
-        assert "verdicts" in trace
-        subprocess.run(["tmux", "send-keys", "-t", session, "Escape"], check=True)
-        wait_for(lambda s: "anomalies" in s)
-        subprocess.run(["tmux", "send-keys", "-t", session, "q"], check=True)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline and not status_file.exists():
-            time.sleep(0.2)
-        assert status_file.read_text().strip() == "0"
+            later = term.wait_for(lambda s: anomalous(s) > 0 and ANOMALY_ROW.search(s) is not None)  # rows appeared while the log grew
+            assert later != first
+            walk_the_ui(term)
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
         writer.kill()
         writer.wait()
+
+
+@needs_tmux
+def test_real_terminal_a_ui_that_crashes_exits_3_with_one_line(tmp_path):
+    """The command's own path, in a terminal: Textual's traceback is not printed, one line names the crash report."""
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(
+        "import pmwatch.ui.app as a\n"
+        "def on_mount(self):\n"
+        "    raise RuntimeError('made to fail on mount')\n"
+        "a.PmwatchApp.on_mount = on_mount\n")
+    command = f"{sys.executable} -m pmwatch {SAMPLE} --store {tmp_path / 'store'}"
+    env = {"PYTHONPATH": str(hook), "XDG_STATE_HOME": str(tmp_path / "state")}
+    with Terminal(command, tmp_path, tmp_path / "exit-status", env=env) as term:
+        assert term.exit_status(timeout=60) == 3
+        screen = term.screen(history=True)
+    lines = [line for line in screen.splitlines() if line.strip() and not line.startswith("Pane is dead")]
+    assert lines[-1].startswith("pmwatch: internal error, please report it: RuntimeError: made to fail on mount"), screen
+    assert "Traceback" not in screen and "on_mount" not in screen, screen
+    reports = list((tmp_path / "state" / "pmwatch" / "crash").glob("pmwatch-crash-*.txt"))
+    assert len(reports) == 1 and "made to fail on mount" in reports[0].read_text() and "def on_mount" in reports[0].read_text()
 
 
 async def test_a_refresh_while_the_app_closes_is_skipped(tmp_path):
@@ -255,3 +252,64 @@ async def test_a_refresh_after_the_last_screen_is_gone_is_skipped(tmp_path, monk
             app._fresh = True
             app._render_snapshot()  # the interval timer's last call: no screen, no error
             assert app._fresh
+
+
+# --- failures: a non-zero exit status and one line, the traceback in a crash report --------------
+
+async def test_a_crash_on_mount_exits_3_with_one_line_and_a_crash_report(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    app = app_for(tmp_path)
+
+    def broken_compose(self):
+        raise RuntimeError("a widget that cannot be built")
+
+    monkeypatch.setattr(type(app), "compose", broken_compose)
+    with pytest.raises(RuntimeError):
+        async with app.run_test(size=(100, 30)) as pilot:
+            await pilot.pause(0.2)
+    status, line = outcome(app)
+    assert status == 3 and "\n" not in line
+    assert line.startswith("internal error, please report it: RuntimeError: a widget that cannot be built (the traceback is in ")
+    report = Path(line.rsplit("the traceback is in ", 1)[1].rstrip(")"))
+    assert report.is_relative_to(tmp_path / "state" / "pmwatch" / "crash")
+    assert "broken_compose" in report.read_text() and "while: the live UI" in report.read_text()
+
+
+async def test_a_pipeline_that_stops_on_a_bug_is_shown_then_exits_3(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+    app = app_for(tmp_path)
+
+    def broken_judge(self, *args, **kwargs):
+        raise ZeroDivisionError("a bug in judging")
+
+    monkeypatch.setattr(Ingest, "judge", broken_judge)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await until(pilot, lambda: app.failed is not None)
+        assert app.is_running  # the error stays on screen until the user quits
+        assert "ZeroDivisionError: a bug in judging" in str(app.query_one("#problems").render())
+        await pilot.press("q")
+    status, line = outcome(app)
+    assert status == 3 and line == app.failed and "\n" not in line
+    report = Path(line.rsplit("the traceback is in ", 1)[1].rstrip(")"))
+    assert "broken_judge" in report.read_text() and "pipeline thread" in report.read_text()
+
+
+async def test_quitting_a_healthy_ui_exits_0(tmp_path):
+    app = app_for(tmp_path)
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settled(pilot)
+        await pilot.press("q")
+    assert outcome(app) == (0, None)
+
+
+async def test_a_traceback_that_cannot_be_given_is_a_notice_not_a_failure(tmp_path, monkeypatch):
+    app = app_for(tmp_path)
+    notices: list[str] = []
+    monkeypatch.setattr(app, "notify", lambda message, **kw: notices.append(message))
+    async with app.run_test(size=(100, 30)) as pilot:
+        await settled(pilot)
+        app.request_trace("1", 10**6, 2, "current")
+        await until(pilot, lambda: bool(notices))
+        assert notices == ["no judged execution PMI 1000000 on device 1"]
+        await pilot.press("q")
+    assert app.failed is None and outcome(app) == (0, None)

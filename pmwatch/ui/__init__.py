@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
+from pmwatch import crash
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet
 from pmwatch.ingest import Ingest
@@ -11,7 +13,7 @@ from pmwatch.store import Store
 from pmwatch.ui.app import PmwatchApp
 from pmwatch.ui.pipeline import PipelineThread
 
-__all__ = ["PmwatchApp", "make_app"]
+__all__ = ["PmwatchApp", "make_app", "outcome", "run"]
 
 
 def make_app(logdir: Path, store: Store, config: Config, detectors: DetectorSet, follow: bool = True,
@@ -23,3 +25,25 @@ def make_app(logdir: Path, store: Store, config: Config, detectors: DetectorSet,
         return PipelineThread(ingest, config, publish, interval_s=interval_s, follow=follow, selected=selected)
 
     return PmwatchApp(pipeline, live=follow)
+
+
+def run(app: PmwatchApp) -> tuple[int, str | None]:
+    """Run ``app`` in this terminal until it quits; then :func:`outcome`."""
+    app.run()
+    return outcome(app)
+
+
+def outcome(app: PmwatchApp) -> tuple[int, str | None]:
+    """How an app that has stopped ended: the exit status (0, or 3 when the app or its pipeline
+    stopped on an error) and, on an error, the one line to tell the user. A bug's traceback goes
+    to a crash report, which that line names."""
+    code = app.return_code or 0
+    if app.crashed is not None or code != 0:
+        summary = f"{type(app.crashed).__name__}: {app.crashed}" if app.crashed is not None else f"the live UI stopped with status {code}"
+        rendered = app.error_console.file.getvalue() if isinstance(app.error_console.file, io.StringIO) else ""
+        report = crash.write_report(app.crashed or summary, context="the live UI",
+                                    appendix=f"As Textual rendered it:\n{rendered}" if rendered.strip() else "")
+        return 3, crash.one_line(summary, report)
+    if app.failed is not None:
+        return 3, app.failed
+    return 0, None

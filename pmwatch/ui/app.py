@@ -3,8 +3,10 @@ anomalous and, one key away, why."""
 
 from __future__ import annotations
 
+import io
 from typing import Any
 
+from rich.console import Console
 from rich.text import Text
 from textual.app import App, ComposeResult
 from textual.binding import Binding
@@ -15,7 +17,7 @@ from textual.widgets import DataTable, Footer, Input, ProgressBar, Static
 from pmwatch import package_files
 from pmwatch.snapshot import DeviceView, Snapshot, TraceView
 from pmwatch.ui.messages import PipelineNews
-from pmwatch.ui.pipeline import PipelineFailed, PipelineThread, ThresholdApplied
+from pmwatch.ui.pipeline import PipelineFailed, PipelineThread, ThresholdApplied, TraceUnavailable
 from pmwatch.ui.screens.help import HelpScreen
 from pmwatch.ui.screens.trace import TraceScreen
 from pmwatch.ui.widgets.anomaly_table import AnomalyTable
@@ -67,7 +69,11 @@ class PmwatchApp(App):
         self.words: list[str] = []
         self.detectors_shown = {"verdict", "pm_method"}
         self.threshold: float | None = None
-        self.failed: str | None = None
+        self.failed: str | None = None  # why the pipeline stopped: the app stays open to show it, then exits 3
+        self.crashed: BaseException | None = None  # an exception that stopped the app itself
+        # Textual prints an unhandled exception's traceback (with locals) when it exits; the command
+        # line writes it to a crash report and prints one line instead (pmwatch.ui.outcome)
+        self.error_console = Console(file=io.StringIO(), width=120, markup=False, highlight=False)
 
     # --- layout --------------------------------------------------------------------------------
     def compose(self) -> ComposeResult:
@@ -116,10 +122,18 @@ class PmwatchApp(App):
         elif isinstance(p, ThresholdApplied):
             self.threshold = p.threshold
             self.notify(f"threshold {p.threshold:.2f}: {p.anomalous} anomalous executions (was {p.before})", title="judged again")
+        elif isinstance(p, TraceUnavailable):
+            self.notify(p.message, severity="warning", timeout=5)
         elif isinstance(p, PipelineFailed):
             self.failed = p.message
-            self.notify(p.message.splitlines()[0], title="pipeline error", severity="error", timeout=30)
+            self.notify(f"{p.message}\nmonitoring has stopped; q quits", title="pipeline error", severity="error", timeout=30)
             self._show_problems(True)
+
+    def _handle_exception(self, error: Exception) -> None:
+        """Keep the exception that stops the app for the crash report (Textual's hook)."""
+        if self.crashed is None:
+            self.crashed = error
+        super()._handle_exception(error)
 
     def _view(self) -> DeviceView | None:
         if not self.snapshot or not self.snapshot.devices:

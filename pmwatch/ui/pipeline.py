@@ -11,11 +11,11 @@ from __future__ import annotations
 import queue
 import threading
 import time
-import traceback as tb
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from pmwatch import crash
 from pmwatch.config import Config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.errors import PmwatchError
@@ -33,8 +33,16 @@ class ThresholdApplied:
 
 
 @dataclass(frozen=True)
+class TraceUnavailable:
+    """A traceback asked for that the pipeline cannot give (the execution is not judged)."""
+
+    message: str
+
+
+@dataclass(frozen=True)
 class PipelineFailed:
-    """The pipeline stopped on an error it could not handle."""
+    """The pipeline stopped on an error it could not handle: ``message`` is the one line to show
+    (it names the crash report, if a bug wrote one)."""
 
     message: str
 
@@ -93,8 +101,9 @@ class PipelineThread:
                     self._control(self.ingest)
         except PmwatchError as exc:
             self.publish(PipelineFailed(str(exc)))
-        except Exception as exc:  # shown in the UI, which keeps running
-            self.publish(PipelineFailed(f"{type(exc).__name__}: {exc}\n{tb.format_exc(limit=6)}"))
+        except Exception as exc:  # a bug: shown in the UI, which stays open to show it, and its exit status
+            report = crash.write_report(exc, context="the live UI's pipeline thread")
+            self.publish(PipelineFailed(crash.one_line(f"{type(exc).__name__}: {exc}", report)))
         finally:
             self.ingest.close()
 
@@ -126,7 +135,7 @@ class PipelineThread:
                 changed = True
             elif kind == "trace":
                 view: TraceView | None = trace_view(ingest, *item[1:])
-                self.publish(view if view is not None else PipelineFailed(f"no judged execution PMI {item[2]} on device {item[1]}"))
+                self.publish(view if view is not None else TraceUnavailable(f"no judged execution PMI {item[2]} on device {item[1]}"))
             elif kind == "pause":
                 self.paused = item[1]
                 changed = True
