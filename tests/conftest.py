@@ -1,4 +1,5 @@
-"""Shared fixtures: simulated log directories, made once per test session and reused."""
+"""Shared fixtures (simulated log directories, made once per test session and reused), the slow
+marker, and the options of the installed-product suite in ``tests/installed/``."""
 
 from __future__ import annotations
 
@@ -42,3 +43,24 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if "slow" in item.keywords:
             item.add_marker(skip)
+
+
+def pytest_addoption(parser):
+    group = parser.getgroup("pmwatch installed", "the suite of an installed pmwatch (tests/installed/, run by .ci/run)")
+    group.addoption("--installed", metavar="PMWATCH", type=Path,
+                    help="the console script of a pmwatch installed in a virtual environment of its own: run tests/installed/test_installed.py against it")
+    group.addoption("--installed-c", choices=("built", "absent"), default="built",
+                    help="whether that install must have the C modules (built) or the numpy fallback only (absent)")
+    group.addoption("--readme-clone", metavar="DIR", type=Path,
+                    help="a fresh clone: run the README's first command there, verbatim, in a real terminal (tests/installed/test_readme.py)")
+
+
+INSTALLED_SUITE = {"test_installed.py": "--installed", "test_readme.py": "--readme-clone"}
+
+
+def pytest_ignore_collect(collection_path, config):
+    """``tests/installed/`` tests an installed product, not this checkout: each of its files runs
+    only when its option names what to test."""
+    if collection_path.parent.name == "installed" and collection_path.name in INSTALLED_SUITE:
+        return config.getoption(INSTALLED_SUITE[collection_path.name]) is None
+    return None
