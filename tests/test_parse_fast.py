@@ -252,3 +252,22 @@ def test_hostile_documents_are_refused_in_bulk_too(bulk):
     doc = HEAD.replace(b"<SensingData", b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData') + b'  <Frame tick="1"><Pose x="&a;"/></Frame>\n' * 50
     with pytest.raises(HostileDocument):
         _read(doc, [100], set(), bulk, 1 << 20)
+
+
+EMPTY_FRAMES = ['  <Frame tick="{t}"></Frame>\n', '  <Frame tick="{t}"/>\n', '  <Frame tick="{t}">\n  </Frame>\n']
+
+
+@pytest.mark.parametrize("form", EMPTY_FRAMES)
+@pytest.mark.parametrize("every", [37, 5, 2])
+def test_empty_frames_among_regular_ones(form, every):
+    """A sensor dropout writes frames without a joint: a template with no samples. Blocks that hold
+    it beside one template with samples were read as if every record were of that template (the
+    numbers of the next records, ticks among them, taken for joint ids and values)."""
+    t0 = 158986922868
+    records = [form.format(t=t).encode() if i % every == every - 1 else _regular_frame(t) for i, t in enumerate(range(t0, t0 + 900))]
+    records[600:606] = [form.format(t=t0 + 600 + i).encode() for i in range(6)]  # a dropout of several frames
+    doc = HEAD + b"".join(records) + b"</SensingData>\n"
+    for sizes in ([len(doc)], [777], [4096, 13]):
+        bulk, expat = _read(doc, sizes, {2}, True, 1 << 20), _read(doc, sizes, {2}, False, 1 << 20)
+        assert bulk == expat
+    assert sum(len(b) for b in _blocks(doc)) > 400  # read in bulk, empty frames and all

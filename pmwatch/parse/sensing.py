@@ -104,15 +104,19 @@ class SensingDecoder:
         count = np.array([len(t.layout.samples) for t in templates], np.int64)[block.tid]
         total = int(count.sum())
         out_first = np.cumsum(count) - count
-        used = [t for t in present(block.tid) if templates[t].layout.samples]
+        found = present(block.tid)
+        # one template in the whole block: every record is of it (a template without samples, e.g.
+        # an empty frame, is one too: the records of the others must then be picked out)
+        alone = len(found) == 1
+        used = [t for t in found if templates[t].layout.samples]
         parts = {}  # template: (where its samples go, or None for all; times; values; distinct joints row of each record)
         new = []  # (first record, template, distinct joints row, joints of the samples)
         for t in used:
             lay = templates[t].layout
-            rows = np.flatnonzero(block.tid == t) if len(used) > 1 else np.arange(len(block))
+            rows = np.arange(len(block)) if alone else np.flatnonzero(block.tid == t)
             first = block.first[rows]
             value_tok, joint_tok, fixed_joint, tokens = self._tokens_of(templates[t].key, lay)
-            where = out_first[rows][:, None] + np.arange(len(lay.samples)) if len(used) > 1 else None
+            where = None if alone else out_first[rows][:, None] + np.arange(len(lay.samples))
             ms = nums[first + lay.tick].astype(np.int64) * self.tick_ms
             seen, inverse = _distinct_rows(nums[first[:, None] + tokens].astype(np.int64))
             parts[t] = (where, ms, nums[first[:, None] + value_tok], inverse, np.zeros((len(seen), len(lay.samples)), np.int32))
@@ -126,7 +130,7 @@ class SensingDecoder:
                 known = self._channel_rows[key] = [
                     self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)]
             parts[t][4][d] = known
-        if len(parts) == 1:
+        if alone and used:
             _, ms, values, inverse, channels = parts[used[0]]
             return Samples(np.repeat(ms, values.shape[1]), channels[inverse].reshape(-1), values.reshape(-1))
         t_out, ch_out, val_out = np.empty(total, np.int64), np.empty(total, np.int32), np.empty(total, np.float64)
