@@ -123,17 +123,30 @@ def _all_classes() -> list[type]:
 CLASSES = _all_classes()
 
 
-def _group(rng: np.random.Generator, n: int, channels: list[tuple[int, str]]):
+CHANNELS = [(1, "angle"), (2, "current"), (0, "z")]
+#: What a PM_idx can hold: regular data, and the edges real robots reach (a robot whose sensing
+#: logger is off has no channels; a sensor dropout leaves executions without samples).
+SHAPES = ["regular", "no channels", "no samples", "a channel all NaN"]
+TIMED = {"duration_residual", "verdict"}  # judge an execution's duration too, which needs no sample
+
+
+def _group(rng: np.random.Generator, n: int, shape: str = "regular"):
     from pmwatch.detect.group import Context, PMGroup
 
+    channels = [] if shape == "no channels" else CHANNELS
     c = len(channels)
     mean = rng.normal(1.0, 0.1, (n, c))
     mean[rng.random((n, c)) < 0.05] = np.nan
+    count = np.full((n, c), 40.0)
+    if shape == "no samples":
+        mean[:], count[:] = np.nan, 0
+    elif shape == "a channel all NaN":
+        mean[:, 1], count[:, 1] = np.nan, 0
     dur = rng.integers(400, 600, n)
     ctx = Context("1", 1, 1, 1, 1, 1, 1, "P", "1", "Motion1", "movePose(1)")
     start = np.arange(n) * 1000
     return PMGroup(ctx, channels, np.arange(1, n + 1), np.arange(1, n + 1), start, start + dur, dur, rng.integers(0, 2, n) * (rng.random(n) < 0.2),
-                   np.zeros(n, np.int64), np.zeros(n, bool), mean, mean * 0.1, np.full((n, c), 40.0), mean - 0.1, mean + 0.1)
+                   np.zeros(n, np.int64), np.zeros(n, bool), mean, mean * 0.1, count, mean - 0.1, mean + 0.1)
 
 
 @pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.name)
@@ -149,12 +162,13 @@ def test_conformance_parameters(cls):
 
 @pytest.mark.parametrize("cls", [c for c in CLASSES if issubclass(c, Detector)], ids=lambda c: c.name)
 @pytest.mark.parametrize("n", [1, 2, 7])
-def test_conformance_pm_detector_verdicts(cls, n):
+@pytest.mark.parametrize("shape", SHAPES)
+def test_conformance_pm_detector_verdicts(cls, n, shape):
     rng = np.random.default_rng(n)
-    channels = [(1, "angle"), (2, "current"), (0, "z")]
+    channels = [] if shape == "no channels" else CHANNELS
     required = {c.name: c for c in CLASSES if issubclass(c, Detector)}
     chain = dependency_order([required[name]() for name in _closure(cls, required)])
-    groups = [_group(rng, n, channels) for _ in range(5)]
+    groups = [_group(rng, n, shape) for _ in range(5)]
     copies = [g.mean.copy() for g in groups]
     verdicts: dict[str, list[Verdicts]] = {}
     for det in chain:
@@ -166,6 +180,8 @@ def test_conformance_pm_detector_verdicts(cls, n):
         verdicts[det.name] = [det.judge(g, population) for g in groups]
     for v in verdicts[cls.name]:
         assert v.score.shape in ((n,), (n, len(channels)))
+        if shape in ("no channels", "no samples"):  # nothing measured: nothing can be anomalous but the time
+            assert not v.pmi_anomalous().any() or cls.name in TIMED
         assert v.anomalous.shape == v.score.shape and v.anomalous.dtype == bool
         assert not np.isinf(v.score).any() or cls.population
         for key, arr in v.details.items():

@@ -52,6 +52,10 @@ class SpreadResidual(Detector):
         return np.full(c, np.nan), np.full(c, np.nan)
 
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
+        if not group.channels:  # no sensing log (yet): no spread to judge
+            nothing = np.full(len(group), np.nan)
+            return Verdicts(nothing, np.zeros(len(group), bool), {"channel": nothing, "spread_ratio": nothing, "spread_z": nothing},
+                            cut=self.threshold)
         counted = group.count >= 2  # a spread needs two samples
         spreads = np.where(counted, log_spread(np.nan_to_num(group.std)), np.nan)
         median, mad = self._reference(group, spreads)
