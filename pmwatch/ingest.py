@@ -328,7 +328,13 @@ class DevicePipeline:
     def add_stream(self, s: Stream) -> None:
         if s not in self.streams:
             self.streams.append(s)
-            if s.kind == SENSING:
+            if s.kind == SENSING and not self.indexer.has_sensing:
+                judged = self.indexer.counts()["pmi_idx"]
+                if judged:  # a device's first sensing log, after executions that could not wait for it
+                    self.problems.add(Problem("sensing_after_operation", s.rel, 0,
+                                              f"the device's first sensing log appeared after {judged} executions were indexed "
+                                              "without samples; their samples are kept in the raw table, those executions stay "
+                                              "judged by their duration only"))
                 self.indexer.has_sensing = True
             if s.kind == SENSING and s.tick_unit:
                 try:

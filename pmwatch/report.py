@@ -45,11 +45,12 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
             "device": name,
             "style": p.style,
             "counts": p.indexer.counts(),
-            "files": p.files(ingest.follower),
+            "files": (files := p.files(ingest.follower)),
             "problems": dict(sorted(p.problems.counts.items())),
             "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
             "read_bytes": p.read_bytes,
             "recovery": p.notes,
+            "coverage": coverage(files),
         })
     doc: dict[str, Any] = {
         "logdir": str(ingest.logdir),
@@ -67,6 +68,17 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if scores:
             doc["scores"] = all_scores
     return doc
+
+
+def coverage(files: list[dict[str, Any]]) -> list[str]:
+    """What a device's logs let pmwatch judge, said when it is less than everything."""
+    kinds = {f["kind"] for f in files if not f.get("refused")}
+    if kinds == {"operation"}:
+        return ["no sensing log: every execution is indexed, but only its duration can be judged"]
+    if kinds == {"sensing"}:
+        return ["no operation log: the sensing samples are read, but executions come from the operation log's boot, "
+                "program and motion records, so none is indexed and nothing is judged"]
+    return []
 
 
 def to_json(doc: dict[str, Any]) -> str:
@@ -118,7 +130,7 @@ def text(doc: dict[str, Any]) -> str:
         if d["problems"]:
             lines.append("  problems: " + ", ".join(f"{k} {v}" for k, v in d["problems"].items()))
             lines.extend(f"    {m}" for m in d["messages"][:10])
-        lines.extend(f"  note: {n}" for n in d["recovery"])
+        lines.extend(f"  note: {n}" for n in [*d.get("coverage", ()), *d["recovery"]])
     if "anomalies" in doc:
         by_detector: dict[str, set] = {}
         for a in doc["anomalies"]:

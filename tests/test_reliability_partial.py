@@ -1,0 +1,182 @@
+"""Logs with a part missing or late, as real robots leave them: an operation log without a sensing
+log (its logger off, as in the paper's Fig. 8), a sensing log alone, a robot whose files appear in
+any order while the follower runs, and a real recording's sensor dropouts as empty frames."""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+import threading
+import time
+from datetime import datetime
+from pathlib import Path
+
+import pytest
+from helpers import device_doc, fig8_records, make_ingest, op_log, run_once
+
+from pmwatch.config import load_config
+from pmwatch.detect.configure import build_detectors
+from pmwatch.ingest import Ingest
+from pmwatch.parse import bulk as bulk_module
+from pmwatch.report import summary
+from pmwatch.store import Store
+
+UR3_CSV = Path(__file__).parent / "data" / "ur3_cobotops" / "dataset_02052023.csv"
+
+
+def judged_once(logs: Path, store: Path) -> dict:
+    """A --once run with every shipped detector, as the command runs it."""
+    config = load_config(Path("/dev/null"))
+    ingest = Ingest(logs, Store(store, logs), config, build_detectors(config))
+    try:
+        ingest.run_once()
+        return summary(ingest)
+    finally:
+        ingest.close()
+
+
+def test_an_operation_log_alone_indexes_every_execution_and_says_what_it_cannot_judge(tmp_path):
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "OperationData.xml").write_text(op_log(fig8_records("A")))
+    doc = judged_once(logs, tmp_path / "store")
+    d = device_doc(doc)
+    assert d["counts"]["pmi_idx"] == 48 and d["counts"]["pm_idx"] == 13  # the paper's Fig. 8, every detector on
+    assert d["coverage"] == ["no sensing log: every execution is indexed, but only its duration can be judged"]
+    assert all(a.get("joint") is None for a in doc["anomalies"])  # nothing judged on a channel it does not have
+
+
+def test_a_sensing_log_alone_indexes_nothing_and_says_why(tmp_path, simulated):
+    source, _ = simulated(seed=3)
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    shutil.copy(next(source.glob("SensingData*.xml")), logs)
+    d = device_doc(judged_once(logs, tmp_path / "store"))
+    assert d["counts"]["pmi_idx"] == 0 and d["files"][0]["complete"]
+    assert d["coverage"] and d["coverage"][0].startswith("no operation log:")
+
+
+def _follow(logs: Path, store: Path, errors: list[BaseException]) -> tuple[Ingest, threading.Event, threading.Thread]:
+    ingest = make_ingest(logs, store, ingest__commit_interval_s=0.2, ingest__poll_interval_s=0.05)
+    ingest.set_detectors(build_detectors(ingest.config))
+    stop = threading.Event()
+
+    def run() -> None:
+        try:
+            ingest.follow(stop)
+        except BaseException as exc:  # noqa: BLE001 - the test reports whatever stopped the follower
+            errors.append(exc)
+
+    thread = threading.Thread(target=run)
+    thread.start()
+    return ingest, stop, thread
+
+
+def _until(check, timeout: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout  # a generous bound, not a timing assertion
+    while time.monotonic() < deadline and not check():
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("first", ["OperationData", "SensingData"])
+def test_a_new_robot_whose_files_come_one_after_the_other_stops_no_robot(first, tmp_path, simulated):
+    """A new robot folder whose logs appear seconds apart, beside a robot already followed: the
+    follower goes on for both. With the sensing log first it ends where one run over the final
+    files ends. With the operation log first, the executions indexed before the sensing log came
+    keep no samples: that is counted at the sensing file, never silent."""
+    robot_a, _ = simulated(seed=4, device="a")
+    robot_b, truth_b = simulated(seed=5, device="b")
+    logs = tmp_path / "logs"
+    shutil.copytree(robot_a, logs / "a")
+    errors: list[BaseException] = []
+    ingest, stop, thread = _follow(logs, tmp_path / "store", errors)
+    try:
+        _until(lambda: "a" in ingest.pipelines and ingest.backlog_bytes() == 0)
+        (logs / "b").mkdir()
+        second = "SensingData" if first == "OperationData" else "OperationData"
+        shutil.copy(next(robot_b.glob(f"{first}*.xml")), logs / "b")
+        _until(lambda: "b" in ingest.pipelines and ingest.backlog_bytes() == 0)
+        time.sleep(1.0)  # the follower judges and commits robot b with one of its logs only
+        assert not errors and thread.is_alive()
+        shutil.copy(next(robot_b.glob(f"{second}*.xml")), logs / "b")
+        _until(lambda: ingest.backlog_bytes() == 0 and device_doc(summary(ingest), "b")["counts"]["pmi_idx"] == truth_b["devices"][0]["counts"]["pmi_idx"])
+        time.sleep(0.5)  # the last commit
+    finally:
+        stop.set()
+        thread.join()
+    assert not errors, errors
+    followed = summary(ingest)
+    ingest.close()
+    fresh = judged_once(logs, tmp_path / "fresh")
+    for name in ("a", "b"):
+        assert device_doc(followed, name)["counts"] == device_doc(fresh, name)["counts"]
+
+    def anomalies(doc: dict, device: str) -> list[int]:
+        return sorted(a["pmi_idx"] for a in doc["anomalies"] if a["device"] == device)
+
+    assert anomalies(followed, "a") == anomalies(fresh, "a")
+    late = device_doc(followed, "b")["problems"].get("sensing_after_operation", 0)
+    if first == "SensingData":
+        assert late == 0 and anomalies(followed, "b") == anomalies(fresh, "b")
+    else:
+        assert late == 1 and any(m.startswith("b/SensingData") and "duration only" in m for m in device_doc(followed, "b")["messages"])
+
+
+def ur3_frame_log(out: Path) -> int:
+    """The UR3 CobotOps recording as a frame-shape sensing log, one frame a row, each joint with its
+    current, temperature and speed; a row without them (a dropout) an empty frame. Returns the
+    number of empty frames."""
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>\n<SensingData device="1" tickUnit="10ms">\n']
+    empty = 0
+    with UR3_CSV.open(newline="") as f:
+        rows = csv.reader(f, delimiter=";")
+        head = next(rows)
+        for row in rows:
+            if len(row) < 2 or not row[1]:
+                continue
+            v = dict(zip(head, row))
+            tick = round(datetime.fromisoformat(v["Timestamp"].replace("Z", "+00:00")).timestamp() * 100)
+            joints = []
+            for j in range(6):
+                names = (f"Current_J{j}", "Temperature_T0" if j == 0 else f"Temperature_J{j}", f"Speed_J{j}")
+                values = [v[n].replace(",", ".") for n in names]
+                if all(values):
+                    joints.append(f'    <Joint id="{j + 1}" current="{values[0]}" temperature="{values[1]}" speed="{values[2]}"/>\n')
+            if len(joints) < 6:
+                empty += 1
+                lines.append(f'  <Frame tick="{tick}"></Frame>\n')
+            else:
+                lines.append(f'  <Frame tick="{tick}">\n{"".join(joints)}  </Frame>\n')
+    out.write_text("".join(lines))
+    return empty
+
+
+@pytest.fixture(scope="module")
+def ur3_dropouts(tmp_path_factory) -> Path:
+    from pmwatch.importers.ur3_cobotops import import_ur3_cobotops
+
+    logs = tmp_path_factory.mktemp("ur3") / "logs"
+    import_ur3_cobotops(UR3_CSV, logs)
+    assert ur3_frame_log(logs / "SensingData.xml") == 54
+    return logs
+
+
+@pytest.mark.parametrize("scanner", ["compiled", "numpy"])
+def test_the_ur3_recording_with_its_dropouts_as_empty_frames(scanner, ur3_dropouts, tmp_path, monkeypatch):
+    """The crash of issue 26: frames without a joint among regular ones, read in bulk."""
+    if scanner == "numpy":
+        monkeypatch.setattr(bulk_module, "_scan", None)
+    elif bulk_module._scan is None:
+        pytest.skip("pmwatch was built without its C scanner")
+    doc = judged_once(ur3_dropouts, tmp_path / "store")
+    d = device_doc(doc)
+    truth = json.loads((ur3_dropouts / "truth.json").read_text())["devices"][0]["counts"]
+    assert d["counts"]["pmi_idx"] == truth["pmi_idx"] and not d["problems"], d["problems"]
+    assert doc["anomalies"]
+    # the first 950 lines, a log cut in a frame: read as far as it goes
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    shutil.copy(ur3_dropouts / "OperationData.xml", cut)
+    (cut / "SensingData.xml").write_text("".join(ur3_dropouts.joinpath("SensingData.xml").read_text().splitlines(True)[:950]))
+    assert device_doc(run_once(cut, tmp_path / "cut-store"))["counts"]["pmi_idx"] == d["counts"]["pmi_idx"]
