@@ -8,9 +8,12 @@ one given with ``--config``, else ``$XDG_CONFIG_HOME/pmwatch/config.toml``, else
 from __future__ import annotations
 
 import copy
+import difflib
 import functools
+import math
 import os
 import re
+import stat
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,6 +24,8 @@ from pmwatch.errors import PmwatchError
 from pmwatch.parse.rules import ACTIONS
 
 SYSTEM_CONFIG = Path("/etc/pmwatch.toml")
+#: The largest configuration file read (the documented defaults are about 6 KiB).
+MAX_CONFIG_BYTES = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -147,12 +152,20 @@ class Config:
         merge(self.data.setdefault(section, {}), values, f"{section}.")
 
 
+def did_you_mean(word: str, choices: Any) -> str:
+    """`` (did you mean 'x'?)`` for the closest of ``choices``, or nothing."""
+    close = difflib.get_close_matches(word, [str(c) for c in choices], n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def _merge(base: dict[str, Any], over: dict[str, Any], sources: dict[str, str], origin: str, prefix: str = "") -> None:
     for key, value in over.items():
         dotted = f"{prefix}{key}"
         top = prefix.split(".")[0] if prefix else key
         if key not in base and top not in OPEN_TABLES:
-            raise PmwatchError(f"{origin}: unknown setting {dotted!r}")
+            raise PmwatchError(f"{origin}: unknown setting {dotted!r}{did_you_mean(key, base)}")
+        if isinstance(base.get(key), dict) and not isinstance(value, dict) and not _is_rule(base[key]):
+            raise PmwatchError(f"{origin}: {dotted} is a table of settings ([{dotted}]), got {value!r}")
         if isinstance(value, dict) and isinstance(base.get(key), dict) and not _is_rule(value):
             _merge(base[key], value, sources, origin, dotted + ".")
         else:
@@ -192,10 +205,13 @@ def validate(config: Config) -> None:
     from pmwatch.timebase import zone
 
     for key, value in config.flat().items():
+        where = config.sources.get(key, "defaults")
+        for number in value if isinstance(value, list) else [value]:
+            if isinstance(number, float) and not math.isfinite(number):
+                raise PmwatchError(f"{where}: {key} must be a finite number, got {number!r}")
         allowed = range_of(key)
         if allowed is None:
             continue
-        where = config.sources.get(key, "defaults")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise PmwatchError(f"{where}: {key} must be a number ({allowed}), got {value!r}")
         if value not in allowed:
@@ -221,6 +237,25 @@ def validate(config: Config) -> None:
                 raise PmwatchError(f"{key}: invalid pattern: {exc}") from None
 
 
+def _read_config_file(path: Path) -> str:
+    """The text of a configuration file, read within :data:`MAX_CONFIG_BYTES`; a FIFO, socket or
+    directory is refused before it is opened (opening a FIFO waits for a writer)."""
+    try:
+        mode = path.stat().st_mode
+        if stat.S_ISFIFO(mode) or stat.S_ISSOCK(mode) or stat.S_ISDIR(mode):
+            raise PmwatchError(f"cannot read configuration {path}: not a regular file")
+        with path.open("rb") as fh:
+            data = fh.read(MAX_CONFIG_BYTES + 1)
+    except OSError as exc:
+        raise PmwatchError(f"cannot read configuration {path}: {exc.strerror or exc}") from None
+    if len(data) > MAX_CONFIG_BYTES:
+        raise PmwatchError(f"{path}: larger than {MAX_CONFIG_BYTES // 1024} KiB; not a pmwatch configuration")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise PmwatchError(f"{path}: not UTF-8 text (byte {exc.start}); a configuration is a TOML file") from None
+
+
 def load_config(path: Path | None = None, overrides: dict[str, Any] | None = None) -> Config:
     """Defaults, then the user's file (explicit ``path`` or the usual places), then ``overrides``
     (dotted keys from the command line)."""
@@ -233,10 +268,7 @@ def load_config(path: Path | None = None, overrides: dict[str, Any] | None = Non
                 chosen = candidate
                 break
     if chosen is not None:
-        try:
-            text = Path(chosen).read_text(encoding="utf-8")
-        except OSError as exc:
-            raise PmwatchError(f"cannot read configuration {chosen}: {exc.strerror or exc}") from None
+        text = _read_config_file(Path(chosen))
         try:
             user = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:

@@ -33,7 +33,10 @@ def parse_since(text: str, now_ms: int) -> int:
     from now such as ``90m``, ``6h``, ``2d``; milliseconds since the epoch."""
     match = _DURATION.match(text)
     if match:
-        return now_ms - int(float(match[1]) * _UNIT_S[match[2]] * 1000)
+        since = now_ms - float(match[1]) * _UNIT_S[match[2]] * 1000
+        if not since >= 0:
+            raise PmwatchError(f"--since {text!r} reaches back before 1970; give a shorter duration or a date")
+        return int(since)
     try:
         moment = datetime.fromisoformat(text.strip().replace("Z", "+00:00"))
     except ValueError:

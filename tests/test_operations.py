@@ -21,6 +21,7 @@ from pmwatch import package_files
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store.reported import anomaly_key
 
+SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
 SCHEMA = json.loads(package_files.read_text("report.schema.json"))
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA, format_checker=jsonschema.FormatChecker())
 
@@ -219,6 +220,45 @@ def test_config_show_names_the_origin_of_every_value(tmp_path):
         config.write_text(text)
         bad = _pmwatch("config", "--show", "--config", config)
         assert bad.returncode == 3 and all(w in bad.stderr for w in words) and "Traceback" not in bad.stderr, bad.stderr
+
+
+BAD_CONFIGS = {  # text -> what the one line must say
+    "[detectors.pm_method]\nthreshold = nan\n": ("detectors.pm_method.threshold must be a finite number", "nan"),
+    "[detectors.pm_method]\nthreshold = inf\n": ("detectors.pm_method.threshold must be a finite number", "inf"),
+    "[floors]\ncurrent = -inf\n": ("floors.current must be a finite number",),
+    "[detectors.pm_metod]\nthreshold = 0.2\n": ("[detectors.pm_metod]: no detector of that name", "did you mean 'pm_method'?"),
+    "[ingset]\nchunk_bytes = 4096\n": ("unknown setting 'ingset'", "did you mean 'ingest'?"),
+    "ingest = 3\n": ("ingest is a table of settings", "got 3"),
+    "[detectors.shape_residual]\nrough_factor = 'abc'\n": ("detectors.shape_residual.rough_factor must be a number", "'abc'"),
+    "[detectors.shape_residual]\nrough_ignore = 3\n": ("detectors.shape_residual.rough_ignore must be a list", "got 3"),
+    "[detectors.shape_residual]\nrough_igore = []\n": ("unknown parameter 'rough_igore'", "did you mean 'rough_ignore'?"),
+}
+
+
+@pytest.mark.parametrize("text", BAD_CONFIGS)
+def test_a_configuration_that_makes_no_sense_is_one_line_and_exit_3(text, tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text(text)
+    for args in (("config", "--show", "--config", config), (SAMPLE, "--once", "--config", config, "--store", tmp_path / "s")):
+        bad = _pmwatch(*args)
+        assert bad.returncode == 3 and len(bad.stderr.splitlines()) == 1, bad.stderr
+        assert all(w in bad.stderr for w in BAD_CONFIGS[text]), bad.stderr
+
+
+def test_a_configuration_file_that_is_no_text_file_is_refused_in_bounded_time_and_memory(tmp_path):
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(bytes(range(256)) * 4)
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    for path, words in ((binary, "not UTF-8 text"), (fifo, "not a regular file"), (Path("/dev/zero"), "larger than 1024 KiB"),
+                        (tmp_path, "not a regular file")):
+        bad = _pmwatch("config", "--show", "--config", path)  # a FIFO would block a plain open; /dev/zero never ends
+        assert bad.returncode == 3 and words in bad.stderr and len(bad.stderr.splitlines()) == 1, bad.stderr
+
+
+def test_since_further_back_than_1970_is_refused_in_one_line(tmp_path):
+    bad = _pmwatch(SAMPLE, "--once", "--since", "800000d", "--store", tmp_path / "s")
+    assert bad.returncode == 3 and "reaches back before 1970" in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
 
 
 @pytest.fixture(scope="module")

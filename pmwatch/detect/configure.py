@@ -6,7 +6,7 @@ import inspect
 from dataclasses import dataclass
 from typing import Any
 
-from pmwatch.config import Config
+from pmwatch.config import Config, did_you_mean
 from pmwatch.detect.base import Detector, StreamDetector
 from pmwatch.detect.engine import dependency_order
 from pmwatch.errors import PmwatchError
@@ -25,11 +25,35 @@ class DetectorSet:
         return [d.name for d in self.pm] + [d.name for d in self.stream]
 
 
+def _check_types(cls: type, settings: dict[str, Any]) -> None:
+    """Each setting of the kind its constructor's default has (a number for a number, …), so that
+    a wrong value is one line naming the key, not an error deep in judging."""
+    defaults = {p.name: p.default for p in inspect.signature(cls.__init__).parameters.values()}
+    for key, value in settings.items():
+        default = defaults.get(key, inspect.Parameter.empty)
+        if default is inspect.Parameter.empty or default is None:
+            continue
+        if isinstance(default, bool):
+            ok, kind = isinstance(value, bool), "true or false"
+        elif isinstance(default, (int, float)):
+            ok, kind = isinstance(value, (int, float)) and not isinstance(value, bool), "a number"
+        elif isinstance(default, (list, tuple)):
+            ok, kind = isinstance(value, (list, tuple)), "a list"
+        elif isinstance(default, (str, dict)):
+            ok, kind = isinstance(value, type(default)), "a string" if isinstance(default, str) else "a table"
+        else:
+            continue
+        if not ok:
+            raise PmwatchError(f"detectors.{cls.name}.{key} must be {kind} (default {default!r}), got {value!r}")
+
+
 def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], threshold: float | None) -> Any:
     params = cls.param_names()
     unknown = set(settings) - set(params)
     if unknown:
-        raise PmwatchError(f"detectors.{cls.name}: unknown parameter {sorted(unknown)[0]!r} (it takes: {', '.join(params) or 'none'})")
+        name = sorted(unknown)[0]
+        raise PmwatchError(f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})")
+    _check_types(cls, settings)
     kwargs = dict(settings)
     if "floors" in params and "floors" not in kwargs:
         kwargs["floors"] = dict(floors)
@@ -54,6 +78,11 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
             config.add_defaults(section, values, f"plugin {plugin}")
     classes = detector_classes(pm)
     settings = config.data.get("detectors", {})
+    for name in settings:
+        if name not in classes:
+            where = config.sources.get(next((k for k in config.sources if k.startswith(f"detectors.{name}.")), ""), "the configuration")
+            raise PmwatchError(f"{where}: [detectors.{name}]: no detector of that name{did_you_mean(name, classes)}; "
+                               f"the installed and enabled ones: {', '.join(sorted(classes))}")
     floors = config.data.get("floors", {})
     made: dict[str, Any] = {}
 
