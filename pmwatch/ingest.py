@@ -700,6 +700,8 @@ class DevicePipeline:
             if isinstance(event, Problem):
                 self.problems.add(event)
                 continue
+            if event.doubt is not None:
+                self.problems.add(event.doubt)
             if event.identifier not in SECTION_IDENTIFIERS:
                 self._fault_op(event, self.indexer.apply(event, None))
                 continue

@@ -17,6 +17,19 @@ import numpy as np
 from pmwatch.errors import PmwatchError
 
 _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
+#: Times pmwatch accepts from a log: from the epoch (a controller without a clock battery starts
+#: there) to 2200-01-01 UTC. A record stamped outside is a ``bad_time`` problem at its place.
+LATEST_MS = 7_258_118_400_000
+
+
+def sane_ms(ms: int) -> bool:
+    """Is ``ms`` a time pmwatch accepts from a log (see :data:`LATEST_MS`)?"""
+    return 0 <= ms < LATEST_MS
+
+
+def latest_tick(tick_ms: int) -> int:
+    """The largest tick of ``tick_ms`` milliseconds that is a time pmwatch accepts."""
+    return (LATEST_MS - 1) // tick_ms
 _DATETIME = re.compile(
     r"\s*(\d{4})-(\d{2})-(\d{2})[ T](\d{2}):(\d{2}):(\d{2})(?:[.,](\d{1,9}))?\s*\Z"
 )

@@ -17,6 +17,7 @@ from pmwatch.parse import bulk as bulk_module
 from pmwatch.parse.bulk import Block, BulkReader
 from pmwatch.parse.sensing import RECORD_TAGS, SensingDecoder, layout
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
+from pmwatch.timebase import latest_tick
 
 HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n<SensingData device="1" tickUnit="10ms">\n'
 JOINT_PARAMS = ("angle", "current", "voltage", "temperature")
@@ -24,7 +25,7 @@ POSE_PARAMS = ("x", "y", "z", "roll", "pitch", "yaw")
 #: Attribute values, numbers and not: Python's float and int are the judges of what they mean.
 ODD_NUMBERS = ["1e5", "nan", "inf", "", "-", ".", "1-2", "1.2.3", "007", "-0", "-0.0", "5.", ".5", "-.5", "+1", "1_0", " 1",
                "1 ", "9" * 30, "0." + "1234567890" * 3, "&#49;.5", "1&amp;", "&undefined;", "\xc3\xa9", "0x10", "1" * 41]
-ODD_TICKS = ["x", "1.5", "-5", "0007", "", "1" * 20, "1e3", "+5", " 15"]
+ODD_TICKS = ["x", "1.5", "-5", "0007", "", "1" * 20, "1e3", "+5", " 15", "9" * 14, "-158986922868"]
 
 
 
@@ -137,7 +138,7 @@ def _read(doc: bytes, sizes: list[int], restarts: set[int], bulk: bool, max_reco
     decoder = SensingDecoder("f", "1", 10, channels)
 
     def stream(header: bytes | None = None, offset: int = 0, damaged: bool = False) -> RecordStream:
-        reader = BulkReader(partial(layout, device="1"), max_record) if bulk else None
+        reader = BulkReader(partial(layout, device="1"), max_record, latest_tick(10)) if bulk else None
         return RecordStream("f", RECORD_TAGS, header=header, offset=offset, max_record_bytes=max_record, damaged=damaged, bulk=reader)
 
     s = stream()
@@ -166,7 +167,7 @@ def test_bulk_reading_equals_expat(doc, sizes, restarts, max_record):
 
 
 def _blocks(doc: bytes) -> list[Block]:
-    s = RecordStream("f", RECORD_TAGS, bulk=BulkReader(partial(layout, device="1"), 1 << 20))
+    s = RecordStream("f", RECORD_TAGS, bulk=BulkReader(partial(layout, device="1"), 1 << 20, latest_tick(10)))
     items, _ = s.feed(doc)
     return [i for i in items if isinstance(i, Block)]
 
@@ -222,14 +223,14 @@ FRAME_CHANGES = [
     (b'temperature="24.0000"', b'temperature=".5"'), (b'temperature="24.0000"', b'temperature=""'), (b'temperature="24.0000"', b'temperature="5."'), (b'temperature="24.0000"', b'temperature="+1"'),
     (b'id="2"', b'id="07"'), (b'id="2"', b'id="1.0"'), (b'id="2"', b'id="-1"'), (b'id="2"', b'id="200"'), (b'id="2"', b'id="a"'),
     (b"  </Frame>\n", b"  </Frame>\n12"), (b"  </Frame>\n", b"  7</Frame>\n"), (b"\n    <Pose", b"\n 5  <Pose"), (b'x="0.2', b'x="&#49;'), (b"<Pose", b"<!-- 1 --><Pose"),
-    (b'yaw="1.5"', b'yaw="' + b"1" * 41 + b'"'), (b'tick="', b'tick="99999999999999999999'), (b'">\n    <Joint id="1"', b'.0">\n    <Joint id="1"'),
+    (b'yaw="1.5"', b'yaw="' + b"1" * 41 + b'"'), (b'tick="', b'tick="99999999999999999999'), (b'tick="', b'tick="9'), (b'tick="', b'tick="-'), (b'">\n    <Joint id="1"', b'.0">\n    <Joint id="1"'),
     (b'    <Joint id="3"', b'    <Joint id="3" torque="1"'), (b'yaw="1.5"', b'yaw="1\xff"'), (b"  </Frame>\n", b""), (b"/>\n  </Frame>", b">\n  </Frame>"),
     (b'roll="0"', b"roll='0'"), (b"<Pose", b"<Pose><Sub a='1'/></Pose><Pose"), (b"  <Frame", b"  <Frame><Frame"), (b"  <Frame", b"  <Frame x=\"1\""),
 ]
 VALUE_CHANGES = [
     (b"<deviceId>1<", b"<deviceId>2<"), (b"<deviceId>1<", b"<deviceId>01<"), (b"<jointId>1<", b"<jointId>tcp<"), (b"<jointId>1<", b"<jointId>200<"),
     (b"<sensingValue>", b"<sensingValue> "), (b".25</sensingValue>", b"e5</sensingValue>"), (b"</tickCount>", b".5</tickCount>"),
-    (b"<unit>rad</unit>", b"<unit>m2</unit>"), (b"<sensorId>angle</sensorId>", b""), (b"<sensorId>angle", b"<sensorId>angle1"),
+    (b"<unit>rad</unit>", b"<unit>m2</unit>"), (b"<tickCount>", b"<tickCount>99"), (b"<sensorId>angle</sensorId>", b""), (b"<sensorId>angle", b"<sensorId>angle1"),
     (b"</DataFrame>", b"<sensingValue>7</sensingValue></DataFrame>"), (b"<tickCount>", b"<tickCount>-"),
 ]
 

@@ -61,7 +61,7 @@ class Kind(IntEnum):
     """What a number slot may hold."""
 
     ANY = 0  # any number (the decoder ignores it)
-    INT = 1  # an integer: a tick or a joint id
+    INT = 1  # an integer: a tick
     FLOAT = 2  # a value
     FIXED = 3  # exactly the template's bytes (a device id)
     JOINT = 4  # an integer from -128 to 127: a joint id
@@ -113,9 +113,12 @@ class Block:
 class BulkReader:
     """Templates of one file and the bulk reading of records that match them (module docstring)."""
 
-    def __init__(self, layout_of: Callable[[Record], Layout | None], max_record: int) -> None:
+    def __init__(self, layout_of: Callable[[Record], Layout | None], max_record: int, max_tick: int) -> None:
+        """``max_tick``: the largest tick read in bulk (a larger one is a time the decoder
+        refuses: its record goes to expat and the decoder, which say so)."""
         self.layout_of = layout_of
         self.max_record = max_record
+        self.max_tick = max_tick
         self.templates: list[Template] = []
         self._index: dict[bytes, int] = {}
         self._repeat: tuple[int, bytes] = (-1, b"")  # the template of the last run of records: skeleton and end tag, repeated
@@ -238,8 +241,9 @@ class BulkReader:
         value = numbers[ints]
         size = np.abs(value)
         digits = np.searchsorted(_POWERS, size, side="right") + 1 + np.signbit(value)
-        joint = kinds[ints] == Kind.JOINT
-        bad[ints] |= (size != np.floor(size)) | (size >= _POWERS[-1]) | (lens[ints] != digits) | (joint & ((value < -128) | (value > 127)))
+        joint, tick = kinds[ints] == Kind.JOINT, kinds[ints] == Kind.INT
+        bad[ints] |= (size != np.floor(size)) | (size >= _POWERS[-1]) | (lens[ints] != digits) | (joint & ((value < -128) | (value > 127))) \
+            | (tick & ((value < 0) | (value > self.max_tick)))
         for t in present(tid[:n]):
             self._check_fixed(t, t_start[:n][tid[:n] == t], text, at, lens, bad)
         n = _first_bad(~bad, t_end, n)

@@ -15,11 +15,11 @@ from pmwatch.channels import POSE_JOINT, Channels
 from pmwatch.parse.bulk import Block, Kind, Layout, present
 from pmwatch.parse.xmlstream import Record
 from pmwatch.problems import Problem
+from pmwatch.timebase import sane_ms
 
 RECORD_TAGS = ("Frame", "DataFrame")
 _POSE_JOINT_IDS = {"0", "pose", "tcp", "tool"}
 _NUMERIC = frozenset("-.0123456789")
-_MAX_MS = 1 << 62  # times (ms) beyond this do not fit the int64 arithmetic downstream
 _MAX_TICK = 10**15 - 1  # larger ticks are read one by one
 
 
@@ -146,18 +146,22 @@ class SensingDecoder:
             found = self._tokens[key] = (value_tok, joint_tok, fixed_joint, np.unique(joint_tok[joint_tok >= 0]))  # the joint ids the samples refer to
         return found
 
-    def _ms(self, tick: str) -> int:
-        """Milliseconds since the epoch of a tick; ValueError if it is no integer or out of range."""
-        t = int(tick) * self.tick_ms
-        if abs(t) > _MAX_MS:
-            raise ValueError(tick)
+    def _ms(self, tick: str, name: str, rec: Record, problems: list) -> int | None:
+        """Milliseconds since the epoch of a tick; None, with the problem, if it is no integer or
+        not a time pmwatch accepts (:func:`~pmwatch.timebase.sane_ms`)."""
+        try:
+            t = int(tick) * self.tick_ms
+        except ValueError:
+            problems.append(Problem("bad_time", self.file, rec.start, f"expected an integer {name}, got {tick[:40]!r}"))
+            return None
+        if not sane_ms(t):
+            problems.append(Problem("bad_time", self.file, rec.start, f"tick {tick[:40]} is outside the times pmwatch accepts (1970 to 2200)"))
+            return None
         return t
 
     def _frame(self, rec: Record, ts: list, chs: list, vals: list, problems: list) -> None:
-        try:
-            t = self._ms(rec.attrs.get("tick", "").strip())
-        except ValueError:
-            problems.append(Problem("bad_time", self.file, rec.start, f"expected an integer tick, got {rec.attrs.get('tick')!r}"))
+        t = self._ms(rec.attrs.get("tick", "").strip(), "tick", rec, problems)
+        if t is None:
             return
         channel = self.channels.id
         for tag, attrs, _ in rec.children:
@@ -190,10 +194,8 @@ class SensingDecoder:
         if device is not None and device != self.device:
             problems.append(Problem("device_mismatch", self.file, rec.start, f"value for device {device!r} in a file of device {self.device!r}"))
             return
-        try:
-            t = self._ms(fields.get("tickcount", ""))
-        except ValueError:
-            problems.append(Problem("bad_time", self.file, rec.start, f"expected an integer tickCount, got {fields.get('tickcount')!r}"))
+        t = self._ms(fields.get("tickcount", ""), "tickCount", rec, problems)
+        if t is None:
             return
         joint_text = fields.get("jointid", "0")
         try:

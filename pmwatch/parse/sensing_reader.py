@@ -16,6 +16,7 @@ from pmwatch.parse.bulk import Block, BulkReader, record_count
 from pmwatch.parse.sensing import RECORD_TAGS, Samples, SensingDecoder, layout
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 from pmwatch.problems import Problem, skipped_record
+from pmwatch.timebase import latest_tick
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,7 +62,7 @@ class SensingReader:
         for key in start.channels[len(channels) :]:
             channels.id(*key)
         self.channels = channels
-        bulk = BulkReader(partial(layout, device=start.device), start.max_record)
+        bulk = BulkReader(partial(layout, device=start.device), start.max_record, latest_tick(start.tick_ms))
         self.stream = RecordStream(start.rel, RECORD_TAGS, header=start.header, offset=start.offset,
                                    max_record_bytes=start.max_record, damaged=start.damaged, bulk=bulk)
         self.decoder = SensingDecoder(start.rel, start.device, start.tick_ms, self.channels)
