@@ -60,6 +60,7 @@ RANGES: dict[str, Range] = {
     "ingest.commit_bytes": Range(1 << 20),
     "ingest.reader_process_bytes": Range(0),
     "ingest.poll_interval_s": Range(0.01, 3600),
+    "ingest.sensing_wait_s": Range(0, 86_400),
     "ingest.close_inactive_s": Range(1),
     "ingest.lock_wait_s": Range(0, 3600),
     "retention.raw_days": Range(0),

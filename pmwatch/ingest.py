@@ -120,6 +120,7 @@ class DevicePipeline:
         self.samples_read = 0
         self._raw_pending = 0
         self.need_scan = False  # a stream's file moved since the last scan
+        self._sensing_wait_until = 0.0  # while following without a sensing log (start_following)
         self.faults = FaultCollector(int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms")))
         self.engine: DetectionEngine | None = None
         if self.detectors is not None:
@@ -186,7 +187,7 @@ class DevicePipeline:
         runs = read("program_runs")
         engine.add_runs([r for r in runs if r["program_idx"] in settled])
         self._runs_waiting = [_ms_row(r) for r in runs if r["program_idx"] not in settled]  # given on as their executions are released
-        self._release_runs(self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms)
+        self._release_runs(self.indexer.join.released_upto if self.indexer.expects_sensing else self.indexer.last_ms)
         engine.intervals = RowLog("intervals", self.device, first=self._stored_intervals)  # 280 k rows on the paper-scale store
         for name, per_channel in state.get("stream_state", {}).items():
             if name in engine.stream_state:
@@ -255,7 +256,13 @@ class DevicePipeline:
         live views show of the rows settled groups left. A restart's rows, which only the store
         holds, are read one segment at a time, never all at once: a store of months holds
         millions of them. (The view counts each segment's executions as new: an execution's rows
-        settle together, a commit stages them in one segment, and a merge never splits one.)"""
+        settle together, a commit stages them in one segment, and a merge never splits one.)
+
+        A device without a sensing log holds its ended executions ``ingest.sensing_wait_s`` for
+        one to appear (:meth:`end_sensing_wait`)."""
+        if not self.indexer.has_sensing:
+            self.indexer.hold_for_sensing = True
+            self._sensing_wait_until = time.monotonic() + float(self.config.get("ingest.sensing_wait_s"))
         engine = self.engine
         if engine is None or self.settled_view is not None:
             return
@@ -329,13 +336,14 @@ class DevicePipeline:
         if s not in self.streams:
             self.streams.append(s)
             if s.kind == SENSING and not self.indexer.has_sensing:
-                judged = self.indexer.counts()["pmi_idx"]
-                if judged:  # a device's first sensing log, after executions that could not wait for it
+                unjoined = self.indexer.counts()["pmi_idx"] - len(self.indexer.awaiting) - (self.indexer.motion is not None)
+                if unjoined:  # a device's first sensing log, after executions that did not wait for it
                     self.problems.add(Problem("sensing_after_operation", s.rel, 0,
-                                              f"the device's first sensing log appeared after {judged} executions were indexed "
+                                              f"the device's first sensing log appeared after {unjoined} executions were indexed "
                                               "without samples; their samples are kept in the raw table, those executions stay "
                                               "judged by their duration only"))
                 self.indexer.has_sensing = True
+                self.indexer.hold_for_sensing = False
             if s.kind == SENSING and s.tick_unit:
                 try:
                     self.tick_ms = tick_unit_ms(s.tick_unit)
@@ -582,7 +590,7 @@ class DevicePipeline:
         for part in released:
             self._raw_pending += len(part)
             self.faults.samples(part, self.indexer.last_ms)
-        sense_upto = self.indexer.join.released_upto if self.indexer.has_sensing else self.indexer.last_ms
+        sense_upto = self.indexer.join.released_upto if self.indexer.expects_sensing else self.indexer.last_ms
         for row, records, samples in self.faults.complete(self.indexer.last_ms, sense_upto):
             self._detected["faults"].append(row)
             self._detected["fault_records"].extend(dict(r, fault_id=row["fault_id"]) for r in records)
@@ -617,7 +625,7 @@ class DevicePipeline:
         """Give the engine, in order, the ended runs whose executions are all released."""
         assert self.engine is not None
         ready = 0
-        while ready < len(self._runs_waiting) and (not self.indexer.has_sensing or self._runs_waiting[ready]["end_ms"] <= sense_upto):
+        while ready < len(self._runs_waiting) and (not self.indexer.expects_sensing or self._runs_waiting[ready]["end_ms"] <= sense_upto):
             ready += 1
         self.engine.add_runs(self._runs_waiting[:ready])
         del self._runs_waiting[:ready]
@@ -687,6 +695,17 @@ class DevicePipeline:
         s.refused = reason
         s.close()
         self.problems.add(Problem("refused_file", s.rel, 0, f"refused: {reason}"))
+
+    def end_sensing_wait(self, now: float) -> bool:
+        """Once the wait for a sensing log (:meth:`start_following`) is over and none came, index
+        the held executions without samples. True if it ended now."""
+        if not self.indexer.hold_for_sensing or now < self._sensing_wait_until:
+            return False
+        self.indexer.hold_for_sensing = False
+        self.indexer.advance()
+        self._hand_on()
+        self.bytes_since_commit = max(self.bytes_since_commit, 1)  # what it indexed is due for a commit
+        return True
 
     def sensing_ended(self) -> bool:
         """Has the device's sensing log ended for now? True when its newest file is a complete
@@ -1251,6 +1270,7 @@ class Ingest:
                 got = self._step_reading(step_bytes or 1 << 62) if reading else 0
                 if reading and not got:
                     self._stop_reader_process()  # caught up: nothing is in flight
+                got += sum(p.end_sensing_wait(now) for p in self.pipelines.values())
                 if got:
                     self.judge()
                     if on_step is not None:

@@ -279,7 +279,7 @@ def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path
         assert ingest.pipelines["c"].indexer.awaiting and not ingest.pipelines["a"].indexer.awaiting
         committed = lambda: [name for name, p in sorted(ingest.pipelines.items()) if not p.bytes_since_commit]  # noqa: E731
         now = time.monotonic()
-        last_commit = {"a": now - 30, "b": now - 10.5, "c": now}
+        last_commit = {"a": now - 30, "b": now - 10.05, "c": now}  # b: due, and overdue only after COMMIT_DEFER_S more
         order = []
         while ingest._commit_oldest(last_commit, 10.0):
             order.append(committed())

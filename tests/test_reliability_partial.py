@@ -57,8 +57,8 @@ def test_a_sensing_log_alone_indexes_nothing_and_says_why(tmp_path, simulated):
     assert d["coverage"] and d["coverage"][0].startswith("no operation log:")
 
 
-def _follow(logs: Path, store: Path, errors: list[BaseException]) -> tuple[Ingest, threading.Event, threading.Thread]:
-    ingest = make_ingest(logs, store, ingest__commit_interval_s=0.2, ingest__poll_interval_s=0.05)
+def _follow(logs: Path, store: Path, errors: list[BaseException], **overrides) -> tuple[Ingest, threading.Event, threading.Thread]:
+    ingest = make_ingest(logs, store, ingest__commit_interval_s=0.2, ingest__poll_interval_s=0.05, **overrides)
     ingest.set_detectors(build_detectors(ingest.config))
     stop = threading.Event()
 
@@ -79,28 +79,30 @@ def _until(check, timeout: float = 60.0) -> None:
         time.sleep(0.05)
 
 
-@pytest.mark.parametrize("first", ["OperationData", "SensingData"])
-def test_a_new_robot_whose_files_come_one_after_the_other_stops_no_robot(first, tmp_path, simulated):
-    """A new robot folder whose logs appear seconds apart, beside a robot already followed: the
-    follower goes on for both. With the sensing log first it ends where one run over the final
-    files ends. With the operation log first, the executions indexed before the sensing log came
-    keep no samples: that is counted at the sensing file, never silent."""
+def _anomalies(doc: dict, device: str) -> list[int]:
+    return sorted(a["pmi_idx"] for a in doc["anomalies"] if a["device"] == device)
+
+
+def _new_robot_in_two_steps(tmp_path: Path, simulated, first: str, pause_s: float, **overrides) -> tuple[dict, dict]:
+    """Follow robot a; then robot b's ``first`` log appears, and ``pause_s`` later its other log.
+    The follower's final summary, and that of one run over the final files."""
     robot_a, _ = simulated(seed=4, device="a")
     robot_b, truth_b = simulated(seed=5, device="b")
     logs = tmp_path / "logs"
     shutil.copytree(robot_a, logs / "a")
     errors: list[BaseException] = []
-    ingest, stop, thread = _follow(logs, tmp_path / "store", errors)
+    ingest, stop, thread = _follow(logs, tmp_path / "store", errors, **overrides)
     try:
         _until(lambda: "a" in ingest.pipelines and ingest.backlog_bytes() == 0)
         (logs / "b").mkdir()
-        second = "SensingData" if first == "OperationData" else "OperationData"
         shutil.copy(next(robot_b.glob(f"{first}*.xml")), logs / "b")
         _until(lambda: "b" in ingest.pipelines and ingest.backlog_bytes() == 0)
-        time.sleep(1.0)  # the follower judges and commits robot b with one of its logs only
+        time.sleep(pause_s)
         assert not errors and thread.is_alive()
+        second = "SensingData" if first == "OperationData" else "OperationData"
         shutil.copy(next(robot_b.glob(f"{second}*.xml")), logs / "b")
-        _until(lambda: ingest.backlog_bytes() == 0 and device_doc(summary(ingest), "b")["counts"]["pmi_idx"] == truth_b["devices"][0]["counts"]["pmi_idx"])
+        expected = truth_b["devices"][0]["counts"]["pmi_idx"]
+        _until(lambda: ingest.backlog_bytes() == 0 and device_doc(summary(ingest), "b")["counts"]["pmi_idx"] == expected)
         time.sleep(0.5)  # the last commit
     finally:
         stop.set()
@@ -108,19 +110,29 @@ def test_a_new_robot_whose_files_come_one_after_the_other_stops_no_robot(first, 
     assert not errors, errors
     followed = summary(ingest)
     ingest.close()
-    fresh = judged_once(logs, tmp_path / "fresh")
+    return followed, judged_once(logs, tmp_path / "fresh")
+
+
+@pytest.mark.parametrize("first", ["OperationData", "SensingData"])
+def test_a_new_robot_whose_files_come_seconds_apart_is_followed_as_if_read_at_once(first, tmp_path, simulated):
+    """A new robot folder whose logs appear a second apart, beside a robot already followed: the
+    follower goes on for both and ends where one run over the final files ends (executions wait
+    ``ingest.sensing_wait_s`` for a sensing log that has not appeared yet)."""
+    followed, fresh = _new_robot_in_two_steps(tmp_path, simulated, first, pause_s=1.0)
     for name in ("a", "b"):
         assert device_doc(followed, name)["counts"] == device_doc(fresh, name)["counts"]
+        assert _anomalies(followed, name) == _anomalies(fresh, name)
+    assert "sensing_after_operation" not in device_doc(followed, "b")["problems"]
 
-    def anomalies(doc: dict, device: str) -> list[int]:
-        return sorted(a["pmi_idx"] for a in doc["anomalies"] if a["device"] == device)
 
-    assert anomalies(followed, "a") == anomalies(fresh, "a")
-    late = device_doc(followed, "b")["problems"].get("sensing_after_operation", 0)
-    if first == "SensingData":
-        assert late == 0 and anomalies(followed, "b") == anomalies(fresh, "b")
-    else:
-        assert late == 1 and any(m.startswith("b/SensingData") and "duration only" in m for m in device_doc(followed, "b")["messages"])
+def test_a_sensing_log_later_than_the_wait_is_counted_not_silent(tmp_path, simulated):
+    """With the wait over before the sensing log appears, the executions indexed meanwhile keep
+    no samples: a counted problem at the sensing file, and every other execution judged as usual."""
+    followed, fresh = _new_robot_in_two_steps(tmp_path, simulated, "OperationData", pause_s=1.0, ingest__sensing_wait_s=0.0)
+    b = device_doc(followed, "b")
+    assert b["counts"] == device_doc(fresh, "b")["counts"] and b["problems"].get("sensing_after_operation") == 1
+    assert any(m.startswith("b/SensingData") and "duration only" in m for m in b["messages"])
+    assert _anomalies(followed, "a") == _anomalies(fresh, "a")
 
 
 def ur3_frame_log(out: Path) -> int:

@@ -106,6 +106,9 @@ class DeviceIndexer:
         self.join = SampleJoin(reorder_ms)
         #: Does the device write a sensing log? Without one, executions are final at their END.
         self.has_sensing = False
+        #: hold ended executions for a sensing log that may still appear (a live mode's choice,
+        #: not part of the state: a restart decides again)
+        self.hold_for_sensing = False
         self.counters = dict.fromkeys(("boot_idx", "program_idx", "motion_idx", "pm_idx", "event_idx"), 0)
         self.program_ids: dict[tuple[str, str], int] = {}
         self.motion_ids: dict[tuple[int, str, str], int] = {}
@@ -386,6 +389,11 @@ class DeviceIndexer:
         """Take newly read samples; return how many were too late (outside the reorder window)."""
         return self.join.add(samples)
 
+    @property
+    def expects_sensing(self) -> bool:
+        """Do ended executions wait for samples (the device has a sensing log, or one may come)?"""
+        return self.has_sensing or self.hold_for_sensing
+
     def advance(self, sensing_ended: bool = False) -> None:
         """Release samples the reorder window lets go and finish every PMI whose samples are in.
 
@@ -395,7 +403,7 @@ class DeviceIndexer:
         self.out.raw.extend(self.join.release(self.join.sense_wm if sensing_ended else None))
         # Once the sensing log has ended, no sample can still come for a closed execution.
         done = 0
-        while done < len(self.awaiting) and (not self.has_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)):
+        while done < len(self.awaiting) and (not self.expects_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)):
             done += 1
         if done:
             self._finish(self.awaiting[:done])
