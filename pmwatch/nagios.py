@@ -40,6 +40,8 @@ def status_line(doc: dict[str, Any]) -> str:
         text = f"no new anomalies on {where}, {totals['current']} current"
     if doc["selection"]["mode"] != "new":
         text = text.replace("new anomalies", "anomalies reported", 1)
+    if doc.get("refused_files"):
+        text += f"; input refused: {doc['refused_files'][0]}" + (f" and {len(doc['refused_files']) - 1} more" if len(doc["refused_files"]) > 1 else "")
     problems = sum(sum(d["problems"].values()) for d in devices) + sum(doc["problems"].values())
     perf = [_perf("anomalies", totals["reported"], warn="0"), _perf("critical", totals["critical"], crit="0"),
             _perf("current", totals["current"]), _perf("pmis", sum(d["counts"]["pmi_idx"] for d in devices), "c"),

@@ -92,6 +92,8 @@ def outcome(doc: dict[str, Any], ingest: Ingest, config: Config, selection: Sele
     for a in chosen:
         a["severity"] = "critical" if is_critical(a, config) else "warning"
     status = exit_status(chosen)
+    if doc.get("refused_files"):
+        status = max(status, 1)  # a log nobody can read is a log nobody watches: a warning while it is there
     finished = now_ms()
     for d in doc["devices"]:
         mine = [a for a in chosen if a["device"] == d["device"]]

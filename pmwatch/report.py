@@ -58,6 +58,8 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         "devices": devices,
         "problems": dict(sorted(ingest.problems.counts.items())),
         "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
+        "waiting": list(ingest.waiting),
+        "refused_files": refused_files(ingest),
     }
     if ingest.detectors is not None:
         doc["detectors"] = [{"name": d.name, "parameters": d.params()} for d in [*ingest.detectors.pm, *ingest.detectors.stream]]
@@ -68,6 +70,16 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if scores:
             doc["scores"] = all_scores
     return doc
+
+
+#: Problems that refuse a whole file (the rest of the directory is read).
+REFUSING = ("refused_file", "unreadable_file")
+
+
+def refused_files(ingest: Ingest) -> list[str]:
+    """Every file named like a log that this run could not read at all, as ``path: reason``."""
+    logs = [ingest.problems, *(p.problems for p in ingest.pipelines.values())]
+    return [f"{m.file}: {m.message}" for log in logs for m in log.messages if m.kind in REFUSING]
 
 
 def coverage(files: list[dict[str, Any]]) -> list[str]:
@@ -149,6 +161,10 @@ def text(doc: dict[str, Any]) -> str:
     if doc["problems"]:
         lines.append("problems outside any device: " + ", ".join(f"{k} {v}" for k, v in doc["problems"].items()))
         lines.extend(f"  {m}" for m in doc["messages"][:10])
+    lines.extend(f"waiting: {rel} (no complete first record yet; read once it has one)" for rel in doc.get("waiting", ()))
+    if doc.get("refused_files"):
+        lines.append(f"input refused: {len(doc['refused_files'])} file(s) named like logs cannot be read at all")
+        lines.extend(f"  {r}" for r in doc["refused_files"][:10])
     if "exit_status" in doc:
         lines.append(f"status: {doc['status']} (exit {doc['exit_status']})")
     return "\n".join(lines)

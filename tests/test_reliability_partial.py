@@ -1,12 +1,15 @@
-"""Logs with a part missing or late, as real robots leave them: an operation log without a sensing
-log (its logger off, as in the paper's Fig. 8), a sensing log alone, a robot whose files appear in
-any order while the follower runs, and a real recording's sensor dropouts as empty frames."""
+"""Logs with a part missing, late or unreadable, as real systems leave them: an operation log
+without a sensing log (its logger off, as in the paper's Fig. 8), a sensing log alone, a robot
+whose files appear in any order while the follower runs, a real recording's sensor dropouts as
+empty frames, and files named like logs that are not (UTF-16, binary, JSON, HTML, empty)."""
 
 from __future__ import annotations
 
 import csv
 import json
 import shutil
+import subprocess
+import sys
 import threading
 import time
 from datetime import datetime
@@ -23,6 +26,7 @@ from pmwatch.report import summary
 from pmwatch.store import Store
 
 UR3_CSV = Path(__file__).parent / "data" / "ur3_cobotops" / "dataset_02052023.csv"
+SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
 
 
 def judged_once(logs: Path, store: Path) -> dict:
@@ -192,3 +196,46 @@ def test_the_ur3_recording_with_its_dropouts_as_empty_frames(scanner, ur3_dropou
     shutil.copy(ur3_dropouts / "OperationData.xml", cut)
     (cut / "SensingData.xml").write_text("".join(ur3_dropouts.joinpath("SensingData.xml").read_text().splitlines(True)[:950]))
     assert device_doc(run_once(cut, tmp_path / "cut-store"))["counts"]["pmi_idx"] == d["counts"]["pmi_idx"]
+
+
+NOT_LOGS = {  # what a file named OperationData.xml holds -> the reason it is refused (None: it waits)
+    "utf-16": (lambda op: op.decode().replace('encoding="UTF-8"', 'encoding="UTF-16"').encode("utf-16"), "UTF-16 text (byte-order mark ff fe)"),
+    "utf-32": (lambda op: op.decode().encode("utf-32"), "UTF-32 text"),
+    "binary": (lambda op: bytes(range(256)) * 50, "binary data (a NUL byte at offset 0)"),
+    "json": (lambda op: b'{"records": [1, 2, 3]}\n', "not XML: it starts with '{\"records\""),
+    "html": (lambda op: b"<!DOCTYPE html><html><body>Not found</body></html>\n", "refused: document declares a DTD"),
+    "empty": (lambda op: b"", None),
+    "half a first record": (lambda op: op[:120], None),
+}
+
+
+@pytest.mark.parametrize("kind", NOT_LOGS)
+def test_a_file_named_like_a_log_that_cannot_be_read_is_listed_with_its_reason(kind, tmp_path):
+    make, reason = NOT_LOGS[kind]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    shutil.copy(SAMPLE / "SensingData.xml", logs)
+    (logs / "OperationData.xml").write_bytes(make((SAMPLE / "OperationData.xml").read_bytes()))
+    run = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--store", str(tmp_path / "store")],
+                         capture_output=True, text=True, timeout=300)
+    doc = json.loads(run.stdout)
+    assert "internal error" not in run.stderr, run.stderr
+    if reason is None:  # may still become a log: listed, the status unchanged
+        assert run.returncode == 0 and doc["waiting"] == ["OperationData.xml"] and not doc["refused_files"]
+    else:  # never a log: listed with its reason, and a warning while it is there
+        assert run.returncode == 1 and doc["status"] == "WARNING"
+        assert len(doc["refused_files"]) == 1 and doc["refused_files"][0].startswith("OperationData.xml: ")
+        assert reason in doc["refused_files"][0], doc["refused_files"]
+    assert device_doc(doc)["files"][-1]["path"] == "SensingData.xml"  # the rest is read
+
+
+def test_a_byte_that_is_not_utf8_in_the_root_start_tag_loses_only_the_tag(tmp_path):
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    op = (SAMPLE / "OperationData.xml").read_bytes()
+    (logs / "OperationData.xml").write_bytes(op.replace(b'<OperationData device="1"', b'<OperationData device="1" site="\xff"', 1))
+    doc = run_once(logs, tmp_path / "store")
+    d = device_doc(doc)
+    clean = json.loads((SAMPLE / "truth.json").read_text())["devices"][0]["counts"]
+    assert d["counts"]["pmi_idx"] == clean["pmi_idx"]  # every execution after the tag is indexed
+    assert d["problems"]["skipped_record"] == 1 and d["messages"][0].startswith("OperationData.xml:0: not well-formed")

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 from xml.parsers import expat
 
+from pmwatch.tail.head import root_start, tag_end
+
 if TYPE_CHECKING:
     from pmwatch.parse.bulk import Block, BulkReader
 
@@ -78,21 +80,13 @@ def _attrs(pairs: list[str]) -> dict[str, str]:
     return dict(zip(pairs[::2], pairs[1::2]))
 
 
-def _tag_end(buf: bytes | bytearray, i: int) -> int:
-    """Index just past the ``>`` that ends the tag starting at ``buf[i]`` (quotes respected)."""
-    quote = 0
-    n = len(buf)
-    while i < n:
-        c = buf[i]
-        if quote:
-            if c == quote:
-                quote = 0
-        elif c in (0x22, 0x27):
-            quote = c
-        elif c == 0x3E:
-            return i + 1
-        i += 1
-    return -1
+def _parses(header: bytes) -> bool:
+    """Does ``header`` (a declaration and a root start tag) parse as the start of a document?"""
+    try:
+        expat.ParserCreate().Parse(header, False)
+    except expat.ExpatError:
+        return False
+    return True
 
 
 _HANDLERS = ("StartDoctypeDeclHandler", "EntityDeclHandler", "StartElementHandler", "EndElementHandler", "CharacterDataHandler")
@@ -190,7 +184,7 @@ class RecordStream:
         elif level == 0:
             self.root_tag, self.root_attrs = name, _attrs(attrs)
             if self.header is None:
-                end = _tag_end(self._buf, index - self._buf_start)
+                end = tag_end(self._buf, index - self._buf_start)
                 if end > 0:
                     self.header = bytes(self._buf[:end])
         elif level >= _MAX_DEPTH:
@@ -211,8 +205,8 @@ class RecordStream:
             local = self._parser.CurrentByteIndex + self._delta - self._buf_start
             end = -1
             if not rec.children:  # maybe <Record .../>, after which expat points past "/>"
-                tag_end = _tag_end(self._buf, rec.start - self._buf_start)
-                if tag_end == local and self._buf[tag_end - 2 : tag_end] == b"/>":
+                closes = tag_end(self._buf, rec.start - self._buf_start)
+                if closes == local and self._buf[closes - 2 : closes] == b"/>":
                     end = local
             if end < 0:  # expat points at "</Record>"
                 end = self._buf.index(b">", local) + 1
@@ -341,9 +335,11 @@ class RecordStream:
         """
         end = self._buf_start + len(self._buf)
         if self.header is None:
-            # Damage before the root element was complete: nothing can be resumed.
-            self._skip_to(end, resynced=False)
-            return False
+            self.header = self._mended_header()
+            if self.header is None:
+                # Damage before the root element was complete, and no root start tag to mend
+                self._skip_to(end, resynced=False)
+                return False
         search_from = max(self._damage_start + 1, self.committed) - self._buf_start
         match = self._resync.search(self._buf, max(search_from, 0))
         if match is None:
@@ -355,6 +351,30 @@ class RecordStream:
         self._broken = False
         self._new_parser(self._buf_start)
         return True
+
+    def _mended_header(self) -> bytes | None:
+        """For damage inside the root start tag (a byte that is not UTF-8, a bad attribute), a
+        header to parse the records after it with: the tag with each undecodable byte replaced
+        by ``?``, or else the bare ``<Root>``. None when the buffer does not hold the whole tag
+        from the start of the file."""
+        if self._buf_start != 0:
+            return None
+        start = root_start(self._buf)
+        end = tag_end(self._buf, start) if start >= 0 else -1
+        if end < 0 or self._damage_start >= end:
+            return None
+        head = bytearray(self._buf[:end])
+        while True:
+            try:
+                head.decode("utf-8")
+                break
+            except UnicodeDecodeError as exc:
+                head[exc.start : exc.end] = b"?" * (exc.end - exc.start)
+        name = re.match(rb"<([A-Za-z_][\w.-]*)", head[start:])
+        for candidate in (bytes(head), b"<" + name.group(1) + b">" if name else None):
+            if candidate is not None and _parses(candidate):
+                return candidate
+        return None
 
     def _skip_to(self, offset: int, resynced: bool = True) -> None:
         """Move past damaged bytes up to ``offset``; report the whole gap once reading resumes."""

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from pmwatch.tail.discover import Candidate, scan
-from pmwatch.tail.head import MAX_HEAD, read_head
+from pmwatch.tail.head import MAX_HEAD, not_a_log, read_head
 
 TAIL_BYTES = 4096
 SNAPSHOT_TRIES = 8  # listings of LOGDIR tried for one consistent view (see Follower._open_snapshot)
@@ -290,7 +290,12 @@ class Follower:
             return None
         head = read_head(data, c.kind)
         if head is None:
-            waiting.append(c.rel)  # empty, or its first record is not complete yet
+            reason = not_a_log(data)
+            if reason is None:
+                waiting.append(c.rel)  # empty, or its first record is not complete yet
+            elif (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
+                self._reported.add(marker)
+                errors.append((c.rel, reason))
             return None
         device = c.folder_device or head.device or "1"
         for s in self.streams.values():

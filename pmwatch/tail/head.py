@@ -40,7 +40,9 @@ class Head:
     first_stamp: str  # the first record's DateTime or tick, for ordering files in time
 
 
-def _tag_end(data: bytes, i: int) -> int:
+def tag_end(data: bytes | bytearray, i: int) -> int:
+    """Index just past the ``>`` that ends the tag starting at ``data[i]`` (quotes respected); -1
+    while it is not complete."""
     quote = 0
     for j in range(i, len(data)):
         c = data[j]
@@ -54,7 +56,7 @@ def _tag_end(data: bytes, i: int) -> int:
     return -1
 
 
-def _root_start(data: bytes) -> int:
+def root_start(data: bytes | bytearray) -> int:
     """Index of the root element's ``<``, skipping declaration, comments and whitespace."""
     i = 0
     n = len(data)
@@ -82,16 +84,36 @@ def _root_start(data: bytes) -> int:
     return -1
 
 
+_WIDE_BOMS = ((b"\x00\x00\xfe\xff", "UTF-32"), (b"\xff\xfe\x00\x00", "UTF-32"), (b"\xfe\xff", "UTF-16"), (b"\xff\xfe", "UTF-16"))
+
+
+def not_a_log(data: bytes) -> str | None:
+    """Why a file starting with ``data`` can never be an XML log pmwatch reads (UTF-16 or UTF-32
+    text, binary data, something that is not XML), or None when it may still become one (empty,
+    or its first record not complete yet)."""
+    for bom, name in _WIDE_BOMS:
+        if data.startswith(bom):
+            return f"{name} text (byte-order mark {bom.hex(' ')}); pmwatch reads UTF-8 logs"
+    nul = data.find(b"\x00", 0, 4096)
+    if nul >= 0:
+        return f"binary data (a NUL byte at offset {nul}), not an XML log"
+    first = data[3:] if data.startswith(b"\xef\xbb\xbf") else data
+    text = first.lstrip(b" \t\r\n")
+    if text and not text.startswith(b"<"):
+        return f"not XML: it starts with {text[:16].decode('utf-8', 'replace')!r}"
+    return None
+
+
 def read_head(data: bytes, kind: str) -> Head | None:
     """The head of a file starting with ``data``, or None until its first record is complete."""
-    start = _root_start(data)
+    start = root_start(data)
     if start < 0:
         return None
     if data[start + 1 : start + 2] == b"!":
         # A DOCTYPE: the file is handed to the parser, which refuses it and says why.
         end = min(len(data), start + 256)
         return Head(b"", None, None, hashlib.sha256(data[:end]).hexdigest(), end, "")
-    end = _tag_end(data, start)
+    end = tag_end(data, start)
     if end < 0:
         return None
     header = data[:end]
