@@ -10,6 +10,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 POSE_JOINT = 0
+#: Channels one device may have (a 7-joint arm with every known parameter and the pose has 62);
+#: values of channels past it are dropped and counted (``too_many_channels``).
+MAX_CHANNELS = 1024
 #: Units of the parameters pmwatch knows; others are kept without a unit.
 UNITS = {"angle": "rad", "current": "A", "voltage": "V", "temperature": "degC", "torque": "N m",
          "speed": "rad/s", "x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
@@ -31,9 +34,12 @@ class Channels:
         self._ids = {k: i for i, k in enumerate(self.keys)}
 
     def id(self, joint: int, parameter: str) -> int:
+        """The id of the channel, given now if it is new; -1 for a new one past :data:`MAX_CHANNELS`."""
         key = (joint, parameter)
         found = self._ids.get(key)
         if found is None:
+            if len(self.keys) >= MAX_CHANNELS:
+                return -1
             found = self._ids[key] = len(self.keys)
             self.keys.append(key)
         return found

@@ -144,6 +144,9 @@ SENSE_DAMAGE = {
     "a 100 MB attribute": b'<Frame tick="1"><Joint id="1" angle="' + b"9" * HUGE + b'"/></Frame>',
     "binary garbage": b"\x00\x01\x02\xfe\xff" * 2000,
     "a 100 MB start tag": b'<Frame tick="1" note="' + b"n" * HUGE + b'"><Joint id="1" angle="0"/></Frame>',
+    # under max_record_bytes (1 MB): bounded by the element's attributes and the record's elements
+    "80,000 attributes": b'<Frame tick="1"><Joint id="1" ' + b" ".join(b'a%x="1"' % k for k in range(80_000)) + b"/></Frame>",
+    "20,000 elements": b'<Frame tick="1">' + b'<Joint id="1" angle="0"/>' * 20_000 + b"</Frame>",
 }
 
 
@@ -178,3 +181,18 @@ def test_damage_is_skipped_with_file_and_offset_memory_capped_and_reading_goes_o
     want = store_content(clean, without=("offset",))
     detection = ("anomalies", "pm_variance", "intervals")
     assert {k: v for k, v in got.items() if k not in detection} == {k: v for k, v in want.items() if k not in detection}
+
+
+def test_a_log_that_names_ever_new_channels_is_capped_and_counted(tmp_path):
+    """Records each within the bounds, each naming parameters never seen: the device's channels
+    stop at MAX_CHANNELS; the values past it are dropped and counted, the rest is read."""
+    from pmwatch.channels import MAX_CHANNELS
+
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    frames = b"".join(b'  <Frame tick="%d"><Joint id="1" ' % (158986922868 + i) + b" ".join(b'p%d_%d="1.5"' % (i, k) for k in range(100))
+                      + b"/></Frame>\n" for i in range(30))
+    (logs / "SensingData.xml").write_bytes(b'<?xml version="1.0"?>\n<SensingData device="1" tickUnit="10ms">\n' + frames + b"</SensingData>\n")
+    d = device_doc(run_once(logs, tmp_path / "store"))
+    assert d["problems"]["too_many_channels"] == 30 * 100 - MAX_CHANNELS
+    assert d["files"][0]["complete"]

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pmwatch.channels import POSE_JOINT, Channels
+from pmwatch.channels import MAX_CHANNELS, POSE_JOINT, Channels
 from pmwatch.parse.bulk import Block, Kind, Layout, present
 from pmwatch.parse.xmlstream import Record
 from pmwatch.problems import Problem
@@ -88,7 +88,12 @@ class SensingDecoder:
                 if ts:
                     parts.append(Samples(np.array(ts, np.int64), np.array(chs, np.int32), np.array(vals, np.float64)))
                     ts, chs, vals = [], [], []
-                parts.append(self._block(item))
+                block = self._block(item)
+                dropped = block.ch < 0
+                if dropped.any():  # channels past MAX_CHANNELS, first named in this block
+                    problems.append(_too_many(self.file, item.start, f"{int(dropped.sum())} values"))
+                    block = block.take(~dropped)
+                parts.append(block)
             elif item.tag.lower() == "frame":
                 self._frame(item, ts, chs, vals, problems)
             else:
@@ -184,8 +189,12 @@ class SensingDecoder:
                 except ValueError:
                     problems.append(Problem("bad_number", self.file, rec.start, f"{tag} {key}: expected a number, got {text[:20]!r}"))
                     continue
+                ch = channel(joint, prefix + key)
+                if ch < 0:
+                    problems.append(_too_many(self.file, rec.start, f"{tag} {key}"))
+                    continue
                 ts.append(t)
-                chs.append(channel(joint, prefix + key))
+                chs.append(ch)
                 vals.append(value)
 
     def _value(self, rec: Record, ts: list, chs: list, vals: list, problems: list) -> None:
@@ -208,9 +217,17 @@ class SensingDecoder:
         if not sensor:
             problems.append(Problem("bad_number", self.file, rec.start, "value without a sensorId"))
             return
+        ch = self.channels.id(joint, sensor)
+        if ch < 0:
+            problems.append(_too_many(self.file, rec.start, sensor))
+            return
         ts.append(t)
-        chs.append(self.channels.id(joint, sensor))
+        chs.append(ch)
         vals.append(value)
+
+
+def _too_many(file: str, offset: int, what: str) -> Problem:
+    return Problem("too_many_channels", file, offset, f"{what}: the device has {MAX_CHANNELS} channels already; dropped")
 
 
 def layout(rec: Record, device: str) -> Layout | None:

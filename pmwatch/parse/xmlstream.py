@@ -36,6 +36,10 @@ if TYPE_CHECKING:
 _DEFAULT_MAX_RECORD = 1 << 20
 _MAX_DEPTH = 16
 MAX_TEXT = 64 * 1024
+#: An element with more attributes, or a record with more elements, is damage (a frame has a few
+#: joints of a few parameters): its cost stays that of a normal record of its size.
+MAX_ATTRIBUTES = 256
+MAX_ELEMENTS = 1024
 _FEED_STEP = 1 << 20
 _BULK_WINDOW = 1 << 19
 
@@ -174,12 +178,16 @@ class RecordStream:
         level = self._level
         self._level = level + 1
         index = self._parser.CurrentByteIndex + self._delta
+        if len(attrs) > 2 * MAX_ATTRIBUTES and level >= 1:
+            raise _Damage(f"an element with more than {MAX_ATTRIBUTES} attributes")
         if level == 1:
             self._rec = Record(name, _attrs(attrs), [], index, -1)
             self._text_len = 0
         elif level == 2:
             if name.lower() in self._lower_tags and self._rec is not None and name.lower() == self._rec.tag.lower():
                 raise _Damage(f"a <{name}> record starts inside another record")
+            if self._rec is not None and len(self._rec.children) >= MAX_ELEMENTS:
+                raise _Damage(f"a record with more than {MAX_ELEMENTS} elements")
             self._child = [name, _attrs(attrs), []]
         elif level == 0:
             self.root_tag, self.root_attrs = name, _attrs(attrs)
