@@ -61,6 +61,7 @@ RANGES: dict[str, Range] = {
     "ingest.reader_process_bytes": Range(0),
     "ingest.poll_interval_s": Range(0.01, 3600),
     "ingest.sensing_wait_s": Range(0, 86_400),
+    "ingest.max_time_jump_s": Range(1, above=False),
     "ingest.close_inactive_s": Range(1),
     "ingest.lock_wait_s": Range(0, 3600),
     "retention.raw_days": Range(0),

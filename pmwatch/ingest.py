@@ -37,7 +37,7 @@ from pmwatch.index.indexer import DeviceIndexer, Outbox
 from pmwatch.index.join import PROFILE_BINS, Features, coalesce
 from pmwatch.parse.operation import SECTION_IDENTIFIERS, OpEvent, op_event
 from pmwatch.parse.process import Started, second_core
-from pmwatch.parse.rules import MessageRules
+from pmwatch.parse.rules import Action, MessageRules
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Parsed, SensingFile
 from pmwatch.parse.workers import InlineReaders, ProcessReaders, ReaderLost, SensingReaders
@@ -107,7 +107,7 @@ class DevicePipeline:
         self.max_lead_ms = int(self.config.get("ingest.max_lead_ms"))
         self.max_record = int(self.config.get("ingest.max_record_bytes"))
         self.channels = Channels()
-        self.indexer = DeviceIndexer(self.device, self.reorder_ms, self.problems)
+        self.indexer = DeviceIndexer(self.device, self.reorder_ms, self.problems, int(float(self.config.get("ingest.max_time_jump_s")) * 1000))
         self.streams: list[Stream] = []
         self._first_ms: dict[tuple[str, int], int] = {}  # (stream, tick_ms) -> its first record's time: streams are ordered often
         self.tick_ms = 10
@@ -460,6 +460,9 @@ class DevicePipeline:
         self.records += len(records)
         self._operation(s, records)
         s.committed, s.damaged, s.finished = reader.committed, reader.broken, reader.finished
+        if reader.finished and s is self.ordered(OPERATION)[-1]:  # the newest log ended: no next record will come
+            for applied, row in self.indexer.release_held():
+                self._fault_op(applied, row)
         if reader.finished:
             # a complete document: its parser (about 0.75 MB) goes; should the file grow after
             # all, a new reader takes it up from the committed offset, as after a restart
@@ -722,7 +725,7 @@ class DevicePipeline:
             if event.doubt is not None:
                 self.problems.add(event.doubt)
             if event.identifier not in SECTION_IDENTIFIERS:
-                self._fault_op(event, self.indexer.apply(event, None))
+                self._apply(event, None)
                 continue
             if self.style is None:
                 self.style = self.rules.detect(event.identifier, event.message)
@@ -731,7 +734,13 @@ class DevicePipeline:
                 self.problems.add(Problem("unrecognized_message", s.rel, event.offset,
                                           f"{event.identifier} message {event.message[:80]!r} matches no rule of style {self.style or '(none recognised yet)'}"))
                 continue
-            self._fault_op(event, self.indexer.apply(event, action))
+            self._apply(event, action)
+
+    def _apply(self, event: OpEvent, action: Action | None) -> None:
+        """Index an operation record (the indexer may hold one that jumps far ahead in time) and
+        hand each record it applies to the fault collector."""
+        for applied, row in self.indexer.take(event, action):
+            self._fault_op(applied, row)
 
     def _fault_op(self, event: OpEvent, row: dict | None) -> None:
         self.faults.op(event, row["event_idx"] if row else None, row["pmi_idx"] if row else None)

@@ -1,12 +1,15 @@
-"""Times outside what a log can mean (before 1970, after 2200, past int64): a counted problem at
-the record's place, never a crash, and the rest of the log judged as if the record were sound."""
+"""Times a log cannot mean (before 1970, after 2200, past int64) and one record stamped far ahead:
+a counted problem at the record's place, never a crash, and the rest of the log judged as if the
+record were sound; a clock that really moved forward is kept."""
 
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import subprocess
 import sys
+from datetime import datetime, timedelta
 from pathlib import Path
 
 import pytest
@@ -79,3 +82,41 @@ def test_a_sensing_tick_outside_the_times_drops_that_frame_only(prefix, clean, t
     assert any(m.startswith(f"SensingData.xml:{offset}: tick {prefix}") and "outside the times" in m for m in device["messages"]), device["messages"]
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
+
+
+def test_one_record_stamped_a_decade_ahead_is_counted_and_the_log_judged_as_clean(clean, tmp_path):
+    """The issue's case: one Motion2:END dated 2030 in a 2020 log stopped monitoring for the rest
+    of it (every later boundary moved to 2030, executions without samples, no anomaly)."""
+    logs, _ = _damaged(tmp_path, "OperationData.xml", "Motion2:END", "Motion2:END", 0)
+    text = (logs / "OperationData.xml").read_text()
+    end = text.index("Motion2:END")
+    stamp = text.rindex("<DateTime>2020", 0, end) + len("<DateTime>")
+    offset = len(text[: text.rindex("<DataFrame", 0, stamp)].encode())
+    (logs / "OperationData.xml").write_text(text[:stamp] + "2030" + text[stamp + 4:])
+    code, doc, err = _once(logs, tmp_path / "store")
+    assert code in (1, 2) and "internal error" not in err, err
+    device = doc["devices"][0]
+    assert device["problems"]["bad_time"] == 1 and "non_monotonic_time" not in device["problems"]
+    assert any(m.startswith(f"OperationData.xml:{offset}: time ") and "ahead of the records before and after it" in m for m in device["messages"])
+    assert device["counts"] == clean["devices"][0]["counts"]
+    assert _verdicts(doc) == _verdicts(clean)
+
+
+def test_a_clock_set_forward_is_kept_not_counted(clean, tmp_path):
+    """Every record from some point on five hours later (the clock moved, or the robot stood still):
+    the next records confirm the new time, nothing is counted, every execution is indexed."""
+    logs, _ = _damaged(tmp_path, "OperationData.xml", "<DateTime>", "<DateTime>", 0)
+    text = (logs / "OperationData.xml").read_text()
+    cut = text.index("Boot:ON", text.index("Boot:ON") + 1)  # the second boot
+
+    def later(m: re.Match) -> str:
+        moment = datetime.strptime(m.group(2).strip(), "%Y-%m-%d %H:%M:%S.%f") + timedelta(hours=5)
+        return f"<{m.group(1)}>{moment:%Y-%m-%d %H:%M:%S.%f}"[:-3]
+
+    head = text[: text[:cut].lower().rindex("<datetime>")]
+    (logs / "OperationData.xml").write_text(head + re.sub(r"<(datetime)>([^<]+)", later, text[len(head):], flags=re.I))
+    code, doc, err = _once(logs, tmp_path / "store")
+    assert code in (0, 1, 2) and "internal error" not in err, err
+    device = doc["devices"][0]
+    assert "bad_time" not in device["problems"] and "non_monotonic_time" not in device["problems"], device["messages"]
+    assert device["counts"] == clean["devices"][0]["counts"]

@@ -100,9 +100,13 @@ class Outbox:
 class DeviceIndexer:
     """The PM index of one device (see the module docstring)."""
 
-    def __init__(self, device: str, reorder_ms: int, problems: ProblemLog) -> None:
+    def __init__(self, device: str, reorder_ms: int, problems: ProblemLog, max_jump_ms: int = 3_600_000) -> None:
         self.device = device
         self.problems = problems
+        self.max_jump_ms = max_jump_ms
+        #: a record whose time jumped more than max_jump_ms ahead, until the next one decides (see take)
+        self.held: tuple[OpEvent, Action | None] | None = None
+        self.applied_ms = NEVER  # time of the latest record applied
         self.join = SampleJoin(reorder_ms)
         #: Does the device write a sensing log? Without one, executions are final at their END.
         self.has_sensing = False
@@ -139,11 +143,43 @@ class DeviceIndexer:
         }
 
     # --- operation events ---------------------------------------------------------------------
+    def take(self, event: OpEvent, action: Action | None) -> list[tuple[OpEvent, dict | None]]:
+        """:meth:`apply` ``event``, unless its time jumps more than ``max_jump_ms`` ahead of the
+        record before it: such a record is held until the next one says what it was. A next
+        record on the new time (after it, or at most ``max_jump_ms`` before it) means the clock
+        moved — a robot off for a while, a clock set forward — and the held record is applied as
+        it is; a next record back on the old time means one record was stamped wrong, and it is
+        applied at the next record's time, counted as ``bad_time``. Returns each record applied
+        now with its events-table row (see :meth:`apply`)."""
+        done = []
+        if self.held is not None:
+            held, held_action = self.held
+            self.held = None
+            if event.t_ms < held.t_ms - self.max_jump_ms:
+                moved = max(event.t_ms, self.applied_ms)
+                self._problem("bad_time", held, f"time {held.t_ms} jumps {(held.t_ms - self.applied_ms) / 3_600_000:.1f} h ahead of the "
+                                                f"records before and after it; taken as {moved}, the next record's")
+                held = OpEvent(moved, held.level, held.identifier, held.message, held.file, held.offset)
+            done.append((held, self.apply(held, held_action)))
+        if self.applied_ms != NEVER and event.t_ms > self.applied_ms + self.max_jump_ms:
+            self.held = (event, action)
+            return done
+        done.append((event, self.apply(event, action)))
+        return done
+
+    def release_held(self) -> list[tuple[OpEvent, dict | None]]:
+        """Apply a held record as it is (its log has ended: no next record will come)."""
+        if self.held is None:
+            return []
+        (event, action), self.held = self.held, None
+        return [(event, self.apply(event, action))]
+
     def apply(self, event: OpEvent, action: Action | None) -> dict | None:
         """Advance the state machine by one operation event (``action`` None for events).
 
         Returns the row of the ``events`` table the record became, if it became one."""
         self.last_ms = max(self.last_ms, event.t_ms)
+        self.applied_ms = event.t_ms
         if action is None:
             return self._event(event)
         if self.boot is None and action.kind != "boot_on":
@@ -456,6 +492,8 @@ class DeviceIndexer:
             "last_ms": self.last_ms,
             "awaiting": [{"motion": _flat(c.motion), "end_ms": c.end_ms, "truncated": c.truncated} for c in self.awaiting],
             "has_sensing": self.has_sensing,
+            "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
+            "applied_ms": self.applied_ms,
             "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released), "late": self.join.late},
         }
         return state, held
@@ -472,11 +510,19 @@ class DeviceIndexer:
         self.boundary_ms, self.last_ms = state["boundary_ms"], state["last_ms"]
         self.awaiting = [ClosedMotion(OpenMotion(**c["motion"]), c["end_ms"], c["truncated"]) for c in state["awaiting"]]
         self.has_sensing = state["has_sensing"]
+        record = state.get("held")
+        self.held = (OpEvent(**record[0]), Action(**record[1]) if record[1] else None) if record else None
+        self.applied_ms = state.get("applied_ms", self.last_ms)
         j = state["join"]
         n = j["released"]
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
         self.join.released = coalesce([held.take(slice(0, n))])
         self.join.pending = coalesce([held.take(slice(n, None))])
+
+
+def _event_state(e: OpEvent) -> dict[str, Any]:
+    """A held record as the checkpoint keeps it (its problem, if any, was counted when it was read)."""
+    return {"t_ms": e.t_ms, "level": e.level, "identifier": e.identifier, "message": e.message, "file": e.file, "offset": e.offset}
 
 
 def _flat(motion: OpenMotion) -> dict[str, Any]:
