@@ -479,7 +479,8 @@ class DevicePipeline:
             if s.moved or not readers.is_open(s.key):
                 s.moved = False
                 header = s.header if s.committed > 0 else None
-                start = SensingFile(s.rel, self.device, header, s.committed, s.damaged, self._tick_of(s), self.max_record, tuple(self.channels.keys))
+                start = SensingFile(s.rel, self.device, header, s.committed, s.damaged, self._tick_of(s), self.max_record, tuple(self.channels.keys),
+                                    self.reorder_ms)
                 readers.open(s.key, self.device, start)
                 s.rewind()
             if self._refused_encoding(s):
@@ -545,7 +546,7 @@ class DevicePipeline:
             self.problems.add(p)
         self.records += parsed.records
         self.samples_read += len(parsed.samples)
-        late = self.indexer.add_samples(parsed.samples)
+        late = parsed.late + self.indexer.add_samples(parsed.samples)
         if late:
             self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
                                       f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)

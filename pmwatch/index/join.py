@@ -170,7 +170,8 @@ class SampleJoin:
         """Take newly read samples; return how many arrived too late and were dropped."""
         if len(samples) == 0:
             return 0
-        late = samples.t <= self.released_upto
+        # too late: released already, or more than the window older than a value read before
+        late = (samples.t <= self.released_upto) | (samples.t < self.sense_wm - self.reorder_ms)
         n_late = int(late.sum())
         if n_late:
             samples = samples.take(~late)

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import partial
 
+import numpy as np
+
 from pmwatch.channels import Channels
 from pmwatch.parse.bulk import Block, BulkReader, record_count
 from pmwatch.parse.sensing import RECORD_TAGS, Samples, SensingDecoder, layout
@@ -32,6 +34,7 @@ class SensingFile:
     tick_ms: int
     max_record: int
     channels: tuple[tuple[int, str], ...]
+    reorder_ms: int = 30  # the device's reorder window (ingest.reorder_window_ms)
 
 
 @dataclass(slots=True)
@@ -50,6 +53,7 @@ class Parsed:
     finished: bool
     new_channels: list[tuple[int, str]] = field(default_factory=list)
     refused: str = ""  # why the file is refused (a DTD); nothing more is read from it
+    late: int = 0  # values dropped as more than the reorder window older than one before them in the chunk
 
 
 class SensingReader:
@@ -67,6 +71,7 @@ class SensingReader:
                                    max_record_bytes=start.max_record, damaged=start.damaged, bulk=bulk)
         self.decoder = SensingDecoder(start.rel, start.device, start.tick_ms, self.channels)
         self.rel = start.rel
+        self.reorder_ms = start.reorder_ms
         self.refused = ""
 
     def close(self) -> None:
@@ -87,8 +92,22 @@ class SensingReader:
                           refused=self.refused)
         problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
+        # late against the values before them in the file: those of this chunk here, in file order
+        # (the join checks against the chunks before), so that no chunking keeps what another drops
+        late = late_in_order(samples.t, self.reorder_ms)
+        if late.any():
+            samples = samples.take(~late)
         samples = samples.in_time_order()  # here, in the reading process, rather than at the join
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
         return Parsed(len(data), stream.received, samples, problems + found, record_count(items), last_start, stream.committed, stream.broken,
-                      stream.finished, self.channels.keys[known:])
+                      stream.finished, self.channels.keys[known:], late=int(late.sum()))
+
+
+def late_in_order(t: np.ndarray, reorder_ms: int) -> np.ndarray:
+    """Which of the times ``t`` (in file order) are more than ``reorder_ms`` older than a time
+    before them."""
+    if len(t) < 2:
+        return np.zeros(len(t), bool)
+    before = np.maximum.accumulate(t)[:-1]
+    return np.concatenate([[False], t[1:] < before - reorder_ms])
