@@ -28,7 +28,7 @@ from pathlib import Path
 
 import pytest
 from faultkit import differences, store_content
-from helpers import make_ingest
+from helpers import make_ingest, run_once
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from reference import motion_sections, operation_records
@@ -140,15 +140,6 @@ def damaged_copy(base: Path, out: Path, which: str, seed: int, count: int, trunc
 
 # --- the paths -------------------------------------------------------------------------------------
 
-def _read_once(logs: Path, store: Path, **overrides) -> dict:
-    ingest = make_ingest(logs, store, **overrides)
-    try:
-        ingest.run_once()
-        return summary(ingest)
-    finally:
-        ingest.close()
-
-
 def _read_live(logs: Path, store: Path, seed: int) -> dict:
     """The files of ``logs`` growing in random chunks in a folder of their own, read after each
     step as the follower reads; one restart from the store on the way. Rotated and compressed
@@ -200,14 +191,14 @@ def read_every_way(logs: Path, tmp: Path, seed: int, monkeypatch: pytest.MonkeyP
         out[name] = (doc, {t: content[t] for t in READ_TABLES})
 
     if bulk_module._scan is not None:
-        keep("compiled", _read_once(logs, tmp / "compiled"))
+        keep("compiled", run_once(logs, tmp / "compiled"))
     with monkeypatch.context() as m:
         m.setattr(bulk_module, "_scan", None)
-        keep("numpy", _read_once(logs, tmp / "numpy"))
+        keep("numpy", run_once(logs, tmp / "numpy"))
     with monkeypatch.context() as m:
         m.setattr(sensing_reader, "BulkReader", lambda *args, **kwargs: None)
-        keep("expat", _read_once(logs, tmp / "expat"))
-    keep("process", _read_once(logs, tmp / "process", ingest__reader_process_bytes=1))
+        keep("expat", run_once(logs, tmp / "expat"))
+    keep("process", run_once(logs, tmp / "process", ingest__reader_process_bytes=1))
     keep("live", _read_live(logs, tmp / "live", seed))
     return out
 

@@ -46,13 +46,20 @@ def _damaged(tmp_path: Path, name: str, old: str, new: str, after: int) -> tuple
     return logs, len(text[: text.rindex(tag, 0, at + len(tag))].encode())
 
 
+def _one_bad_time(logs: Path, store: Path) -> tuple[dict, dict]:
+    """A run over logs with one bad time: it judges (no internal error) and counts that one; the
+    document and its device."""
+    code, doc, err = _once(logs, store)
+    assert code in (1, 2) and "internal error" not in err, err
+    device = doc["devices"][0]
+    assert device["problems"]["bad_time"] == 1, device["messages"]
+    return doc, device
+
+
 @pytest.mark.parametrize("tick", ["9223372036854775807", "1000000000000000", "-5"])
 def test_an_operation_tick_outside_the_times_is_counted_and_its_datetime_used(tick, clean, tmp_path):
     logs, offset = _damaged(tmp_path, "OperationData.xml", "<DateTime>", f"<Tick>{tick}</Tick><DateTime>", 5000)
-    code, doc, err = _once(logs, tmp_path / "store")
-    assert code in (1, 2) and "internal error" not in err, err
-    device = doc["devices"][0]
-    assert device["problems"]["bad_time"] == 1
+    doc, device = _one_bad_time(logs, tmp_path / "store")
     assert f"OperationData.xml:{offset}: Tick {tick} is outside the times pmwatch accepts (1970 to 2200); its DateTime is used" in device["messages"]
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
@@ -65,20 +72,15 @@ def test_a_datetime_outside_the_times_skips_its_record_only(clean, tmp_path):
     text = (logs / "OperationData.xml").read_text()
     stamp = text.index("<DateTime>", offset) + len("<DateTime>")
     (logs / "OperationData.xml").write_text(text[:stamp] + "2250" + text[stamp + 4:])  # an event record: no section moves
-    code, doc, err = _once(logs, tmp_path / "store")
-    assert code in (1, 2) and "internal error" not in err, err
-    device = doc["devices"][0]
-    assert device["problems"]["bad_time"] == 1 and any(m.startswith(f"OperationData.xml:{offset}: DateTime '2250") for m in device["messages"])
+    _, device = _one_bad_time(logs, tmp_path / "store")
+    assert any(m.startswith(f"OperationData.xml:{offset}: DateTime '2250") for m in device["messages"])
     assert device["counts"]["pmi_idx"] == clean["devices"][0]["counts"]["pmi_idx"]
 
 
 @pytest.mark.parametrize("prefix", ["9", "-"])
 def test_a_sensing_tick_outside_the_times_drops_that_frame_only(prefix, clean, tmp_path):
     logs, offset = _damaged(tmp_path, "SensingData.xml", '<Frame tick="', f'<Frame tick="{prefix}', 300_000)
-    code, doc, err = _once(logs, tmp_path / "store")
-    assert code in (1, 2) and "internal error" not in err, err
-    device = doc["devices"][0]
-    assert device["problems"]["bad_time"] == 1
+    doc, device = _one_bad_time(logs, tmp_path / "store")
     assert any(m.startswith(f"SensingData.xml:{offset}: tick {prefix}") and "outside the times" in m for m in device["messages"]), device["messages"]
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
@@ -93,10 +95,8 @@ def test_one_record_stamped_a_decade_ahead_is_counted_and_the_log_judged_as_clea
     stamp = text.rindex("<DateTime>2020", 0, end) + len("<DateTime>")
     offset = len(text[: text.rindex("<DataFrame", 0, stamp)].encode())
     (logs / "OperationData.xml").write_text(text[:stamp] + "2030" + text[stamp + 4:])
-    code, doc, err = _once(logs, tmp_path / "store")
-    assert code in (1, 2) and "internal error" not in err, err
-    device = doc["devices"][0]
-    assert device["problems"]["bad_time"] == 1 and "non_monotonic_time" not in device["problems"]
+    doc, device = _one_bad_time(logs, tmp_path / "store")
+    assert "non_monotonic_time" not in device["problems"]
     assert any(m.startswith(f"OperationData.xml:{offset}: time ") and "ahead of the records before and after it" in m for m in device["messages"])
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
