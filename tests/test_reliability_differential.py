@@ -241,6 +241,9 @@ def _run_case(case, bases, tmp_path_factory, monkeypatch) -> None:
 # found by the slow run: a tick 2.6 s back, kept when its chunk held the values before it, dropped
 # as late when it came in a chunk of its own (now late in either case, by file order)
 @example(case=("B value plain", "sensing", 424, 1, False))
+# found by the slow run: a program run cut short was closed at the sensing log's watermark of the
+# moment (how far it had been read), not at a time of the operation log
+@example(case=("A frame rotated and gzipped", "operation", 5, 5, False))
 def test_every_reader_path_reads_damaged_logs_alike(case, bases, tmp_path_factory, monkeypatch):
     _run_case(case, bases, tmp_path_factory, monkeypatch)
 

@@ -107,6 +107,7 @@ class DeviceIndexer:
         #: a record whose time jumped more than max_jump_ms ahead, until the next one decides (see take)
         self.held: tuple[OpEvent, Action | None] | None = None
         self.applied_ms = NEVER  # time of the latest record applied
+        self.before_ms = NEVER  # time of the record applied before it: where a section it cuts short ends
         self.join = SampleJoin(reorder_ms)
         #: Does the device write a sensing log? Without one, executions are final at their END.
         self.has_sensing = False
@@ -179,7 +180,7 @@ class DeviceIndexer:
 
         Returns the row of the ``events`` table the record became, if it became one."""
         self.last_ms = max(self.last_ms, event.t_ms)
-        self.applied_ms = event.t_ms
+        self.before_ms, self.applied_ms = self.applied_ms, event.t_ms
         if action is None:
             return self._event(event)
         if self.boot is None and action.kind != "boot_on":
@@ -260,9 +261,9 @@ class DeviceIndexer:
         if self.run is not None:
             self._close_run(event, at, truncated=True)
         assert self.boot is not None
-        end = self.last_seen() if truncated else at
+        end = self.before_ms if truncated else at
         if truncated:
-            self._problem("truncated_boot", event, f"boot {self.boot.boot_idx} had no Boot:OFF; closed at the last time seen")
+            self._problem("truncated_boot", event, f"boot {self.boot.boot_idx} had no Boot:OFF; closed at the last record before this one")
         b = self.boot
         self.out.boots.append(
             {"boot_idx": b.boot_idx, "start_ms": b.start_ms, "end_ms": max(end, b.start_ms), "truncated": truncated,
@@ -322,10 +323,13 @@ class DeviceIndexer:
             self._close_motion(event, at, truncated=True)
         pid = self._program_id(run)
         if truncated:
-            self._problem("truncated_program", event, f"program run {run.program_idx} had no OFF; closed at the last time seen")
+            self._problem("truncated_program", event, f"program run {run.program_idx} had no OFF; closed at the last record before this one")
+        # a run cut short ends at the last record before the one that cut it: a time of the operation
+        # log alone, not of how far the sensing log happened to be read (the motion in it ends at its
+        # own last sample, once its samples are in)
         self.out.program_runs.append(
             {"program_idx": run.program_idx, "program_id": pid, "boot_idx": run.boot_idx, "start_ms": run.start_ms,
-             "end_ms": max(self.last_seen() if truncated else at, run.start_ms), "truncated": truncated,
+             "end_ms": max(self.before_ms if truncated else at, run.start_ms), "truncated": truncated,
              "run_tag": run.run_tag or "", "pm_idx_count": len(run.pm_of_motion), "file": run.file, "offset": run.offset}
         )
         self.run = None
@@ -494,6 +498,7 @@ class DeviceIndexer:
             "has_sensing": self.has_sensing,
             "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
             "applied_ms": self.applied_ms,
+            "before_ms": self.before_ms,
             "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released), "late": self.join.late},
         }
         return state, held
@@ -513,6 +518,7 @@ class DeviceIndexer:
         record = state.get("held")
         self.held = (OpEvent(**record[0]), Action(**record[1]) if record[1] else None) if record else None
         self.applied_ms = state.get("applied_ms", self.last_ms)
+        self.before_ms = state.get("before_ms", self.applied_ms)
         j = state["join"]
         n = j["released"]
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
