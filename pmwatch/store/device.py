@@ -10,6 +10,7 @@ short (a torn write) falls back to the one before, and reading resumes from its 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import re
@@ -49,9 +50,25 @@ def _background() -> ThreadPoolExecutor:
     return _writer
 
 
+#: Longest directory name made for a device (file systems allow 255 bytes).
+MAX_DIR_NAME = 120
+
+
 def safe_name(device: str) -> str:
-    """A directory name for a device name (letters, digits, ``._-`` kept, the rest %-encoded)."""
-    return re.sub(r"[^A-Za-z0-9._-]", lambda m: f"%{ord(m.group()):02X}", device) or "%00"
+    """The directory name of a device: its name as data, never a path. Letters, digits and
+    ``._-`` are kept, everything else %-encoded (so that two names never share a directory), and
+    ``.`` and ``..`` encoded whole; an empty name is ``%``; a name longer than
+    :data:`MAX_DIR_NAME` keeps its start and ends in a hash of the whole. The name itself is kept
+    in the device's checkpoints."""
+    if device in (".", ".."):
+        return "%2E" * len(device)
+    encoded = re.sub(r"[^A-Za-z0-9._-]", lambda m: "".join(f"%{b:02X}" for b in m.group().encode("utf-8", "surrogatepass")), device)
+    if not encoded:
+        return "%"
+    if len(encoded) > MAX_DIR_NAME:
+        digest = hashlib.sha256(device.encode("utf-8", "surrogatepass")).hexdigest()[:16]
+        encoded = f"{encoded[: MAX_DIR_NAME - 18]}~{digest}"
+    return encoded
 
 
 class DeviceStore:
