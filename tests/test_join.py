@@ -4,11 +4,13 @@ the released samples it covers."""
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pmwatch.index.join import SampleJoin
+from pmwatch.index.join import SampleJoin, features
 from pmwatch.parse.sensing import Samples
 
 REORDER_MS = 30
@@ -43,3 +45,13 @@ def test_released_parts_are_the_samples_in_time_order_and_windows_take_what_they
     assert np.array_equal(out.t, t[order]) and np.array_equal(out.val, samples.val[order])
     assert np.array_equal(out.ch, samples.ch[order])
     assert join.held <= len(out)
+
+
+def test_a_value_beyond_float32_gives_a_finite_profile_and_no_warning():
+    """A damaged log can hold 1e308: the float32 profile clips it (numpy's overflow warning would
+    reach the user's terminal, and an inf profile every detector that reads it)."""
+    t = np.arange(100, dtype=np.int64)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        (f,) = features([(Samples(t, np.zeros(100, np.int32), np.full(100, 1e308)), 0, 100)])
+    assert np.isfinite(f.profile).all() and f.profile.dtype == np.float32

@@ -22,6 +22,7 @@ except ImportError:  # built without a C compiler: the numpy passes
     _features = None
 
 NEVER = np.iinfo(np.int64).min // 4
+_F32_MAX = float(np.finfo(np.float32).max)
 
 
 PROFILE_BINS = 32
@@ -82,7 +83,8 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     n_rough = np.maximum(count - 2, 0)
     with np.errstate(invalid="ignore", divide="ignore"):
         rough = np.where(n_rough > 0, s_rough / np.maximum(n_rough, 1), np.nan)
-        profile = (s_cell / n_cell).astype(np.float32)
+        # float32 like every profile; a damaged value beyond its range (1e308) is clipped, not inf
+        profile = np.clip(s_cell / n_cell, -_F32_MAX, _F32_MAX).astype(np.float32)
     out = []
     for i, (s, _, _) in enumerate(windows):
         present = np.flatnonzero(count[i])
