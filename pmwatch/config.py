@@ -61,7 +61,7 @@ RANGES: dict[str, Range] = {
     "ingest.reader_process_bytes": Range(0),
     "ingest.poll_interval_s": Range(0.01, 3600),
     "ingest.sensing_wait_s": Range(0, 86_400),
-    "ingest.max_time_jump_s": Range(1, above=False),
+    "ingest.max_time_jump_s": Range(1),
     "ingest.close_inactive_s": Range(1),
     "ingest.lock_wait_s": Range(0, 3600),
     "retention.raw_days": Range(0),
@@ -172,22 +172,27 @@ def _merge(base: dict[str, Any], over: dict[str, Any], sources: dict[str, str], 
             _merge(base[key], value, sources, origin, dotted + ".")
         else:
             if key in base and not isinstance(base[key], dict):
-                _check_type(dotted, base[key], value, origin)
+                check_type(dotted, base[key], value, origin)
             base[key] = value
             for flat_key in _flatten({key: value}, prefix).keys():
                 sources[flat_key] = origin
 
 
-def _check_type(dotted: str, default: Any, value: Any, origin: str) -> None:
+def check_type(dotted: str, default: Any, value: Any, origin: str) -> None:
+    """Raise ``PmwatchError`` naming the key when ``value`` is not of the kind ``default`` is (a
+    number for a number, a list for a list or tuple, …)."""
     if isinstance(default, bool) or isinstance(value, bool):
         ok = isinstance(default, bool) and isinstance(value, bool)
     elif isinstance(default, (int, float)):
         ok = isinstance(value, (int, float))
+    elif isinstance(default, (list, tuple)):
+        ok = isinstance(value, (list, tuple))
     else:
         ok = isinstance(value, type(default))
     if not ok:
         allowed = range_of(dotted)
-        kind = {"str": "a string", "bool": "true or false", "list": "a list", "int": "a number", "float": "a number"}.get(type(default).__name__, type(default).__name__)
+        kind = {"str": "a string", "bool": "true or false", "list": "a list", "tuple": "a list", "dict": "a table", "int": "a number",
+                "float": "a number"}.get(type(default).__name__, type(default).__name__)
         raise PmwatchError(f"{origin}: {dotted} must be {kind}" + (f" ({allowed})" if allowed else "") + f", got {value!r}")
 
 

@@ -9,8 +9,8 @@ from dataclasses import dataclass, field
 KINDS = {
     "skipped_record": "a record that is not well-formed XML (or too large) was skipped",
     "refused_file": "a file was refused (DTD or entity declarations, unsupported encoding)",
-    "unreadable_file": "a file could not be read (permissions, vanished)",
-    "bad_time": "a record without a readable DateTime or tick was skipped",
+    "unreadable_file": "a file could not be read (permissions, vanished) or is no XML log (UTF-16, binary, not XML)",
+    "bad_time": "a record without a readable time, or one outside 1970-2200, was skipped; or one stamped far ahead was taken at the next record's time",
     "bad_level": "a record with an unknown Level was skipped",
     "bad_identifier": "a record without a usable Identifier was skipped",
     "bad_number": "a sensing value that is not a number was left out (a gap)",
@@ -26,6 +26,8 @@ KINDS = {
     "non_monotonic_time": "a section boundary went back in time and was moved to the previous boundary",
     "late_sample": "a sensing value arrived later than the reorder window allows and was dropped",
     "duplicate_file": "a copy of a file already read was ignored",
+    "too_many_channels": "a sensing value of a channel past the device's 1,024 was dropped",
+    "sensing_after_operation": "a device's first sensing log came after executions were indexed without samples",
 }
 
 

@@ -6,7 +6,7 @@ import inspect
 from dataclasses import dataclass
 from typing import Any
 
-from pmwatch.config import Config, did_you_mean
+from pmwatch.config import Config, check_type, did_you_mean
 from pmwatch.detect.base import Detector, StreamDetector
 from pmwatch.detect.engine import dependency_order
 from pmwatch.errors import PmwatchError
@@ -25,35 +25,19 @@ class DetectorSet:
         return [d.name for d in self.pm] + [d.name for d in self.stream]
 
 
-def _check_types(cls: type, settings: dict[str, Any]) -> None:
-    """Each setting of the kind its constructor's default has (a number for a number, …), so that
-    a wrong value is one line naming the key, not an error deep in judging."""
-    defaults = {p.name: p.default for p in inspect.signature(cls.__init__).parameters.values()}
-    for key, value in settings.items():
-        default = defaults.get(key, inspect.Parameter.empty)
-        if default is inspect.Parameter.empty or default is None:
-            continue
-        if isinstance(default, bool):
-            ok, kind = isinstance(value, bool), "true or false"
-        elif isinstance(default, (int, float)):
-            ok, kind = isinstance(value, (int, float)) and not isinstance(value, bool), "a number"
-        elif isinstance(default, (list, tuple)):
-            ok, kind = isinstance(value, (list, tuple)), "a list"
-        elif isinstance(default, (str, dict)):
-            ok, kind = isinstance(value, type(default)), "a string" if isinstance(default, str) else "a table"
-        else:
-            continue
-        if not ok:
-            raise PmwatchError(f"detectors.{cls.name}.{key} must be {kind} (default {default!r}), got {value!r}")
-
-
-def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], threshold: float | None) -> Any:
+def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], threshold: float | None, sources: dict[str, str]) -> Any:
     params = cls.param_names()
     unknown = set(settings) - set(params)
     if unknown:
         name = sorted(unknown)[0]
         raise PmwatchError(f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})")
-    _check_types(cls, settings)
+    # each value of the kind of its constructor default: a wrong one is one line naming the key,
+    # not an error deep in judging
+    defaults = {p.name: p.default for p in inspect.signature(cls.__init__).parameters.values()}
+    for key, value in settings.items():
+        if defaults.get(key, inspect.Parameter.empty) not in (inspect.Parameter.empty, None):
+            dotted = f"detectors.{cls.name}.{key}"
+            check_type(dotted, defaults[key], value, sources.get(dotted, "the configuration"))
     kwargs = dict(settings)
     if "floors" in params and "floors" not in kwargs:
         kwargs["floors"] = dict(floors)
@@ -80,7 +64,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
     settings = config.data.get("detectors", {})
     for name in settings:
         if name not in classes:
-            where = config.sources.get(next((k for k in config.sources if k.startswith(f"detectors.{name}.")), ""), "the configuration")
+            where = next((src for key, src in config.sources.items() if key.startswith(f"detectors.{name}.")), "the configuration")
             raise PmwatchError(f"{where}: [detectors.{name}]: no detector of that name{did_you_mean(name, classes)}; "
                                f"the installed and enabled ones: {', '.join(sorted(classes))}")
     floors = config.data.get("floors", {})
@@ -93,7 +77,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
             who = f"detector {wanted_by!r} requires" if wanted_by else "no detector named"
             raise PmwatchError(f"{who} {name!r}" + ("" if wanted_by else f" (available: {', '.join(sorted(classes))})")
                                + (", which is not enabled" if wanted_by else ""))
-        made[name] = _instantiate(classes[name], dict(settings.get(name, {})), floors, threshold)
+        made[name] = _instantiate(classes[name], dict(settings.get(name, {})), floors, threshold, config.sources)
         for req in getattr(made[name], "requires", ()):
             make(req, name)
 
