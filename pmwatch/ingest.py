@@ -480,7 +480,7 @@ class DevicePipeline:
                 s.moved = False
                 header = s.header if s.committed > 0 else None
                 start = SensingFile(s.rel, self.device, header, s.committed, s.damaged, self._tick_of(s), self.max_record, tuple(self.channels.keys),
-                                    self.reorder_ms)
+                                    self.reorder_ms, self.indexer.max_jump_ms)
                 readers.open(s.key, self.device, start)
                 s.rewind()
             if self._refused_encoding(s):
@@ -545,8 +545,8 @@ class DevicePipeline:
         for p in parsed.problems:
             self.problems.add(p)
         self.records += parsed.records
-        self.samples_read += len(parsed.samples)
-        late = parsed.late + self.indexer.add_samples(parsed.samples)
+        self.samples_read += sum(len(p.samples) for p in parsed.pieces)
+        late = parsed.late + self.indexer.add_pieces(parsed.pieces)
         if late:
             self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
                                       f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)

@@ -102,6 +102,19 @@ def test_one_record_stamped_a_decade_ahead_is_counted_and_the_log_judged_as_clea
     assert _verdicts(doc) == _verdicts(clean)
 
 
+@pytest.mark.parametrize("old, new", [("1589", "1689"), ("1589", "1489")], ids=["years ahead", "years behind"])
+def test_one_sensing_frame_stamped_years_off_is_dropped_and_the_log_judged_as_clean(old, new, clean, tmp_path):
+    """The issue's case: one tick 1589… made 1689… made every later value late by years (553,482
+    dropped, 99 of 122 executions without samples, exit 0). Now that frame alone is dropped,
+    counted at its place, and every other value is read."""
+    logs, offset = _damaged(tmp_path, "SensingData.xml", f'<Frame tick="{old}', f'<Frame tick="{new}', 300_000)
+    doc, device = _one_bad_time(logs, tmp_path / "store")
+    assert any(m.startswith(f"SensingData.xml:{offset}: time ") and "the values before and after it" in m for m in device["messages"]), device["messages"]
+    assert "late_sample" not in device["problems"], device["messages"]
+    assert device["counts"] == clean["devices"][0]["counts"]
+    assert _verdicts(doc) == _verdicts(clean)
+
+
 def test_a_clock_set_forward_is_kept_not_counted(clean, tmp_path):
     """Every record from some point on five hours later (the clock moved, or the robot stood still):
     the next records confirm the new time, nothing is counted, every execution is indexed."""

@@ -16,10 +16,12 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from pmwatch.index.guard import TimeGuard
 from pmwatch.index.join import NEVER, Features, SampleJoin, coalesce, features
 from pmwatch.parse.operation import OpEvent
 from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
+from pmwatch.parse.sensing_reader import Piece
 from pmwatch.problems import Problem, ProblemLog
 
 
@@ -109,6 +111,7 @@ class DeviceIndexer:
         self.applied_ms = NEVER  # time of the latest record applied
         self.before_ms = NEVER  # time of the record applied before it: where a section it cuts short ends
         self.join = SampleJoin(reorder_ms)
+        self.guard = TimeGuard(self.join, max_jump_ms)
         #: Does the device write a sensing log? Without one, executions are final at their END.
         self.has_sensing = False
         #: hold ended executions for a sensing log that may still appear (a live mode's choice,
@@ -425,9 +428,16 @@ class DeviceIndexer:
         self.motion = None
 
     # --- sensing ---------------------------------------------------------------------------------
-    def add_samples(self, samples: Samples) -> int:
-        """Take newly read samples; return how many were too late (outside the reorder window)."""
-        return self.join.add(samples)
+    def add_pieces(self, pieces: list[Piece]) -> int:
+        """Take newly read sensing values, a chunk's pieces (see :mod:`pmwatch.index.guard`);
+        return how many were too late (outside the reorder window). A frame stamped far from the
+        values before and after it is dropped here, counted as ``bad_time``."""
+        late, dropped = self.guard.add(pieces)
+        for p, neighbour in dropped:
+            hours = (p.first_t - neighbour) / 3_600_000
+            self.problems.add(Problem("bad_time", p.file, p.offset, f"time {p.first_t} jumps {abs(hours):.1f} h {'ahead of' if hours > 0 else 'behind'} "
+                                                                    f"the values before and after it; its {len(p.samples)} values are dropped"))
+        return late
 
     @property
     def expects_sensing(self) -> bool:
@@ -440,6 +450,11 @@ class DeviceIndexer:
         ``sensing_ended`` says the device's sensing log has ended for now (its root element was
         closed), so every sample read so far may be released.
         """
+        if sensing_ended and self.guard.held is not None:
+            held = self.guard.held
+            late = self.guard.flush()
+            if late:
+                self.problems.add(Problem("late_sample", held.file, held.offset, f"{late} values arrived more than {self.join.reorder_ms} ms out of order and were dropped"), late)
         self.out.raw.extend(self.join.release(self.join.sense_wm if sensing_ended else None))
         # Once the sensing log has ended, no sample can still come for a closed execution.
         done = 0
@@ -482,7 +497,8 @@ class DeviceIndexer:
     # --- state --------------------------------------------------------------------------------
     def state(self) -> tuple[dict[str, Any], Samples]:
         """Everything needed to continue after a restart: JSON-able state and held samples."""
-        held = Samples.concat([*self.join.released, *self.join.pending])
+        guard, guarded = self.guard.state()
+        held = Samples.concat([*self.join.released, *self.join.pending, guarded])
         state = {
             "counters": self.counters,
             "program_ids": [[k[0], k[1], v] for k, v in self.program_ids.items()],
@@ -499,7 +515,8 @@ class DeviceIndexer:
             "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
             "applied_ms": self.applied_ms,
             "before_ms": self.before_ms,
-            "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released), "late": self.join.late},
+            "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released),
+                     "pending": sum(len(p) for p in self.join.pending), "late": self.join.late, "guard": guard},
         }
         return state, held
 
@@ -522,8 +539,10 @@ class DeviceIndexer:
         j = state["join"]
         n = j["released"]
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
+        m = n + j.get("pending", len(held) - n)
         self.join.released = coalesce([held.take(slice(0, n))])
-        self.join.pending = coalesce([held.take(slice(n, None))])
+        self.join.pending = coalesce([held.take(slice(n, m))])
+        self.guard.restore(j.get("guard"), held.take(slice(m, None)))
 
 
 def _event_state(e: OpEvent) -> dict[str, Any]:

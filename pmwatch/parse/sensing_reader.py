@@ -8,6 +8,7 @@ bytes with a :class:`Parsed`, all plain picklable data.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
 
@@ -35,6 +36,22 @@ class SensingFile:
     max_record: int
     channels: tuple[tuple[int, str], ...]
     reorder_ms: int = 30  # the device's reorder window (ingest.reorder_window_ms)
+    max_jump_ms: int = 3_600_000  # a step of time that splits a chunk into pieces (ingest.max_time_jump_s)
+
+
+@dataclass(frozen=True, slots=True)
+class Piece:
+    """Consecutive values of one chunk, in file order between two steps of time larger than
+    ``max_jump_ms`` (a chunk without such a step is one piece). Whether a step is a clock that
+    moved or one frame stamped wrong is for the join to say (:class:`pmwatch.index.guard.TimeGuard`):
+    it needs the values before and after the piece, which may lie in other chunks."""
+
+    samples: Samples  # in time order; those late against the values before them in the piece dropped
+    first_t: int  # time of the piece's first value in file order
+    last_t: int  # and of its last
+    single: bool  # all its values of one time: one frame, or the records of one tick
+    file: str
+    offset: int  # file offset of the piece's first record (the chunk's last, if not found)
 
 
 @dataclass(slots=True)
@@ -44,7 +61,7 @@ class Parsed:
 
     size: int  # bytes of the chunk
     end: int  # file offset just past it
-    samples: Samples
+    pieces: list[Piece]
     problems: list[Problem]
     records: int
     last_start: int  # file offset of the last record read (-1: none)
@@ -53,7 +70,12 @@ class Parsed:
     finished: bool
     new_channels: list[tuple[int, str]] = field(default_factory=list)
     refused: str = ""  # why the file is refused (a DTD); nothing more is read from it
-    late: int = 0  # values dropped as more than the reorder window older than one before them in the chunk
+    late: int = 0  # values dropped as more than the reorder window older than one before them in their piece
+
+    @property
+    def samples(self) -> Samples:
+        """All the chunk's values kept, piece after piece."""
+        return Samples.concat([p.samples for p in self.pieces])
 
 
 class SensingReader:
@@ -71,7 +93,7 @@ class SensingReader:
                                    max_record_bytes=start.max_record, damaged=start.damaged, bulk=bulk)
         self.decoder = SensingDecoder(start.rel, start.device, start.tick_ms, self.channels)
         self.rel = start.rel
-        self.reorder_ms = start.reorder_ms
+        self.reorder_ms, self.max_jump_ms, self.tick_ms = start.reorder_ms, start.max_jump_ms, start.tick_ms
         self.refused = ""
 
     def close(self) -> None:
@@ -88,20 +110,49 @@ class SensingReader:
             except HostileDocument as exc:
                 self.refused = str(exc)
         if self.refused:
-            return Parsed(len(data), stream.received, Samples.empty(), [], 0, -1, stream.committed, stream.broken, stream.finished,
+            return Parsed(len(data), stream.received, [], [], 0, -1, stream.committed, stream.broken, stream.finished,
                           refused=self.refused)
         problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
-        # late against the values before them in the file: those of this chunk here, in file order
-        # (the join checks against the chunks before), so that no chunking keeps what another drops
-        late = late_in_order(samples.t, self.reorder_ms)
-        if late.any():
-            samples = samples.take(~late)
-        samples = samples.in_time_order()  # here, in the reading process, rather than at the join
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
-        return Parsed(len(data), stream.received, samples, problems + found, record_count(items), last_start, stream.committed, stream.broken,
-                      stream.finished, self.channels.keys[known:], late=int(late.sum()))
+        start = stream.received - len(data)
+        pieces, late = cut(samples, self.reorder_ms, self.max_jump_ms, self.rel, lambda t_ms: self._record_of(t_ms, data, start, last_start))
+        return Parsed(len(data), stream.received, pieces, problems + found, record_count(items), last_start, stream.committed, stream.broken,
+                      stream.finished, self.channels.keys[known:], late=late)
+
+    def _record_of(self, t_ms: int, data: bytes, start: int, fallback: int) -> int:
+        """File offset of the first record of the chunk ``data`` (which begins at ``start``)
+        stamped ``t_ms``: where a problem with a piece is told; ``fallback`` if not found."""
+        at = data.find(str(t_ms // self.tick_ms).encode())
+        if at < 0:
+            return fallback
+        tag = max(data.rfind(b"<" + tag.encode(), 0, at) for tag in RECORD_TAGS)
+        return start + tag if tag >= 0 else fallback
+
+
+def cut(samples: Samples, reorder_ms: int, max_jump_ms: int, file: str, record_of: Callable[[int], int]) -> tuple[list[Piece], int]:
+    """A chunk's values (in file order) as pieces, cut at each step of time over ``max_jump_ms``;
+    in each piece, those more than ``reorder_ms`` older than a value before them in it dropped
+    (the join checks each piece against the pieces and chunks before it, so that no chunking keeps
+    what another drops), the rest sorted here, in the reading process, rather than at the join.
+    ``record_of(t)`` is the file offset of the record of a piece's first time ``t``. Returns the
+    pieces and the number of values dropped."""
+    t = samples.t
+    if not len(t):
+        return [], 0
+    bounds = [0, *(np.flatnonzero(np.abs(np.diff(t)) > max_jump_ms) + 1).tolist(), len(t)]
+    pieces, dropped = [], 0
+    for lo, hi in zip(bounds, bounds[1:]):
+        part = samples.take(slice(lo, hi)) if hi - lo < len(t) else samples
+        late = late_in_order(part.t, reorder_ms)
+        if late.any():
+            part = part.take(~late)
+            dropped += int(late.sum())
+        times = t[lo:hi]
+        single = bool(times.min() == times.max())
+        pieces.append(Piece(part.in_time_order(), int(times[0]), int(times[-1]), single, file, record_of(int(times[0]))))
+    return pieces, dropped
 
 
 def late_in_order(t: np.ndarray, reorder_ms: int) -> np.ndarray:
