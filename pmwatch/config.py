@@ -74,13 +74,9 @@ RANGES: dict[str, Range] = {
     "alerts.critical_relative_residual": Range(0),
     "progress.after_s": Range(0, 3600),
 }
-# Ranges of detector parameters and floors, by the last part of their key (any detector, any parameter).
-PARAMETER_RANGES: dict[str, dict[str, Range]] = {
-    "detectors": {"threshold": Range(0, above=True), "z_threshold": Range(0, above=True), "variance_top": Range(0, 1, above=True),
-                  "min_groups": Range(1), "window_ticks": Range(1), "min_run": Range(1), "min_history": Range(1),
-                  "min_spread": Range(0), "rough_factor": Range(1)},
-    "floors": {"*": Range(0, above=True)},
-}
+# Ranges of the values of a table, whatever their keys (a detector's parameters are checked by its
+# constructor: pmwatch.detect.check_number).
+TABLE_RANGES: dict[str, Range] = {"floors": Range(0, above=True)}
 # Tables whose keys are free (names chosen by the user or by plugins).
 OPEN_TABLES = ("devices", "styles", "detectors", "floors")
 
@@ -201,10 +197,7 @@ def range_of(key: str) -> Range | None:
     if key in RANGES:
         return RANGES[key]
     table, _, rest = key.partition(".")
-    by_name = PARAMETER_RANGES.get(table)
-    if by_name is None or not rest:
-        return None
-    return by_name.get(rest.rpartition(".")[2], by_name.get("*"))
+    return TABLE_RANGES.get(table) if rest else None
 
 
 def validate(config: Config) -> None:

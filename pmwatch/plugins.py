@@ -86,13 +86,28 @@ def detector_classes(pm: pluggy.PluginManager) -> dict[str, type]:
 
 
 def config_defaults(pm: pluggy.PluginManager) -> list[tuple[str, dict[str, dict[str, Any]]]]:
-    """(plugin name, defaults) of every plugin that adds configuration defaults."""
+    """(plugin name, defaults) of every plugin that adds configuration defaults: those its
+    ``pmwatch_config_defaults`` returns, then its detectors' parameters as their constructors set
+    them (``detectors.<name>``; a parameter without a default, or defaulting to None, has none)."""
     out = []
     for impl in pm.hook.pmwatch_config_defaults.get_hookimpls():
         result = impl.function()
         if result:
             out.append((pm.get_name(impl.plugin) or "?", result))
+    for impl in pm.hook.pmwatch_register_detectors.get_hookimpls():
+        detectors = {cls.name: _toml(cls.defaults()) for cls in impl.function() or [] if isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector))}
+        if detectors:
+            out.append((pm.get_name(impl.plugin) or "?", {"detectors": detectors}))
     return out
+
+
+def _toml(value: Any) -> Any:
+    """``value`` as the configuration holds it: tuples as lists, None left out."""
+    if isinstance(value, dict):
+        return {k: _toml(v) for k, v in value.items() if v is not None}
+    if isinstance(value, (list, tuple)):
+        return [_toml(v) for v in value]
+    return value
 
 
 def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pyarrow.compute as pc
 
+from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.ingest import DevicePipeline, Ingest
 from pmwatch.store.schema import table_rows
 from pmwatch.traceback import reasons, settled_anomalies_of, trace
@@ -84,6 +85,9 @@ class Snapshot:
     devices: tuple[DeviceView, ...]
     threshold: float | None
     detectors: tuple[str, ...]
+    headline: tuple[str, ...]  # whose anomalies are shown (pmwatch.detect.roles)
+    baseline: tuple[str, ...]  # whose are shown on request
+    labels: dict[str, str]  # each detector's short name
     rate_per_s: float  # sensing values read per second, recently
     backlog_bytes: int
     read_bytes: int
@@ -91,11 +95,6 @@ class Snapshot:
     taken: float = field(default_factory=time.time)
 
 
-def _threshold(ingest: Ingest) -> float | None:
-    for d in (ingest.detectors.pm if ingest.detectors else []):
-        if d.name == "pm_method":
-            return float(d.threshold)
-    return None
 
 
 def _now(p: DevicePipeline) -> tuple[int | None, str | None, str | None]:
@@ -115,7 +114,8 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
     anomalies: list[AnomalyRow] = []
     anomalous_pmis = 0
     if engine is not None:
-        variance = engine.results.get("variance_filter", {})
+        filters = of_role(engine.detectors, "filter")
+        variance = engine.results.get(filters[0], {}) if filters else {}
         pm_rows.extend(_settled_pm_rows(engine))
         for g in sorted(engine.groups):
             row = engine.pm_rows.get(g)
@@ -130,30 +130,10 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
             else:
                 sigma, candidate = (), ()
             pm_rows.append(PMRow(g, row["pm_id"], program, version, row["program_idx"], motion, command, len(engine.groups[g]), sigma, candidate))
-        main = "verdict" if "verdict" in engine.results else "pm_method"
-        settled, anomalous_pmis = _settled_anomalies(p, main)
-        anomalies.extend(settled)
-        for g, verdict in engine.results.get(main, {}).items():
-            if not verdict.anomalous.any():
-                continue
-            group = engine.group(g)
-            ctx = group.context
-            anomalous_pmis += int(verdict.pmi_anomalous().sum())
-            if verdict.per_channel:
-                relative = verdict.details.get("relative_residual")
-                for i, c in np.argwhere(verdict.anomalous):
-                    joint, parameter = engine.channels[c]
-                    anomalies.append(AnomalyRow(main, int(group.start_ms[i]), int(group.pmi_idx[i]), joint, parameter,
-                                                float(relative[i, c]) if relative is not None else None, float(verdict.score[i, c]),
-                                                ctx.program, ctx.motion, ctx.command, ctx.boot_idx, ctx.program_idx))
-                continue
-            for i in np.flatnonzero(verdict.anomalous):
-                pmi = int(group.pmi_idx[i])
-                why = reasons(engine, g, pmi)
-                top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
-                anomalies.append(AnomalyRow(main, int(group.start_ms[i]), pmi, top.get("joint"), top.get("parameter"),
-                                            top.get("relative_residual"), float(verdict.score[i]), ctx.program, ctx.motion, ctx.command,
-                                            ctx.boot_idx, ctx.program_idx, tuple(r["detector"] for r in why)))
+        for main in headline(engine.detectors):
+            found, flagged = _anomalies_of(p, main)
+            anomalies.extend(found)
+            anomalous_pmis += flagged
         for i in engine.intervals.rows(max(0, len(engine.intervals) - MAX_ANOMALY_ROWS)):
             anomalies.append(AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None))
     anomalies.sort(key=lambda a: (a.t_ms, a.pmi_idx or 0), reverse=True)
@@ -162,6 +142,35 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
     return DeviceView(p.device, p.style, p.indexer.counts(), channels, boot, program, motion, tuple(pm_rows),
                       tuple(anomalies[:MAX_ANOMALY_ROWS]), anomalous_pmis, dict(p.problems.counts),
                       tuple(str(m) for m in p.problems.messages[-50:]), backlog, p.indexer.join.sense_wm)
+
+
+def _anomalies_of(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
+    """The anomalies of detector ``main`` as rows, settled and live, and how many executions it flags."""
+    engine = p.engine
+    assert engine is not None
+    anomalies, anomalous_pmis = _settled_anomalies(p, main)
+    for g, verdict in engine.results.get(main, {}).items():
+        if not verdict.anomalous.any():
+            continue
+        group = engine.group(g)
+        ctx = group.context
+        anomalous_pmis += int(verdict.pmi_anomalous().sum())
+        if verdict.per_channel:
+            relative = verdict.details.get("relative_residual")
+            for i, c in np.argwhere(verdict.anomalous):
+                joint, parameter = engine.channels[c]
+                anomalies.append(AnomalyRow(main, int(group.start_ms[i]), int(group.pmi_idx[i]), joint, parameter,
+                                            float(relative[i, c]) if relative is not None else None, float(verdict.score[i, c]),
+                                            ctx.program, ctx.motion, ctx.command, ctx.boot_idx, ctx.program_idx))
+            continue
+        for i in np.flatnonzero(verdict.anomalous):
+            pmi = int(group.pmi_idx[i])
+            why = reasons(engine, g, pmi)
+            top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
+            anomalies.append(AnomalyRow(main, int(group.start_ms[i]), pmi, top.get("joint"), top.get("parameter"),
+                                        top.get("relative_residual"), float(verdict.score[i]), ctx.program, ctx.motion, ctx.command,
+                                        ctx.boot_idx, ctx.program_idx, tuple(r["detector"] for r in why)))
+    return anomalies, anomalous_pmis
 
 
 def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
@@ -241,8 +250,9 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
     """A snapshot of every device of ``ingest`` (call from the pipeline thread)."""
     views = tuple(device_view(ingest.pipelines[name], ingest) for name in sorted(ingest.pipelines))
     rate = meter.update(sum(p.samples_read for p in ingest.pipelines.values()))
-    return Snapshot(views, _threshold(ingest), tuple(ingest.detectors.names if ingest.detectors else ()), rate,
-                    sum(v.backlog_bytes for v in views), sum(p.read_bytes for p in ingest.pipelines.values()), paused)
+    every = [*ingest.detectors.pm, *ingest.detectors.stream] if ingest.detectors else []
+    return Snapshot(views, relative_threshold(every), tuple(d.name for d in every), tuple(headline(every)), tuple(of_role(every, "baseline")),
+                    {d.name: d.short_name() for d in every}, rate, sum(v.backlog_bytes for v in views), sum(p.read_bytes for p in ingest.pipelines.values()), paused)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.roles import of_role
 from pmwatch.parse.operation import LEVEL_NAMES
 from pmwatch.store.schema import rows_to_table, table_rows
 from pmwatch.timebase import iso_utc, iso_utc_many
@@ -118,14 +119,16 @@ def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None, detec
     return rows
 
 
-def variance_rows(engine: DetectionEngine, detector: str = "variance_filter", groups: list[int] | None = None) -> list[dict[str, Any]]:
-    """Per PM_idx and channel: σ of the residuals and whether it is a candidate (settled PM_idx
-    first; only ``groups`` if given)."""
-    results = engine.results.get(detector, {})
-    rows = engine.settled["variance"].rows() if groups is None and detector == "variance_filter" else []
+def variance_rows(engine: DetectionEngine, groups: list[int] | None = None) -> list[dict[str, Any]]:
+    """Per PM_idx and channel: σ of the residuals and whether it is a candidate, as the run's
+    filter (``role = "filter"``, the paper's variance filter) says (settled PM_idx first; only
+    ``groups`` if given)."""
+    filters = of_role(engine.detectors, "filter")
+    results = engine.results.get(filters[0], {}) if filters else {}
+    rows = engine.settled["variance"].rows() if groups is None else []
     wanted = None if groups is None else set(groups)
     for g, verdict in sorted(results.items()):
-        if len(verdict.score) == 0 or (wanted is not None and g not in wanted):
+        if len(verdict.score) == 0 or "sigma" not in verdict.details or (wanted is not None and g not in wanted):
             continue
         ctx = engine.context(g)
         sigma, candidate = verdict.details["sigma"][0].tolist(), verdict.anomalous[0].tolist()  # Python numbers: a row is made at a time
@@ -171,16 +174,15 @@ def _event_record(e: dict[str, Any], time: str) -> dict[str, Any]:
 
 def default_detectors(engine: DetectionEngine) -> set[str] | None:
     """Whose anomalies are reported by default: the combined verdict's when it runs, else all."""
-    return {"verdict"} if "verdict" in engine.results else None
+    return set(of_role(engine.detectors, "verdict")) or None
 
 
 def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str, Any]]:
     """The components behind a combined verdict for one execution: each anomalous detector with
     its score over its cut and, for a per-channel one, its strongest channel and its figures."""
     i = int(np.flatnonzero(engine.outline(pm_idx)[0] == pmi_idx)[0])
-    verdict = engine.results.get("verdict", {}).get(pm_idx)
-    names = [n for n in engine.results if n != "verdict"] if verdict is None else [
-        d.requires for d in engine.detectors if d.name == "verdict"][0]
+    combined = [d for d in engine.detectors if d.role == "verdict" and pm_idx in engine.results[d.name]]
+    names = list(combined[0].requires) if combined else [d.name for d in engine.detectors if d.role != "verdict"]
     out = []
     for name in names:
         v = engine.results[name].get(pm_idx)
@@ -255,7 +257,8 @@ def _intervals(engine: DetectionEngine, detectors: set[str] | None) -> list[dict
 
 def _why(engine: DetectionEngine, row: dict[str, Any]) -> list[dict[str, Any]] | None:
     """The reasons behind a whole-execution combined verdict's anomaly row (None for others)."""
-    return reasons(engine, row["pm_idx"], row["pmi_idx"]) if row["joint"] is None and row["detector"] == "verdict" else None
+    combined = row["joint"] is None and row["detector"] in of_role(engine.detectors, "verdict")
+    return reasons(engine, row["pm_idx"], row["pmi_idx"]) if combined else None
 
 
 def score_records(engine: DetectionEngine) -> list[dict[str, Any]]:
@@ -276,14 +279,17 @@ def trace(engine: DetectionEngine, pmi_idx: int, before_ms: int, after_ms: int) 
     i = int(np.flatnonzero(group.pmi_idx == pmi_idx)[0])
     ctx = group.context
     channels = []
+    filters = set(of_role(engine.detectors, "filter"))
     for c, (joint, parameter) in enumerate(group.channels):
         if np.isnan(group.mean[i, c]):
             continue
-        entry: dict[str, Any] = {"joint": joint, "parameter": parameter, "e_pmi": _num(group.mean[i, c]), "samples": int(group.count[i, c])}
+        entry: dict[str, Any] = {"joint": joint, "parameter": parameter, "e_pmi": _num(group.mean[i, c]), "samples": int(group.count[i, c]),
+                                 "flagged": False}
         for name, verdict in group.results.items():
             if not verdict.per_channel:
                 continue
             entry[name] = {"score": _num(verdict.score[i, c]), "anomalous": bool(verdict.anomalous[i, c])}
+            entry["flagged"] |= name not in filters and entry[name]["anomalous"]  # a filter's candidate is not an anomaly
             for k in _DETAIL_FIELDS:
                 if k in verdict.details and k not in entry:
                     v = _num(verdict.details[k][i, c])

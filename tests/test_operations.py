@@ -347,7 +347,7 @@ def test_a_threshold_per_parameter(growing, tmp_path):
     assert loose == {a for a in default if a[2] != "current"}
     loose_current.write_text("[detectors.pm_method.thresholds]\ncurrent = -1\n")
     bad = _pmwatch(logs, "--once", "--store", store, "--config", loose_current)
-    assert bad.returncode == 3 and "detectors.pm_method: thresholds.current must be a number greater than 0" in bad.stderr
+    assert bad.returncode == 3 and "detectors.pm_method.thresholds.current must be a number greater than 0, got -1" in bad.stderr
 
 
 def test_one_pmwatch_at_a_time_per_store(growing, tmp_path):

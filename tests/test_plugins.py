@@ -1,55 +1,29 @@
-"""Plugins: the hooks, third-party detectors through entry points, and one conformance suite that
-every registered detector (shipped or third-party) must pass."""
+"""Plugins: the hooks, third-party detectors through entry points, and the conformance checks
+(pmwatch.testing) that every registered detector, shipped or third-party, must pass."""
 
 from __future__ import annotations
 
 import inspect
 import json
 import os
+import re
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from pmwatch import hookspecs
-from pmwatch.detect.base import Detector, Population, StreamDetector, Verdicts
-from pmwatch.detect.engine import dependency_order
+from pmwatch.detect import Detector, StreamDetector, Verdicts
 from pmwatch.plugins import DEFAULT_PLUGINS, detector_classes, plugin_manager
+from pmwatch.testing import check_detector, make_group
 
-THIRD_PARTY = textwrap.dedent('''
-    """A third-party detector written only against pmwatch's public plugin API."""
-    import numpy as np
-    import pmwatch
-    from pmwatch.detect import Detector, Verdicts
+DOCS = Path(__file__).parents[1] / "docs" / "plugins.md"
+#: docs/plugins.md's example: a third-party detector written only against the public plugin API,
+#: and its tests (so the example a plugin author copies is one that works)
+THIRD_PARTY, THIRD_PARTY_TESTS = re.findall(r"```python\n(.*?)```", DOCS.read_text().split("## Writing a detector", 1)[1], re.S)[:2]
 
-    class LongestRun(Detector):
-        """Flags an execution much longer than the longest other one of its PM_idx."""
-        name = "longest_run"
-        description = "duration against the other executions of the PM_idx"
-        version = "0.3"
-
-        def __init__(self, factor: float = 1.5):
-            self.factor = factor
-
-        def judge(self, group, population):
-            d = group.duration_ms.astype(float)
-            others = np.array([np.delete(d, i).max() if len(d) > 1 else np.nan for i in range(len(d))])
-            score = d / others
-            return Verdicts(score, np.nan_to_num(score) > self.factor)
-
-    @pmwatch.hookimpl
-    def pmwatch_register_detectors():
-        return [LongestRun]
-
-    @pmwatch.hookimpl
-    def pmwatch_config_defaults():
-        return {"detectors": {"longest_run": {"factor": 1.5}}}
-''')
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +58,7 @@ def test_every_hook_is_documented_and_named_for_pmwatch():
     assert {f.__name__ for f in specs} == {"pmwatch_register_detectors", "pmwatch_config_defaults"}
     for f in specs:
         assert f.__name__.startswith("pmwatch_") and len((f.__doc__ or "").strip()) > 40
-    docs = (Path(__file__).parents[1] / "docs" / "plugins.md").read_text()
+    docs = DOCS.read_text()
     for f in specs:
         assert f.__name__ in docs
 
@@ -111,110 +85,108 @@ def test_third_party_plugin_through_entry_points(third_party, simulated, tmp_pat
     assert "longest_run" not in {p["name"] for p in json.loads(blocked.stdout)["plugins"]}
 
 
-# --- conformance suite --------------------------------------------------------------------------
+# --- conformance: every registered detector, and what the checks refuse --------------------------
 
 def _all_classes() -> list[type]:
-    sys.path.insert(0, str(Path(__file__).parent))
     namespace: dict = {}
     exec(compile(THIRD_PARTY, "longest_run_plugin", "exec"), namespace)
     return sorted({*detector_classes(plugin_manager(autoload=False)).values(), namespace["LongestRun"]}, key=lambda c: c.name)
 
 
-CLASSES = _all_classes()
+def test_the_documented_example_and_its_tests_pass():
+    namespace: dict = {}
+    exec(compile(THIRD_PARTY + THIRD_PARTY_TESTS, "docs/plugins.md", "exec"), namespace)
+    tests = [f for name, f in namespace.items() if name.startswith("test_")]
+    assert len(tests) == 2
+    for test in tests:
+        test()
 
 
-CHANNELS = [(1, "angle"), (2, "current"), (0, "z")]
-#: What a PM_idx can hold: regular data, and the edges real robots reach (a robot whose sensing
-#: logger is off has no channels; a sensor dropout leaves executions without samples).
-SHAPES = ["regular", "no channels", "no samples", "a channel all NaN"]
-TIMED = {"duration_residual", "verdict"}  # judge an execution's duration too, which needs no sample
+@pytest.mark.parametrize("cls", _all_classes(), ids=lambda c: c.name)
+def test_every_detector_passes_the_conformance_checks(cls):
+    check_detector(cls)
 
 
-def _group(rng: np.random.Generator, n: int, shape: str = "regular"):
-    from pmwatch.detect.group import Context, PMGroup
+class _Flagger(Detector):
+    """Flags every execution."""
 
-    channels = [] if shape == "no channels" else CHANNELS
-    c = len(channels)
-    mean = rng.normal(1.0, 0.1, (n, c))
-    mean[rng.random((n, c)) < 0.05] = np.nan
-    count = np.full((n, c), 40.0)
-    if shape == "no samples":
-        mean[:], count[:] = np.nan, 0
-    elif shape == "a channel all NaN":
-        mean[:, 1], count[:, 1] = np.nan, 0
-    dur = rng.integers(400, 600, n)
-    ctx = Context("1", 1, 1, 1, 1, 1, 1, "P", "1", "Motion1", "movePose(1)")
-    start = np.arange(n) * 1000
-    return PMGroup(ctx, channels, np.arange(1, n + 1), np.arange(1, n + 1), start, start + dur, dur, rng.integers(0, 2, n) * (rng.random(n) < 0.2),
-                   np.zeros(n, np.int64), np.zeros(n, bool), mean, mean * 0.1, count, mean - 0.1, mean + 0.1)
+    name = "flagger"
+
+    def __init__(self, level: float = 1.0) -> None:
+        self.level = level
+
+    def judge(self, group, population):
+        return Verdicts(np.full(len(group), self.level), np.ones(len(group), bool))
 
 
-@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.name)
-def test_conformance_parameters(cls):
-    d = cls()
-    assert cls.name and cls.name.isidentifier() and (cls.description or cls.__doc__)
-    params = d.params()
-    assert set(params) == set(cls.param_names())
-    assert d.clone() == d and d.clone() is not d and repr(d).startswith(cls.__name__ + "(")
-    for key, value in params.items():
-        assert getattr(d, key) == value
+class _Renamed(_Flagger):
+    """Keeps its parameter under another name."""
+
+    name = "renamed"
+
+    def __init__(self, level: float = 1.0) -> None:
+        self.height = level
 
 
-@pytest.mark.parametrize("cls", [c for c in CLASSES if issubclass(c, Detector)], ids=lambda c: c.name)
-@pytest.mark.parametrize("n", [1, 2, 7])
-@pytest.mark.parametrize("shape", SHAPES)
-def test_conformance_pm_detector_verdicts(cls, n, shape):
-    rng = np.random.default_rng(n)
-    channels = [] if shape == "no channels" else CHANNELS
-    required = {c.name: c for c in CLASSES if issubclass(c, Detector)}
-    chain = dependency_order([required[name]() for name in _closure(cls, required)])
-    groups = [_group(rng, n, shape) for _ in range(5)]
-    copies = [g.mean.copy() for g in groups]
-    verdicts: dict[str, list[Verdicts]] = {}
-    for det in chain:
-        population = None
-        for i, g in enumerate(groups):
-            g.results = {r: verdicts[r][i] for r in det.requires}
-        if det.population:
-            population = Population(np.array([det.measure(g) for g in groups]))
-        verdicts[det.name] = [det.judge(g, population) for g in groups]
-    for v in verdicts[cls.name]:
-        assert v.score.shape in ((n,), (n, len(channels)))
-        if shape in ("no channels", "no samples"):  # nothing measured: nothing can be anomalous but the time
-            assert not v.pmi_anomalous().any() or cls.name in TIMED
-        assert v.anomalous.shape == v.score.shape and v.anomalous.dtype == bool
-        assert not np.isinf(v.score).any() or cls.population
-        for key, arr in v.details.items():
-            assert arr.shape[0] == n, key
-        assert v.pmi_score().shape == (n,) and v.pmi_anomalous().shape == (n,)
-    again = [cls().judge(g, None if not cls.population else Population(np.array([cls().measure(x) for x in groups]))) for g in groups]
-    for a, b in zip(verdicts[cls.name], again):
-        assert np.array_equal(a.score, b.score, equal_nan=True) and np.array_equal(a.anomalous, b.anomalous)
-    for g, before in zip(groups, copies):
-        assert np.array_equal(g.mean, before, equal_nan=True)  # detectors do not change their input
+class _Meddler(_Flagger):
+    """Changes the group it judges."""
+
+    name = "meddler"
+
+    def judge(self, group, population):
+        group.mean += 1
+        return Verdicts(np.zeros(len(group)), np.zeros(len(group), bool))
 
 
-def _closure(cls, classes) -> list[str]:
-    out = []
-    for req in cls().requires:  # an instance's: they may depend on its parameters
-        out += [name for name in _closure(classes[req], classes) if name not in out]
-    return out + [cls.name]
+class _WrongShape(_Flagger):
+    """Returns one score too many."""
+
+    name = "wrong_shape"
+
+    def judge(self, group, population):
+        return Verdicts(np.zeros(len(group) + 1), np.zeros(len(group) + 1, bool))
 
 
-STREAMS = [c for c in CLASSES if issubclass(c, StreamDetector)]
+class _Unsaved(StreamDetector):
+    """Keeps a state the checkpoint cannot hold."""
+
+    name = "unsaved"
+
+    def feed(self, t, v, state, joint, parameter):
+        state["seen"] = {len(t)}
+        return []
 
 
-@pytest.mark.parametrize("cls", STREAMS, ids=lambda c: c.name)
-@settings(max_examples=40, deadline=None)
-@given(cuts=st.lists(st.integers(min_value=1, max_value=399), max_size=8), seed=st.integers(0, 1000))
-def test_conformance_stream_detector_chunking(cls, cuts, seed):
-    rng = np.random.default_rng(seed)
-    t = np.cumsum(rng.integers(8, 13, 400)).astype(np.int64)
-    v = np.repeat(rng.normal(1.0, 0.4, 40), 10) + rng.normal(0, 0.01, 400)
-    whole = cls().feed(t, v, {"tick_ms": 10}, 2, "current")
-    det, state, parts = cls(), {"tick_ms": 10}, []
-    bounds = [0, *sorted(set(cuts)), 400]
-    for lo, hi in zip(bounds, bounds[1:]):
-        parts += det.feed(t[lo:hi], v[lo:hi], state, 2, "current")
-        json.dumps(state)  # the engine saves this state in the checkpoint
-    assert parts == whole
+@pytest.mark.parametrize("cls, complaint", [(_Flagger, "anomalous with nothing measured"), (_Renamed, "not kept under its name"),
+                                            (_Meddler, "changed its input"), (_WrongShape, "score shape"), (_Unsaved, "JSON-able")],
+                         ids=lambda x: x.name if isinstance(x, type) else "")
+def test_the_conformance_checks_name_what_a_detector_does_wrong(cls, complaint):
+    with pytest.raises(AssertionError, match=complaint):
+        check_detector(cls)
+
+
+def test_a_group_made_by_hand_is_what_a_detector_sees():
+    g = make_group([[1.0, np.nan], [1.2, 0.5]], duration_ms=[900, 1100], n_warn=[0, 1])
+    assert g.channels == [(1, "angle"), (2, "current")] and len(g) == 2
+    assert g.count.tolist() == [[40.0, 0.0], [40.0, 40.0]] and g.info_only.tolist() == [True, False]
+    assert (g.end_ms - g.start_ms).tolist() == [900, 1100] and g.start_ms[1] > g.end_ms[0]
+
+
+def test_detector_defaults_are_the_constructors_and_configurable():
+    """A detector states its defaults once, in ``__init__``: the configuration shows them and a bad
+    value in the file is one line naming the key and the file."""
+    pm = plugin_manager(autoload=False)
+    for cls in detector_classes(pm).values():
+        assert "pmwatch_config_defaults" not in vars(sys.modules[cls.__module__])
+    shown = _pmwatch(["config", "--show"]).stdout
+    assert "detectors.spread_residual.min_spread = 0.1" in shown and "detectors.verdict.components = [" in shown
+
+
+@pytest.mark.parametrize("setting, message", [("threshold = nan", "a finite number"), ("min_run = 0", "min_run must be an integer at least 1"),
+                                              ("min_run = 2.5", "min_run must be an integer at least 1")])
+def test_a_bad_detector_parameter_is_one_line_naming_it(setting, message, tmp_path):
+    config = tmp_path / "c.toml"
+    config.write_text(f"[detectors.spread_residual]\n{setting}\n")
+    run = _pmwatch(["config", "--show", "--config", str(config)])
+    assert run.returncode == 3 and len(run.stderr.strip().splitlines()) == 1, run.stderr
+    assert message in run.stderr and str(config) in run.stderr

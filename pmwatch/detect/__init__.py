@@ -1,6 +1,44 @@
-"""Detection: the detector contract, PM groups, and the engine that runs detectors."""
+"""Detection: the detector contract, PM groups, the helpers detectors share, and the engine.
 
-from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, floor_vector
-from pmwatch.detect.group import Context, PMGroup
+The plugin API: a third-party detector imports what it needs from here (and ``pmwatch.hookimpl``),
+and tests itself with :func:`pmwatch.testing.check_detector`.
+"""
 
-__all__ = ["Context", "Detector", "Interval", "PMGroup", "Population", "StreamDetector", "Verdicts", "floor_vector"]
+from pmwatch.detect.base import (
+    MAD_TO_SIGMA,
+    Detector,
+    Interval,
+    ParameterError,
+    Population,
+    StreamDetector,
+    Verdicts,
+    above,
+    check_number,
+    floor_vector,
+    floors_of,
+    nan_median,
+    parameter_mask,
+    quiet_nan,
+)
+from pmwatch.detect.group import Context, History, PMGroup, log_spread
+
+__all__ = [
+    "MAD_TO_SIGMA",
+    "Context",
+    "Detector",
+    "History",
+    "Interval",
+    "PMGroup",
+    "ParameterError",
+    "Population",
+    "StreamDetector",
+    "Verdicts",
+    "above",
+    "check_number",
+    "floor_vector",
+    "floors_of",
+    "log_spread",
+    "nan_median",
+    "parameter_mask",
+    "quiet_nan",
+]

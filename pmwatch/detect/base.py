@@ -19,14 +19,21 @@ engine owns state, persistence and output.
 from __future__ import annotations
 
 import inspect
+import math
 import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from pmwatch.detect.group import PMGroup
+
+#: A normal distribution's standard deviation over its median absolute deviation.
+MAD_TO_SIGMA = 1.4826
 
 
 class _Parameters:
@@ -38,11 +45,31 @@ class _Parameters:
     #: The parameter that ``--threshold`` (the paper's relative threshold) sets, if any. A
     #: detector whose threshold is in other units (a z-score, a duration ratio) leaves it None.
     relative_threshold: ClassVar[str | None] = None
+    #: What its verdicts are to the outputs (see :mod:`pmwatch.detect.roles`): ``"detector"``,
+    #: ``"verdict"`` (a combined verdict: its anomalies are the alerts), ``"filter"`` (it marks
+    #: candidates for other detectors; its verdicts are not anomalies) or ``"baseline"`` (a
+    #: reference method, shown on request).
+    role: ClassVar[str] = "detector"
+    #: The short name tables show where space is scarce (the UI's "why" column); default: the name.
+    label: ClassVar[str] = ""
+
+    @classmethod
+    def short_name(cls) -> str:
+        """:attr:`label`, or the name when it has none."""
+        return cls.label or cls.name
 
     @classmethod
     def param_names(cls) -> list[str]:
         kinds = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
         return [p.name for p in inspect.signature(cls.__init__).parameters.values() if p.name != "self" and p.kind in kinds]
+
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """Each parameter's default, from the constructor's signature (``None`` for one without):
+        the configuration's ``[detectors.<name>]`` defaults and ``pmwatch plugins`` come from
+        here, so a detector states its defaults once."""
+        signature = inspect.signature(cls.__init__).parameters
+        return {name: None if signature[name].default is inspect.Parameter.empty else signature[name].default for name in cls.param_names()}
 
     def params(self) -> dict[str, Any]:
         """The parameters this instance was made with."""
@@ -115,7 +142,7 @@ class Detector(_Parameters):
     needs_curves: ClassVar[bool] = False
     population: ClassVar[bool] = False
 
-    def measure(self, group: Any) -> np.ndarray:
+    def measure(self, group: PMGroup) -> np.ndarray:
         """A statistic of the group per channel, (C,), collected over all groups of the device
         and given back to :meth:`judge` as a :class:`Population`."""
         raise NotImplementedError
@@ -125,7 +152,9 @@ class Detector(_Parameters):
         groups that did not change are not judged again (default: all of it)."""
         return population.values
 
-    def judge(self, group: Any, population: Population | None) -> Verdicts:
+    def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
+        """The verdicts of ``group``'s executions (``population``: every group's
+        :meth:`measure`, for a detector with ``population = True``; else None)."""
         raise NotImplementedError
 
 
@@ -178,6 +207,26 @@ class StreamDetector(_Parameters):
 
     def feed(self, t: np.ndarray, v: np.ndarray, state: dict[str, Any], joint: int, parameter: str) -> list[Interval]:
         raise NotImplementedError
+
+
+class ParameterError(ValueError):
+    """A detector parameter out of its range; the message begins with the parameter's name."""
+
+
+def check_number(name: str, value: Any, *, above: float | None = None, at_least: float | None = None,
+                 at_most: float | None = None, below: float | None = None, integer: bool = False) -> None:
+    """Raise :class:`ParameterError` (a ``ValueError``) unless ``value`` is a finite number (an integer if ``integer``) in the
+    range the bounds give: what a detector's constructor checks of each numeric parameter, so that
+    a configuration's ``threshold = nan`` or ``min_run = 0.5`` is one line naming it."""
+    bounds = [f"greater than {above}" if above is not None else "", f"at least {at_least}" if at_least is not None else "",
+              f"at most {at_most}" if at_most is not None else "", f"less than {below}" if below is not None else ""]
+    wanted = ("an integer " if integer else "a number ") + " and ".join(b for b in bounds if b)
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not number or not math.isfinite(value) or (integer and value != int(value)):
+        raise ParameterError(f"{name} must be {wanted.strip()}, got {value!r}")
+    if ((above is not None and not value > above) or (at_least is not None and not value >= at_least)
+            or (at_most is not None and not value <= at_most) or (below is not None and not value < below)):
+        raise ParameterError(f"{name} must be {wanted.strip()}, got {value!r}")
 
 
 def floor_vector(floors: dict[str, float], channels: list[tuple[int, str]]) -> np.ndarray:

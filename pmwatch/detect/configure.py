@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import inspect
 from dataclasses import dataclass
 from typing import Any
 
 from pmwatch.config import Config, check_type, did_you_mean
-from pmwatch.detect.base import Detector, StreamDetector
+from pmwatch.detect.base import Detector, ParameterError, StreamDetector
 from pmwatch.detect.engine import dependency_order
 from pmwatch.errors import PmwatchError
 from pmwatch.plugins import config_defaults, detector_classes, plugin_manager
@@ -33,9 +32,9 @@ def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], 
         raise PmwatchError(f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})")
     # each value of the kind of its constructor default: a wrong one is one line naming the key,
     # not an error deep in judging
-    defaults = {p.name: p.default for p in inspect.signature(cls.__init__).parameters.values()}
+    defaults = cls.defaults()
     for key, value in settings.items():
-        if defaults.get(key, inspect.Parameter.empty) not in (inspect.Parameter.empty, None):
+        if defaults.get(key) is not None:
             dotted = f"detectors.{cls.name}.{key}"
             check_type(dotted, defaults[key], value, sources.get(dotted, "the configuration"))
     kwargs = dict(settings)
@@ -46,7 +45,10 @@ def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], 
     try:
         return cls(**kwargs)
     except (TypeError, ValueError) as exc:
-        raise PmwatchError(f"detectors.{cls.name}: {exc}") from None
+        prefix = f"detectors.{cls.name}."
+        where = next((src for key, src in sources.items() if key.startswith(prefix) and not src.startswith("plugin ")), "the configuration")
+        what = f"detectors.{cls.name}." if isinstance(exc, ParameterError) else f"detectors.{cls.name}: "
+        raise PmwatchError(f"{where}: {what}{exc}") from None
 
 
 def build_detectors(config: Config, selected: list[str] | None = None, threshold: float | None = None) -> DetectorSet:
@@ -90,10 +92,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
 
 def describe(cls: type) -> dict[str, Any]:
     """A detector class's name, kind, requirements and parameter defaults (for listings)."""
-    params = {}
-    for p in inspect.signature(cls.__init__).parameters.values():
-        if p.name in cls.param_names():
-            params[p.name] = None if p.default is inspect.Parameter.empty else p.default
+    params = cls.defaults()
     return {
         "name": cls.name,
         "kind": "stream" if issubclass(cls, StreamDetector) else "pm",

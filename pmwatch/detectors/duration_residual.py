@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, above, nan_median, quiet_nan
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, above, check_number, nan_median, quiet_nan
 
 
 class DurationResidual(Detector):
@@ -22,11 +21,13 @@ class DurationResidual(Detector):
     the mean almost unchanged."""
 
     name = "duration_residual"
+    label = "duration"
     description = "execution time against the median execution time of the motion"
 
     def __init__(self, threshold: float = 0.10, min_run: int = 3, min_history: int = 5) -> None:
-        if threshold <= 0 or min_run < 1 or min_history < 1:
-            raise ValueError("threshold must be positive, min_run and min_history at least 1")
+        check_number("threshold", threshold, above=0)
+        check_number("min_run", min_run, at_least=1, integer=True)
+        check_number("min_history", min_history, at_least=1, integer=True)
         self.threshold, self.min_run, self.min_history = threshold, min_run, min_history
 
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
@@ -51,8 +52,3 @@ class DurationResidual(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [DurationResidual]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"duration_residual": {"threshold": 0.10, "min_run": 3, "min_history": 5}}}

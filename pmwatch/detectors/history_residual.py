@@ -4,11 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, above, floors_of, parameter_mask
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
-
-MAD_TO_SIGMA = 1.4826
+from pmwatch import hookimpl
+from pmwatch.detect import MAD_TO_SIGMA, Detector, PMGroup, Population, Verdicts, above, check_number, floors_of, parameter_mask
 
 
 class HistoryResidual(Detector):
@@ -21,12 +18,14 @@ class HistoryResidual(Detector):
     drift in the details but are not judged."""
 
     name = "history_residual"
+    label = "history"
     description = "execution mean against the same motion in earlier program runs (median/MAD)"
 
     def __init__(self, threshold: float = 6.0, min_spread: float = 0.02, min_history: int = 5,
                  ignore: list[str] | tuple[str, ...] = ("temperature",), floors: dict[str, float] | None = None) -> None:
-        if threshold <= 0 or min_spread <= 0 or min_history < 1:
-            raise ValueError("threshold and min_spread must be positive, min_history at least 1")
+        check_number("threshold", threshold, above=0)
+        check_number("min_spread", min_spread, above=0)
+        check_number("min_history", min_history, at_least=1, integer=True)
         self.threshold, self.min_spread, self.min_history = threshold, min_spread, min_history
         self.ignore = list(ignore)
         self.floors = dict(floors or {})
@@ -51,8 +50,3 @@ class HistoryResidual(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [HistoryResidual]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"history_residual": {"threshold": 6.0, "min_spread": 0.02, "min_history": 5, "ignore": ["temperature"]}}}

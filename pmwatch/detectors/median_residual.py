@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floors_of
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, check_number, floors_of
 
 
 def representative(group: PMGroup) -> tuple[np.ndarray, np.ndarray]:
@@ -30,10 +29,12 @@ class MedianResidual(Detector):
     ``threshold`` (this is the paper's residual alone, without the variance filter)."""
 
     name = "median_residual"
+    label = "median"
     relative_threshold = "threshold"
     description = "execution mean against the median execution of its PM_idx (paper Eq. 1-3)"
 
     def __init__(self, threshold: float = 0.15, floors: dict[str, float] | None = None) -> None:
+        check_number("threshold", threshold, above=0)
         self.threshold = threshold
         self.floors = dict(floors or {})
 
@@ -63,8 +64,3 @@ class MedianResidual(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [MedianResidual]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"median_residual": {"threshold": 0.15}}}

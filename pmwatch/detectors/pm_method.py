@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, check_number
 
 
 class PMMethod(Detector):
@@ -16,16 +15,17 @@ class PMMethod(Detector):
     score grows with the weaker of the two tests."""
 
     name = "pm_method"
+    label = "paper"
     relative_threshold = "threshold"
     description = "relative residual above the threshold in a candidate PM_idx (paper step 5)"
     requires = ("median_residual", "variance_filter")
 
     def __init__(self, threshold: float = 0.15, thresholds: dict[str, float] | None = None) -> None:
+        check_number("threshold", threshold, above=0)
         self.threshold = threshold
         self.thresholds = dict(thresholds or {})
-        bad = {p: t for p, t in self.thresholds.items() if isinstance(t, bool) or not isinstance(t, (int, float)) or t <= 0}
-        if bad:
-            raise ValueError(f"thresholds.{next(iter(bad))} must be a number greater than 0, got {next(iter(bad.values()))!r}")
+        for parameter, value in self.thresholds.items():
+            check_number(f"thresholds.{parameter}", value, above=0)
 
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
         mr = group.results["median_residual"]
@@ -45,8 +45,3 @@ class PMMethod(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [PMMethod]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"pm_method": {"threshold": 0.15, "thresholds": {}}}}

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, floors_of, nan_median, parameter_mask, quiet_nan
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, check_number, floors_of, nan_median, parameter_mask, quiet_nan
 
 #: The mean absolute second difference of white noise of standard deviation σ is about 1.95 σ.
 WHITE_NOISE_ROUGHNESS = 1.95
@@ -37,13 +36,16 @@ class ShapeResidual(Detector):
     anomalous above 1."""
 
     name = "shape_residual"
+    label = "shape"
     description = "resampled curve and roughness against the representative execution's"
 
     def __init__(self, threshold: float = 0.15, z_threshold: float = 4.0, rough_factor: float = 2.5,
                  rough_ignore: list[str] | tuple[str, ...] = ("temperature",), min_rate_hz: float = 20.0,
                  min_run: int = 3, floors: dict[str, float] | None = None) -> None:
-        if threshold <= 0 or z_threshold <= 0 or rough_factor <= 1 or min_rate_hz <= 0:
-            raise ValueError("threshold, z_threshold and min_rate_hz must be positive, rough_factor above 1")
+        for name, value in (("threshold", threshold), ("z_threshold", z_threshold), ("min_rate_hz", min_rate_hz)):
+            check_number(name, value, above=0)
+        check_number("rough_factor", rough_factor, above=1)
+        check_number("min_run", min_run, at_least=1, integer=True)
         self.threshold, self.z_threshold, self.rough_factor = threshold, z_threshold, rough_factor
         self.rough_ignore = list(rough_ignore)
         self.min_rate_hz, self.min_run = min_rate_hz, min_run
@@ -113,9 +115,3 @@ def _halve(profile: np.ndarray) -> np.ndarray:
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [ShapeResidual]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"shape_residual": {"threshold": 0.15, "z_threshold": 4.0, "rough_factor": 2.5,
-                                             "rough_ignore": ["temperature"], "min_rate_hz": 20.0, "min_run": 3}}}

@@ -4,11 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, above, nan_median, parameter_mask, quiet_nan
-from pmwatch.detect.group import PMGroup, log_spread
-from pmwatch.hookspecs import hookimpl
-
-MAD_TO_SIGMA = 1.4826
+from pmwatch import hookimpl
+from pmwatch.detect import (
+    MAD_TO_SIGMA,
+    Detector,
+    PMGroup,
+    Population,
+    Verdicts,
+    above,
+    check_number,
+    log_spread,
+    nan_median,
+    parameter_mask,
+    quiet_nan,
+)
 
 
 class SpreadResidual(Detector):
@@ -29,12 +38,15 @@ class SpreadResidual(Detector):
     the largest z (an index into the group's channels), its z and its spread over the usual."""
 
     name = "spread_residual"
+    label = "spread"
     description = "spread of each channel over the execution against the usual spread (RMS of robust z)"
 
     def __init__(self, threshold: float = 3.0, min_spread: float = 0.10, min_run: int = 3, min_history: int = 5,
                  ignore: list[str] | tuple[str, ...] = ("temperature",)) -> None:
-        if threshold <= 0 or min_spread <= 0 or min_run < 1 or min_history < 1:
-            raise ValueError("threshold and min_spread must be positive, min_run and min_history at least 1")
+        check_number("threshold", threshold, above=0)
+        check_number("min_spread", min_spread, above=0)
+        check_number("min_run", min_run, at_least=1, integer=True)
+        check_number("min_history", min_history, at_least=1, integer=True)
         self.threshold, self.min_spread, self.min_run, self.min_history = threshold, min_spread, min_run, min_history
         self.ignore = list(ignore)
 
@@ -74,8 +86,3 @@ class SpreadResidual(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [SpreadResidual]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"spread_residual": {"threshold": 3.0, "min_spread": 0.10, "min_run": 3, "min_history": 5, "ignore": ["temperature"]}}}

@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from pmwatch.detect.base import Interval, StreamDetector, floor_vector
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Interval, StreamDetector, check_number, floor_vector
 
 PAPER_TICK_MS = 10
 
@@ -20,10 +20,14 @@ class StaticWindow(StreamDetector):
     interval. A window after a gap (no samples in the window before) is not compared."""
 
     name = "static_window"
+    label = "static window"
+    role = "baseline"
     relative_threshold = "threshold"
     description = "fixed 0.4 s windows compared with the previous window (paper baseline)"
 
     def __init__(self, window_ticks: int = 40, threshold: float = 0.15, floors: dict[str, float] | None = None) -> None:
+        check_number("window_ticks", window_ticks, at_least=1, integer=True)
+        check_number("threshold", threshold, above=0)
         self.window_ticks = window_ticks
         self.threshold = threshold
         self.floors = dict(floors or {})
@@ -101,8 +105,3 @@ def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, 
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [StaticWindow]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"static_window": {"window_ticks": 40, "threshold": 0.15}}}

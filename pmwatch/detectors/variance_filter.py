@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, check_number
 
 
 def residual_spread(group: PMGroup) -> np.ndarray:
@@ -29,13 +28,15 @@ class VarianceFilter(Detector):
     none is a candidate there yet and its executions are not judged by this filter."""
 
     name = "variance_filter"
+    label = "variance"
+    role = "filter"
     description = "PM_idx with the largest spread of motion residuals (paper step 4)"
     requires = ("median_residual",)
     population = True
 
     def __init__(self, variance_top: float = 0.10, min_groups: int = 10) -> None:
-        if not 0 < variance_top <= 1 or min_groups < 1:
-            raise ValueError("variance_top must lie in (0, 1] and min_groups be at least 1")
+        check_number("variance_top", variance_top, above=0, at_most=1)
+        check_number("min_groups", min_groups, at_least=1, integer=True)
         self.variance_top, self.min_groups = variance_top, min_groups
 
     def measure(self, group: PMGroup) -> np.ndarray:
@@ -68,8 +69,3 @@ class VarianceFilter(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [VarianceFilter]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"variance_filter": {"variance_top": 0.10, "min_groups": 10}}}

@@ -6,9 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from pmwatch.detect.base import Detector, Population, Verdicts, above, quiet_nan
-from pmwatch.detect.group import PMGroup
-from pmwatch.hookspecs import hookimpl
+from pmwatch import hookimpl
+from pmwatch.detect import Detector, PMGroup, Population, Verdicts, above, check_number, quiet_nan
 
 DEFAULT_COMPONENTS = ("pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual")
 MODES = ("any", "calibrated")
@@ -28,6 +27,7 @@ class Verdict(Detector):
     ``details["reason"]`` is the index (in ``components``) of the component behind the score."""
 
     name = "verdict"
+    role = "verdict"
     description = "one verdict per execution, combining the detectors' (any, or calibrated on normal executions)"
     population = True
 
@@ -35,8 +35,10 @@ class Verdict(Detector):
                  quantile: float = 0.995, margin: float = 1.0) -> None:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
-        if not 0 < quantile < 1 or margin <= 0 or not components:
-            raise ValueError("quantile must lie in (0, 1), margin be positive, components not empty")
+        check_number("quantile", quantile, above=0, below=1)
+        check_number("margin", margin, above=0)
+        if not components:
+            raise ValueError("components must name at least one detector")
         self.components, self.mode, self.quantile, self.margin = list(components), mode, quantile, margin
 
     @property
@@ -91,8 +93,3 @@ class Verdict(Detector):
 @hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [Verdict]
-
-
-@hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"verdict": {"components": list(DEFAULT_COMPONENTS), "mode": "any", "quantile": 0.995, "margin": 1.0}}}

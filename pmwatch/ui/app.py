@@ -67,7 +67,7 @@ class PmwatchApp(App):
         self.channel_no: int | None = None
         self.sort = SORTS[0]
         self.words: list[str] = []
-        self.detectors_shown = {"verdict", "pm_method"}
+        self.show_baseline = False  # the baseline detectors' intervals among the anomalies (b)
         self.threshold: float | None = None
         self.failed: str | None = None  # why the pipeline stopped: the app stays open to show it, then exits 3
         self.crashed: BaseException | None = None  # an exception that stopped the app itself
@@ -170,7 +170,7 @@ class PmwatchApp(App):
         else:
             progress.display = False
         self.query_one(PMTable).show(view, index, self.sort, self.words)
-        self.query_one(AnomalyTable).show(view, self.words, self.detectors_shown)
+        self.query_one(AnomalyTable).show(view, self.words, snap, self.show_baseline)
         self.query_one(Timeline).show(view)
         if self.query_one("#problems").display:
             self._show_problems(True)
@@ -243,8 +243,8 @@ class PmwatchApp(App):
         self._render_snapshot(force=True)
 
     def action_baseline(self) -> None:
-        """Show or hide the static window's intervals among the anomalies."""
-        self.detectors_shown ^= {"static_window"}
+        """Show or hide the baseline detectors' intervals (the paper's static window) among the anomalies."""
+        self.show_baseline = not self.show_baseline
         self._render_snapshot(force=True)
 
     def action_problems(self) -> None:

@@ -1,10 +1,11 @@
-"""The multivariate detector on hand-made PM groups, and pmwatch's conformance expectations."""
+"""The multivariate detector on hand-made PM groups, and pmwatch's detector contract (pmwatch.testing)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from pmwatch.detect import Context, PMGroup, Verdicts
+from pmwatch.detect import PMGroup, Verdicts
+from pmwatch.testing import check_detector, make_group
 
 import pmwatch_multivariate
 from pmwatch_multivariate import FEATURES, Multivariate
@@ -18,14 +19,8 @@ def group(means, std=None, duration: list[int] | None = None, warn: list[int] | 
           truncated: list[bool] | None = None, channels: list[tuple[int, str]] | None = None) -> PMGroup:
     """A PM group of hand-made execution features (n × C means and spreads), in PMI_idx order."""
     e = np.asarray(means, dtype=float)
-    n = len(e)
-    s = np.asarray(std, dtype=float) if std is not None else np.full_like(e, 0.1)
-    d = np.array(duration if duration is not None else [1000] * n, dtype=np.int64)
-    start = np.arange(n, dtype=np.int64) * 2000
-    ctx = Context("1", 1, 1, 1, 1, 1, 1, "P", "1.0", "Motion1", "movePose(1)")
-    return PMGroup(ctx, channels if channels is not None else CHANNELS[: e.shape[1]], np.arange(1, n + 1), np.arange(1, n + 1), start,
-                   start + d, d, np.array(warn if warn is not None else [0] * n, dtype=np.int64), np.zeros(n, np.int64),
-                   np.array(truncated if truncated is not None else [False] * n, dtype=bool), e, s, np.full_like(e, 40.0), e - s, e + s)
+    return make_group(e, std=np.full_like(e, 0.1) if std is None else std, duration_ms=duration, n_warn=warn, truncated=truncated,
+                      channels=channels if channels is not None else CHANNELS[: e.shape[1]])
 
 
 def normal(n: int, rng: np.random.Generator, noise: float = 0.002) -> list[list[float]]:
@@ -135,14 +130,16 @@ def test_threshold_is_the_knob():
     assert not judge(group(means), threshold=score * 1.01).anomalous[3]
 
 
-# --- pmwatch's conformance expectations (tests/test_plugins.py in pmwatch) -----------------------
+# --- pmwatch's detector contract ---------------------------------------------------------------
 
-def test_hooks_register_the_detector_with_its_defaults():
+def test_keeps_pmwatchs_detector_contract():
+    check_detector(Multivariate, params=[{}, {"features": ["mean"]}, {"features": ["duration"]}])
+
+
+def test_hooks_register_the_detector_and_its_defaults_are_the_constructors():
     assert pmwatch_multivariate.pmwatch_register_detectors() == [Multivariate]
-    defaults = pmwatch_multivariate.pmwatch_config_defaults()["detectors"]["multivariate"]
-    configured = Multivariate(**defaults)  # as pmwatch builds it from the configuration (a TOML list)
-    assert configured == Multivariate() and configured.features == FEATURES
-    assert set(defaults) | {"floors"} == set(Multivariate.param_names())
+    assert Multivariate.defaults() == {"threshold": 1.5, "min_spread": 0.02, "min_reference": 3, "features": FEATURES, "floors": None}
+    assert Multivariate(features=list(FEATURES)) == Multivariate()  # as pmwatch builds it from the configuration (a TOML list)
 
 
 def test_parameters_round_trip():
@@ -161,26 +158,6 @@ def test_parameters_round_trip():
 def test_bad_parameters_are_refused(bad):
     with pytest.raises(ValueError):
         Multivariate(**bad)
-
-
-@pytest.mark.parametrize("n", [0, 1, 2, 3, 7])
-@pytest.mark.parametrize("features", [FEATURES, ("mean",), ("duration",)])
-def test_verdict_shapes_determinism_and_untouched_input(n, features):
-    rng = np.random.default_rng(n)
-    means = rng.normal(1.0, 0.1, (n, len(CHANNELS)))
-    means[rng.random(means.shape) < 0.1] = np.nan
-    g = group(means, std=means * 0.1, duration=rng.integers(400, 600, n).tolist(), warn=(rng.random(n) < 0.2).astype(int).tolist())
-    before = {k: getattr(g, k).copy() for k in ("mean", "std", "duration_ms", "n_warn", "truncated", "pmi_idx")}
-    v = Multivariate(features=features).judge(g, None)
-    assert v.score.shape == (n,) and v.anomalous.shape == (n,) and v.anomalous.dtype == bool
-    assert not np.isinf(v.score).any() and (np.isnan(v.score) | (v.score >= 0)).all()
-    assert all(arr.shape == (n,) for arr in v.details.values())
-    assert v.pmi_score().shape == (n,) and v.pmi_anomalous().shape == (n,)
-    again = Multivariate(features=features).judge(g, None)
-    assert np.array_equal(v.score, again.score, equal_nan=True) and np.array_equal(v.anomalous, again.anomalous)
-    assert all(np.array_equal(v.details[k], again.details[k], equal_nan=True) for k in v.details)
-    for key, value in before.items():
-        assert np.array_equal(getattr(g, key), value, equal_nan=value.dtype.kind == "f"), key
 
 
 def test_no_channels_at_all():

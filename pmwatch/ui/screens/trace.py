@@ -38,8 +38,7 @@ def channel_table(t: dict, joint: int, parameter: str) -> Table:
     for col in ("channel", "E_PMI", "E_rep", "rep PMI", "residual", "relative"):
         table.add_column(col, justify="right" if col != "channel" else "left")
     for c in t["channels"]:
-        flagged = any(isinstance(v, dict) and v.get("anomalous") for k, v in c.items() if k == "pm_method")
-        style = "bold red" if flagged else ("reverse" if (c["joint"], c["parameter"]) == (joint, parameter) else "")
+        style = "bold red" if c["flagged"] else ("reverse" if (c["joint"], c["parameter"]) == (joint, parameter) else "")
         fmt = lambda x: f"{x:.5g}" if x is not None else "-"  # noqa: E731
         rel = c.get("relative_residual")
         table.add_row(channel_label(c["joint"], c["parameter"]), fmt(c["e_pmi"]), fmt(c.get("e_rep")), str(c.get("rep_pmi_idx") or "-"),

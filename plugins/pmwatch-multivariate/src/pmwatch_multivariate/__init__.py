@@ -15,13 +15,11 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 import pmwatch
-from pmwatch.detect import Detector, PMGroup, Population, Verdicts
+from pmwatch.detect import MAD_TO_SIGMA, Detector, PMGroup, Population, Verdicts, floors_of
 
 __version__ = "0.1.0"
 
 FEATURES = ("mean", "std", "duration")
-MAD_TO_SIGMA = 1.4826  # σ of a normal distribution / its MAD
-DEFAULT_FLOOR = 0.01  # level floor of a parameter the floors table does not name (pmwatch's own default)
 DURATION_FLOOR_MS = 1.0
 
 
@@ -64,7 +62,7 @@ class Multivariate(Detector):
 
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
         n, c = len(group), len(group.channels)
-        level = self._level_floors(group.channels)
+        level = floors_of(self.floors, group.channels)  # per channel, the floor of its parameter
         duration = np.where(group.truncated, np.nan, group.duration_ms.astype(float))  # no END, no duration
         values = {"mean": group.mean, "std": group.std, "duration": duration[:, None]}
         blocks, owner, feature = [], [], []
@@ -110,17 +108,7 @@ class Multivariate(Detector):
                 z[:, cols] = np.where(scale > 0, (x[:, cols] - med) / scale, np.nan)
         return z
 
-    def _level_floors(self, channels: list[tuple[int, str]]) -> np.ndarray:
-        """Per channel, the floor of its parameter (or of the last dotted part of its name)."""
-        default = float(self.floors.get("default", DEFAULT_FLOOR))
-        return np.array([float(self.floors.get(p, self.floors.get(p.rsplit(".", 1)[-1], default))) for _, p in channels], dtype=float)
-
 
 @pmwatch.hookimpl
 def pmwatch_register_detectors() -> list[type]:
     return [Multivariate]
-
-
-@pmwatch.hookimpl
-def pmwatch_config_defaults() -> dict:
-    return {"detectors": {"multivariate": {"threshold": 1.5, "min_spread": 0.02, "min_reference": 3, "features": list(FEATURES)}}}
