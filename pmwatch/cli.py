@@ -13,14 +13,16 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
-from pmwatch import __version__
+from pmwatch import __version__, output
 from pmwatch.errors import PmwatchError
+from pmwatch.output import StdoutError
 
 if TYPE_CHECKING:
     from pmwatch.config import Config
     from pmwatch.parse.process import Started
 
 EXIT_USAGE = 3
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 
 
 def _range(text: str) -> tuple[int, int]:
@@ -127,10 +129,8 @@ def _run_simulate(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return 130
     counts = truth["devices"][0]["counts"]
-    print(
-        f"wrote {args.outdir}: {counts['boot_idx']} boots, {counts['program_idx']} program runs, "
-        f"{counts['pmi_idx']} motion executions, {len(truth['devices'][0]['faults'])} faulty"
-    )
+    output.write(f"wrote {args.outdir}: {counts['boot_idx']} boots, {counts['program_idx']} program runs, "
+                 f"{counts['pmi_idx']} motion executions, {len(truth['devices'][0]['faults'])} faulty")
     return 0
 
 
@@ -157,7 +157,7 @@ def _main_parser() -> argparse.ArgumentParser:
         "  export [LOGDIR] OUT      write the store's tables as Parquet or CSV (docs/querying.md)\n"
         "  config --show            the effective configuration and where each value came from\n"
         "  schema                   the JSON Schema of the --once --json document\n"
-        "exit status of --once: 0 nothing new, 1 new anomalies, 2 a new critical one, 3 could not run\n"
+        "exit status of --once: 0 nothing new, 1 new anomalies, 2 a new critical one, 3 could not run, 130 interrupted\n"
         "(pmwatch COMMAND --help for each)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -203,16 +203,18 @@ def _run_plugins(args: argparse.Namespace) -> int:
         for i in infos
     ]
     if args.json:
-        print(json.dumps({"plugins": doc}, indent=1, default=str))
+        output.write(json.dumps({"plugins": doc}, indent=1, default=str))
         return 0
+    lines = []
     for plugin in doc:
-        print(f"{plugin['name']} ({plugin['source']} {plugin['version']})")
+        lines.append(f"{plugin['name']} ({plugin['source']} {plugin['version']})")
         for d in plugin["detectors"]:
             params = ", ".join(f"{k}={v}" for k, v in d["parameters"].items() if k != "floors")
             requires = f" requires {', '.join(d['requires'])}" if d["requires"] else ""
-            print(f"  {d['name']} [{d['kind']}] v{d['version']}: {d['description']}{requires}")
+            lines.append(f"  {d['name']} [{d['kind']}] v{d['version']}: {d['description']}{requires}")
             if params:
-                print(f"    {params}")
+                lines.append(f"    {params}")
+    output.write("\n".join(lines))
     return 0
 
 
@@ -280,7 +282,7 @@ def _run_trace(args: argparse.Namespace) -> int:
         raise PmwatchError(f"PMI_idx {args.pmi_idx} exists on devices {', '.join(t['device'] for t in found)}; choose one with --device")
     from pmwatch.report import trace_text
 
-    print(json.dumps(found[0], indent=1) if args.json else trace_text(found[0]))
+    output.write(json.dumps(found[0], indent=1) if args.json else trace_text(found[0]))
     return 0
 
 
@@ -383,16 +385,12 @@ def _run_once(args: argparse.Namespace) -> int:
     if args.nagios:
         from pmwatch.nagios import status_line
 
-        print(status_line(result.doc))
-    elif args.json and hasattr(sys.stdout, "buffer"):
-        sys.stdout.flush()
-        report.write_json(result.doc, sys.stdout.buffer)
-    elif args.json:  # a text stream only (pmwatch called from Python with stdout redirected)
-        print(report.to_json(result.doc))
+        output.write(status_line(result.doc))
+    elif args.json:
+        output.write_parts(report.json_parts(result.doc))
     else:
-        print(report.text(result.doc))
-    sys.stdout.flush()
-    result.remember()
+        output.write(report.text(result.doc))
+    result.remember()  # only once the report is out: one that could not be written is reported again next run
     return result.status
 
 
@@ -435,15 +433,13 @@ def _run_jsonl(args: argparse.Namespace) -> int:
     printed: dict[str, int] = {}
 
     def emit(ing: Ingest) -> None:
-        for line in report.live_lines(ing, printed, all_detectors=args.all_detectors):
-            sys.stdout.write(json.dumps(line) + "\n")
-        sys.stdout.flush()
+        lines = [json.dumps(line) for line in report.live_lines(ing, printed, all_detectors=args.all_detectors)]
+        if lines:
+            output.write("\n".join(lines))
 
     try:
         ingest.follow(stop, on_step=emit, step_bytes=int(config.get("ingest.chunk_bytes")) * 4)
         emit(ingest)
-    except BrokenPipeError:
-        return 0
     finally:
         ingest.close()
     return 0
@@ -491,11 +487,11 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     if not reports:
         raise PmwatchError(f"the truth file names none of the devices found ({', '.join(sorted(ingest.pipelines))})")
     if args.json:
-        print(json.dumps({"evaluation": reports, **({"table": tables} if args.table else {})}, indent=1))
+        output.write(json.dumps({"evaluation": reports, **({"table": tables} if args.table else {})}, indent=1))
         return 0
     from pmwatch.report import evaluation_text
 
-    print(evaluation_text(reports, tables if args.table else None))
+    output.write(evaluation_text(reports, tables if args.table else None))
     return 0
 
 
@@ -518,9 +514,9 @@ def _run_config(args: argparse.Namespace) -> int:
     if args.json:
         doc = {"file": str(config.path) if config.path else None,
                "settings": {key: {"value": value, "source": source} for key, value, source in effective(config)}}
-        print(json.dumps(doc, indent=1))
+        output.write(json.dumps(doc, indent=1))
     else:
-        print(show(config))
+        output.write(show(config))
     return 0
 
 
@@ -530,7 +526,7 @@ def _export_parser(sub: argparse._SubParsersAction) -> None:
                        "anomalies, PM_idx variances, events, fault records, ...) under OUT as OUT/<table>/device=<d>/date=<day>/, "
                        "which DuckDB, polars, pandas and Spark read as they are (docs/querying.md).")
     p.add_argument("logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)")
-    p.add_argument("out", type=Path, help="directory to write (absent, empty, or an earlier export, which is replaced)")
+    p.add_argument("out", type=Path, help="directory to write: absent, empty, or an earlier export (whose files are replaced; nothing else in OUT is touched)")
     p.add_argument("--format", choices=("parquet", "csv"), default="parquet", help="file format (default parquet)")
     _store_options(p)
     _detector_options(p)
@@ -548,7 +544,7 @@ def _run_export(args: argparse.Namespace) -> int:
     finally:
         ingest.close()
     written = ", ".join(f"{name} {n}" for name, n in rows.items() if n)
-    print(f"wrote {args.out} ({args.format}, {len(ingest.pipelines)} devices): {written or 'no rows'}")
+    output.write(f"wrote {args.out} ({args.format}, {len(ingest.pipelines)} devices): {written or 'no rows'}")
     return 0
 
 
@@ -562,7 +558,7 @@ def _schema_parser(sub: argparse._SubParsersAction) -> None:
 def _run_schema(args: argparse.Namespace) -> int:
     from pmwatch import package_files
 
-    sys.stdout.write(package_files.read_text("report.schema.json"))
+    output.write(package_files.read_text("report.schema.json"), end="")
     return 0
 
 
@@ -586,17 +582,28 @@ def _sub_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _could_not_run(message: str, args_list: list[str], started_ms: int) -> int:
-    """Say why pmwatch could not do its job, in the form the caller asked for; exit status 3."""
+def _could_not_run(message: str, args_list: list[str], started_ms: int, status: int = EXIT_USAGE) -> int:
+    """Say why pmwatch could not do its job (or was interrupted), in the form the caller asked
+    for; return ``status``."""
     print(f"pmwatch: {message}", file=sys.stderr)
     if args_list and args_list[0] in SUBCOMMANDS or "--once" not in args_list:
-        return EXIT_USAGE
-    if "--nagios" in args_list:
-        print(f"PMWATCH UNKNOWN - {message.replace('|', '/')}")
-    elif "--json" in args_list:
-        from pmwatch.once import error_document
+        return status
+    try:
+        if "--nagios" in args_list:
+            output.write(f"PMWATCH UNKNOWN - {message.replace('|', '/')}")
+        elif "--json" in args_list:
+            from pmwatch.once import error_document
 
-        print(json.dumps(error_document(message, args_list, started_ms), indent=1))
+            output.write(json.dumps(error_document(message, args_list, started_ms, status), indent=1))
+    except StdoutError:
+        output.discard()  # stdout cannot take the reason either: stderr has it
+    return status
+
+
+def _undelivered(exc: StdoutError) -> int:
+    """stdout did not take the output: one line, exit status 3."""
+    print(f"pmwatch: cannot write the report to stdout: {exc}", file=sys.stderr)
+    output.discard()
     return EXIT_USAGE
 
 
@@ -608,6 +615,7 @@ def entry() -> NoReturn:
     handler (registered after this one, so they run before it). Then the output is flushed and
     the process ends, without freeing the run's objects one by one, which took 50-70 ms of a
     0.8 s restart (docs/performance.md). If main() does not return, Python exits as it would."""
+    output.hold_closed_stdout()
     status: list[int] = []
     atexit.register(_exit_without_teardown, status)
     status.append(main())
@@ -618,10 +626,11 @@ def _exit_without_teardown(status: list[int]) -> None:
     if not status:
         return
     try:
-        sys.stdout.flush()
+        output.flush()  # anything printed other than through pmwatch.output (a plugin's print, say)
+    except StdoutError as exc:
+        status[0] = _undelivered(exc)
+    with contextlib.suppress(OSError, ValueError, AttributeError):  # stderr closed or broken: nowhere left to say it
         sys.stderr.flush()
-    except (OSError, ValueError):  # a closed or broken output: Python's own exit reports it
-        return
     os._exit(status[0])
 
 
@@ -650,12 +659,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.run(args)
     except PmwatchError as exc:
         return _could_not_run(str(exc), args_list, started)
+    except StdoutError as exc:  # a full disk, a closed stdout, a reader gone (`pmwatch … | head`)
+        return _undelivered(exc)
     except KeyboardInterrupt:
-        print("pmwatch: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:  # e.g. `pmwatch … | head`: the reader has what it wanted
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+        return _could_not_run("interrupted", args_list, started, EXIT_INTERRUPTED)
     except OSError as exc:  # the file system refused something the checks could not foresee
         return _could_not_run(f"{exc.filename or ''}{': ' if exc.filename else ''}{exc.strerror or exc}", args_list, started)
     except SystemExit as exc:  # argparse: --help and --version exit 0, usage errors 2 (ours: 3)

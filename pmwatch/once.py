@@ -115,8 +115,8 @@ def outcome(doc: dict[str, Any], ingest: Ingest, config: Config, selection: Sele
     return Outcome({**envelope, **doc}, status, current, memory, finished)
 
 
-def error_document(message: str, argv: list[str], started_ms: int) -> dict[str, Any]:
-    """The envelope of a run that could not do its job (exit status 3)."""
+def error_document(message: str, argv: list[str], started_ms: int, exit_status: int = 3) -> dict[str, Any]:
+    """The envelope of a run that could not do its job (exit status 3) or was interrupted (130)."""
     return {"schema": SCHEMA, "version": __version__, "argv": argv, "started": iso_utc(started_ms), "finished": iso_utc(now_ms()),
-            "exit_status": 3, "status": STATUS_NAMES[3], "error": message}
+            "exit_status": exit_status, "status": STATUS_NAMES[3], "error": message}
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterator
-from typing import Any, BinaryIO
+from typing import Any
 
 import pyarrow as pa
 
@@ -101,16 +101,9 @@ def to_json(doc: dict[str, Any]) -> str:
     return b"".join(json_parts(doc)).decode()
 
 
-def write_json(doc: dict[str, Any], out: BinaryIO) -> None:
-    """Write :func:`to_json`'s text to ``out``, encoded (a paper-scale report is 25 MB: written
-    as it is made, without a decoded and an encoded copy of it)."""
-    for part in json_parts(doc):
-        out.write(part)
-    out.write(b"\n")
-
-
 def json_parts(doc: dict[str, Any]) -> Iterator[bytes | memoryview]:
-    """:func:`to_json`'s text, UTF-8, in parts."""
+    """:func:`to_json`'s text, UTF-8, in parts (a paper-scale report is 25 MB: written as it is
+    made, without a decoded and an encoded copy of it)."""
     yield b"{\n"
     for n, (key, value) in enumerate(doc.items()):
         head = (",\n" if n else "") + f" {json.dumps(key)}: "

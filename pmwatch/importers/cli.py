@@ -11,6 +11,8 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from pmwatch import output
+
 if TYPE_CHECKING:
     from pmwatch.importers.model import ImportResult
 
@@ -76,8 +78,8 @@ def _given(args: argparse.Namespace, *names: str) -> dict[str, Any]:
 def _report(result: ImportResult) -> int:
     device = result.truth["devices"][0]
     c, report = device["counts"], result.report
-    print(f"wrote {result.outdir}: {c['boot_idx']} boots, {c['program_idx']} program runs, {c['pmi_idx']} motion executions, "
-          f"{len(device['faults'])} labelled faulty (truth.json)")
+    output.write(f"wrote {result.outdir}: {c['boot_idx']} boots, {c['program_idx']} program runs, {c['pmi_idx']} motion executions, "
+                 f"{len(device['faults'])} labelled faulty (truth.json)")
     if report.counts:
         print(f"{report.rows} rows read; irregular rows: " + ", ".join(f"{k} {v}" for k, v in sorted(report.counts.items())), file=sys.stderr)
         for messages in report.messages.values():
