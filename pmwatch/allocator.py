@@ -2,7 +2,7 @@
 (nothing elsewhere: musl, macOS).
 
 Freed memory stays in glibc's heap unless it is returned; long-lived small objects pin what lies
-around them, so a long backlog's peak memory grows with fragmentation (docs/performance.md)."""
+around them, so a long backlog's peak memory would grow with fragmentation."""
 
 from __future__ import annotations
 
@@ -33,18 +33,15 @@ def tune_allocator() -> None:
     freed, and up to 32 MiB free at the top of the heap is kept for the next arrays.
 
     glibc raises the mmap threshold up to 32 MiB as large blocks are freed; the decompressed and
-    sealed segments of each commit then land in its heap, where long-lived small objects pin them:
-    peak RSS of ``--once`` on a 16-day log 481 → 406 MB (docs/performance.md). Not below 1 MiB:
-    every array of a read's samples would be a mapping of its own (256 KiB: 9.8 s against 7.7 s
-    on the frame benchmark). A fixed threshold also fixes the trim threshold at its 128 KiB
-    default, so every array freed at the top of the heap went back and the next one faulted its
-    pages in again: 567 k page faults and 1.75 s of system time on the frame benchmark, against
-    79 k and 0.74 s with 32 MiB (the main thread's CPU 4.3 → 3.4 s). After each commit, and
-    after each read of a backlog, :func:`release_freed_memory` returns what the heap keeps.
+    sealed segments of each commit would then land in its heap, where long-lived small objects pin
+    them. Not below 1 MiB: every array of a read's samples would be a mapping of its own, which is
+    slower. A fixed mmap threshold also fixes the trim threshold at its 128 KiB default, so every
+    array freed at the top of the heap would go back and the next one fault its pages in again:
+    hence 32 MiB. After each commit, and after each read of a backlog,
+    :func:`release_freed_memory` returns what the heap keeps.
 
-    Every thread allocates from one heap: glibc gives Arrow's worker threads (compression,
-    casts) heaps of their own, each with its own fragments (on a 4-day log two of them held 55
-    MB, half of it free)."""
+    Every thread allocates from one heap: glibc would give Arrow's worker threads (compression,
+    casts) heaps of their own, each with its own fragments."""
     if _LIBC is not None:
         _LIBC.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD)
         _LIBC.mallopt(_M_TRIM_THRESHOLD, TRIM_THRESHOLD)
