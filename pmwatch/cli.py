@@ -586,7 +586,7 @@ def _could_not_run(message: str, args_list: list[str], started_ms: int, status: 
     """Say why pmwatch could not do its job (or was interrupted), in the form the caller asked
     for; return ``status``."""
     print(f"pmwatch: {message}", file=sys.stderr)
-    if args_list and args_list[0] in SUBCOMMANDS or "--once" not in args_list:
+    if args_list and args_list[0] in SUBCOMMANDS and not Path(args_list[0]).is_dir() or "--once" not in args_list:
         return status
     try:
         if "--nagios" in args_list:
@@ -634,6 +634,22 @@ def _exit_without_teardown(status: list[int]) -> None:
     os._exit(status[0])
 
 
+def _parse(args_list: list[str], usage: io.StringIO) -> argparse.Namespace:
+    """The command line parsed as a subcommand when its first word names one, else as a log
+    directory. A log directory named like a subcommand (``pmwatch export --once``) is read as the
+    directory when the words do not make the subcommand; ``./export`` always is."""
+    if not args_list or args_list[0] not in SUBCOMMANDS:
+        return _main_parser().parse_args(args_list)
+    try:
+        return _sub_parser().parse_args(args_list)
+    except SystemExit as exc:
+        if exc.code == 0 or not Path(args_list[0]).is_dir():
+            raise
+    usage.seek(0)
+    usage.truncate()  # the subcommand's complaint does not apply to the directory
+    return _main_parser().parse_args(args_list)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``pmwatch`` console script; returns the exit status (docs/operations.md)."""
     import time
@@ -651,10 +667,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     usage = io.StringIO()
     try:
         with contextlib.redirect_stderr(usage):
-            if args_list and args_list[0] in SUBCOMMANDS:
-                args = _sub_parser().parse_args(args_list)
-            else:
-                args = _main_parser().parse_args(args_list)
+            args = _parse(args_list, usage)
         args.argv = args_list
         return args.run(args)
     except PmwatchError as exc:

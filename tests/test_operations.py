@@ -383,3 +383,20 @@ def test_the_command_exits_with_its_status_its_whole_output_and_every_other_exit
     done = subprocess.run([sys.executable, "-c", script, str(flag)], capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and done.stdout == "x" * 3_000_000 and done.stderr == ""
     assert flag.read_text() == "ran"
+
+
+@pytest.mark.parametrize("name", ["export", "trace", "config"])
+def test_a_log_directory_named_like_a_subcommand_is_read_as_one(name, tmp_path):
+    """``pmwatch export --once`` in a directory holding a log folder named ``export``: the words do
+    not make the subcommand, so they are the log directory; ``./export`` is the same run, and the
+    subcommand, given its own words, is still the subcommand."""
+    shutil.copytree(SAMPLE, tmp_path / name)
+    runs = [subprocess.run([sys.executable, "-m", "pmwatch", logs, "--once", "--json", "--store", str(tmp_path / f"store{i}")],
+                           capture_output=True, text=True, cwd=tmp_path) for i, logs in enumerate([name, f"./{name}"])]
+    for run in runs:
+        assert run.returncode in (1, 2), run.stderr
+        assert json.loads(run.stdout)["devices"][0]["counts"]["pmi_idx"] > 0
+    assert [a["pmi_idx"] for a in json.loads(runs[0].stdout)["anomalies"]] == [a["pmi_idx"] for a in json.loads(runs[1].stdout)["anomalies"]]
+    if name == "config":
+        shown = subprocess.run([sys.executable, "-m", "pmwatch", "config", "--show"], capture_output=True, text=True, cwd=tmp_path)
+        assert shown.returncode == 0 and "detectors.pm_method.threshold" in shown.stdout, shown.stderr
