@@ -21,6 +21,8 @@ from pmwatch.errors import PmwatchError
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "pmwatch"
 C_SOURCES = {"parse/_scan.c", "index/_features.c"}  # compiled by setup.py, not read at run time
+# for a user's type checker, not read at run time: the marker and the compiled modules' stubs
+TYPE_FILES = {"py.typed"} | {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.pyi")}
 # Modules allowed to name their own file: the reading process puts this pmwatch on its child's path.
 OWN_PATH_USERS = {"parse/process.py"}
 
@@ -33,8 +35,14 @@ def _package_tree() -> set[str]:
 
 def test_every_non_python_file_of_the_package_is_declared():
     assert package_files.FILES, "nothing declared"
-    assert _package_tree() == set(package_files.FILES) | C_SOURCES | {"py.typed"}, \
+    assert _package_tree() == set(package_files.FILES) | C_SOURCES | TYPE_FILES, \
         "a file in pmwatch/ is not in package_files.FILES (or a declared one is gone): declare it, and it ships"
+
+
+def test_every_compiled_module_has_its_stub():
+    """A type checker reads what a C module offers from the stub beside its source (it cannot read
+    the module), so a user's checker and pmwatch's own see the same functions with or without it."""
+    assert {c.removesuffix(".c") + ".pyi" for c in C_SOURCES} <= TYPE_FILES
 
 
 def test_package_files_are_read_only_through_package_files():
@@ -100,7 +108,7 @@ def built(tmp_path_factory) -> tuple[Path, Path]:
 def test_the_wheel_holds_every_run_time_file(built, tmp_path):
     _, wheel = built
     names = set(zipfile.ZipFile(wheel).namelist())
-    missing = {f"pmwatch/{f}" for f in [*package_files.FILES, "py.typed"]} - names
+    missing = {f"pmwatch/{f}" for f in [*package_files.FILES, *TYPE_FILES]} - names
     assert not missing, f"not in the wheel: {sorted(missing)}"
     # and each is read through importlib.resources from the wheel's own layout, not this checkout
     zipfile.ZipFile(wheel).extractall(tmp_path)
@@ -117,7 +125,7 @@ def test_the_sdist_holds_every_run_time_file_and_the_c_sources(built):
     sdist, _ = built
     with tarfile.open(sdist) as tar:
         names = {n.partition("/")[2] for n in tar.getnames()}
-    wanted = {f"pmwatch/{f}" for f in [*package_files.FILES, *C_SOURCES, "py.typed"]} | {"setup.py", "pyproject.toml", "README.md"}
+    wanted = {f"pmwatch/{f}" for f in [*package_files.FILES, *C_SOURCES, *TYPE_FILES]} | {"setup.py", "pyproject.toml", "README.md"}
     assert not wanted - names, f"not in the sdist: {sorted(wanted - names)}"
 
 

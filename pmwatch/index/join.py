@@ -19,7 +19,7 @@ from pmwatch.parse.sensing import Samples
 try:
     from pmwatch.index import _features
 except ImportError:  # built without a C compiler: the numpy passes
-    _features = None
+    _features = None  # type: ignore[assignment]  # the stub declares the module; None where it was not built
 
 NEVER = np.iinfo(np.int64).min // 4
 _F32_MAX = float(np.finfo(np.float32).max)
@@ -55,16 +55,15 @@ def features(windows: list[tuple[Samples, int, int]], bins: int = PROFILE_BINS) 
 
     Samples are keyed by (PMI, channel); every sum adds a key's samples in their time order, so
     each PMI's numbers are those of computing it alone."""
-    out: list[Features | None] = [None] * len(windows)
     filled = [i for i, (s, _, _) in enumerate(windows) if len(s)]
-    for i in set(range(len(windows))) - set(filled):
-        empty = np.empty(0)
-        out[i] = Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins), np.float32), NEVER)
-    if filled:
-        parts = [windows[i] for i in filled]
-        for i, feats in zip(filled, _features_of(parts, bins)):
-            out[i] = feats
-    return out  # type: ignore[return-value]
+    made = dict(zip(filled, _features_of([windows[i] for i in filled], bins))) if filled else {}
+    return [made[i] if i in made else _no_features(bins) for i in range(len(windows))]
+
+
+def _no_features(bins: int) -> Features:
+    """The features of a PMI without samples."""
+    empty = np.empty(0)
+    return Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins), np.float32), NEVER)
 
 
 def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Features]:

@@ -40,7 +40,7 @@ from pmwatch.parse.xmlstream import MAX_TEXT, Record
 try:
     from pmwatch.parse import _scan
 except ImportError:  # built without a C compiler: the numpy and Arrow passes
-    _scan = None
+    _scan = None  # type: ignore[assignment]  # the stub declares the module; None where it was not built
 
 NUMERIC = b"-.0123456789"
 _NOT_NUMERIC = bytes(c for c in range(256) if c not in NUMERIC)
@@ -229,7 +229,7 @@ class BulkReader:
             return None
         # 3. the numbers themselves
         stop = int(t_end[n - 1])
-        if runs.value is not None:
+        if runs.value is not None and runs.bad is not None:  # the C scanner's: both or neither
             numbers, bad, text, at = runs.value[:stop], runs.bad[:stop].copy(), data, run_start
         else:
             offsets = cum[: stop + 1].astype(np.int32)
