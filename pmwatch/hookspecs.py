@@ -13,14 +13,14 @@ from typing import TYPE_CHECKING, Any
 import pluggy
 
 if TYPE_CHECKING:
-    from pmwatch.detect import Detector, StreamDetector
+    from pmwatch.detect import DetectorClass
 
 hookspec = pluggy.HookspecMarker("pmwatch")
 hookimpl = pluggy.HookimplMarker("pmwatch")
 
 
 @hookspec
-def pmwatch_register_detectors() -> list[type[Detector] | type[StreamDetector]]:
+def pmwatch_register_detectors() -> list[DetectorClass]:
     """Return the detector classes this plugin provides (subclasses of
     :class:`pmwatch.detect.Detector` or :class:`pmwatch.detect.StreamDetector`).
 

@@ -18,13 +18,13 @@ framework (and imports none), so a plugin may call it from pytest, unittest or a
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from functools import partial
 from typing import Any
 
 import numpy as np
 
-from pmwatch.detect import Context, Detector, PMGroup, Population, StreamDetector, Verdicts
+from pmwatch.detect import Context, Detector, DetectorClass, PMGroup, Population, StreamDetector, Verdicts
 from pmwatch.detect.engine import dependency_order
 from pmwatch.detect.roles import ROLES
 from pmwatch.plugins import detector_classes, plugin_manager
@@ -74,7 +74,7 @@ def _random_group(rng: np.random.Generator, n: int, shape: str) -> PMGroup:
     return make_group(mean, std=np.abs(mean) * 0.1, duration_ms=duration, n_warn=warn, channels=channels)
 
 
-def check_detector(cls: type, others: Sequence[type] = (), params: Sequence[dict[str, Any]] = ({},)) -> None:
+def check_detector(cls: DetectorClass, others: Sequence[DetectorClass] = (), params: Sequence[dict[str, Any]] = ({},)) -> None:
     """Check that detector class ``cls`` keeps pmwatch's detector contract (docs/plugins.md):
 
     - a name that is an identifier, a description, a known ``role``, parameters that are its constructor's
@@ -88,16 +88,15 @@ def check_detector(cls: type, others: Sequence[type] = (), params: Sequence[dict
     The verdicts and intervals are checked for each of ``params`` (parameters other than the
     defaults). Detectors ``cls`` requires are taken from ``others`` and pmwatch's own."""
     _check_parameters(cls)
-    classes = {c.name: c for c in [*detector_classes(plugin_manager(autoload=False)).values(), *others]}
+    classes = {c.name: c for c in [*detector_classes(plugin_manager(autoload=False)).values(), *others] if issubclass(c, Detector)}
     for changes in params:
-        made = partial(cls, **changes)
         if issubclass(cls, StreamDetector):
-            _check_stream(cls.name, made)
+            _check_stream(cls.name, partial(cls, **changes))
         else:
-            _check_pm(cls.name, made, classes)
+            _check_pm(cls.name, partial(cls, **changes), classes)
 
 
-def _check_parameters(cls: type) -> None:
+def _check_parameters(cls: DetectorClass) -> None:
     assert isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector)), f"{cls!r} is not a Detector or StreamDetector class"
     assert cls.name and cls.name.isidentifier(), f"{cls.__name__}.name must be an identifier, got {cls.name!r}"
     assert cls.description or cls.__doc__, f"{cls.name}: give the class a description or a docstring"
@@ -111,7 +110,7 @@ def _check_parameters(cls: type) -> None:
     json.dumps({k: v for k, v in cls.defaults().items() if v is not None}, default=list)  # the configuration holds them
 
 
-def _chain(detector: Detector, classes: dict[str, Callable[[], Detector]]) -> list[Detector]:
+def _chain(detector: Detector, classes: Mapping[str, Callable[[], Detector]]) -> list[Detector]:
     """``detector`` after new instances of what it requires, in dependency order (an instance's
     requirements: they may depend on its parameters)."""
     out: dict[str, Detector] = {}
@@ -138,7 +137,7 @@ def _judged(chain: list[Detector], groups: list[PMGroup]) -> dict[str, list[Verd
     return verdicts
 
 
-def _check_pm(name: str, made: Callable[[], Detector], classes: dict[str, Callable[[], Detector]]) -> None:
+def _check_pm(name: str, made: Callable[[], Detector], classes: Mapping[str, Callable[[], Detector]]) -> None:
     population = made().population
     for shape in SHAPES:
         for n in (1, 2, 7):

@@ -7,6 +7,7 @@ and tests itself with :func:`pmwatch.testing.check_detector`.
 from pmwatch.detect.base import (
     MAD_TO_SIGMA,
     Detector,
+    DetectorClass,
     Interval,
     ParameterError,
     Population,
@@ -26,6 +27,7 @@ __all__ = [
     "MAD_TO_SIGMA",
     "Context",
     "Detector",
+    "DetectorClass",
     "History",
     "Interval",
     "PMGroup",

@@ -25,7 +25,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import TYPE_CHECKING, Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar, Self, TypeAlias
 
 import numpy as np
 
@@ -75,7 +75,7 @@ class _Parameters:
         """The parameters this instance was made with."""
         return {name: getattr(self, name) for name in self.param_names()}
 
-    def clone(self, **changes: Any) -> Any:
+    def clone(self, **changes: Any) -> Self:
         """A new detector with the same parameters, except ``changes``."""
         return type(self)(**{**self.params(), **changes})
 
@@ -84,7 +84,7 @@ class _Parameters:
         return f"{type(self).__name__}({args})"
 
     def __eq__(self, other: object) -> bool:
-        return type(self) is type(other) and self.params() == other.params()  # type: ignore[attr-defined]
+        return isinstance(other, _Parameters) and type(self) is type(other) and self.params() == other.params()
 
     def __hash__(self) -> int:
         return hash((type(self), repr(self)))
@@ -128,7 +128,7 @@ class Verdicts:
             return self.anomalous
         out = self._per_pmi.get("anomalous")
         if out is None:
-            out = self._per_pmi["anomalous"] = self.anomalous.any(axis=1)
+            out = self._per_pmi["anomalous"] = np.asarray(self.anomalous.any(axis=1))
             out.flags.writeable = False
         return out
 
@@ -207,6 +207,11 @@ class StreamDetector(_Parameters):
 
     def feed(self, t: np.ndarray, v: np.ndarray, state: dict[str, Any], joint: int, parameter: str) -> list[Interval]:
         raise NotImplementedError
+
+
+#: A detector class, as ``pmwatch_register_detectors`` returns them and
+#: :func:`pmwatch.testing.check_detector` takes them.
+DetectorClass: TypeAlias = type[Detector] | type[StreamDetector]
 
 
 class ParameterError(ValueError):

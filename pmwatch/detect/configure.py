@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from pmwatch.config import Config, check_type, did_you_mean
-from pmwatch.detect.base import Detector, ParameterError, StreamDetector
+from pmwatch.detect.base import Detector, DetectorClass, ParameterError, StreamDetector
 from pmwatch.detect.engine import dependency_order
 from pmwatch.errors import PmwatchError
 from pmwatch.plugins import config_defaults, detector_classes, plugin_manager
@@ -24,7 +24,8 @@ class DetectorSet:
         return [d.name for d in self.pm] + [d.name for d in self.stream]
 
 
-def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], threshold: float | None, sources: dict[str, str]) -> Any:
+def _instantiate(cls: DetectorClass, settings: dict[str, Any], floors: dict[str, float], threshold: float | None,
+                 sources: dict[str, str]) -> Detector | StreamDetector:
     params = cls.param_names()
     unknown = set(settings) - set(params)
     if unknown:
@@ -40,7 +41,7 @@ def _instantiate(cls: type, settings: dict[str, Any], floors: dict[str, float], 
     kwargs = dict(settings)
     if "floors" in params and "floors" not in kwargs:
         kwargs["floors"] = dict(floors)
-    if threshold is not None and cls.relative_threshold in params:
+    if threshold is not None and cls.relative_threshold is not None and cls.relative_threshold in params:
         kwargs[cls.relative_threshold] = threshold
     try:
         return cls(**kwargs)
@@ -70,7 +71,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
             raise PmwatchError(f"{where}: [detectors.{name}]: no detector of that name{did_you_mean(name, classes)}; "
                                f"the installed and enabled ones: {', '.join(sorted(classes))}")
     floors = config.data.get("floors", {})
-    made: dict[str, Any] = {}
+    made: dict[str, Detector | StreamDetector] = {}
 
     def make(name: str, wanted_by: str | None = None) -> None:
         if name in made:
@@ -90,7 +91,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
     return DetectorSet(pm_detectors, streams)
 
 
-def describe(cls: type) -> dict[str, Any]:
+def describe(cls: DetectorClass) -> dict[str, Any]:
     """A detector class's name, kind, requirements and parameter defaults (for listings)."""
     params = cls.defaults()
     return {

@@ -35,7 +35,8 @@ SPREAD_FLOOR = 1e-6
 
 def log_spread(std: np.ndarray) -> np.ndarray:
     """The natural log of a standard deviation (floored): spreads are compared as ratios."""
-    return np.log(np.maximum(std, SPREAD_FLOOR))
+    spread: np.ndarray = np.log(np.maximum(std, SPREAD_FLOOR))
+    return spread
 
 
 class History:
@@ -75,7 +76,11 @@ class History:
         return self._profile_stats()[1]
 
 
-@dataclass(eq=False)
+#: Where a PM group's raw curves come from: (start_ms, end_ms, channel, joint) → (times in ms, values).
+CurveSource = Callable[[int, int, int, int], tuple[np.ndarray, np.ndarray]]
+
+
+@dataclass(eq=False, init=False)
 class PMGroup:
     """All executions (so far) of one PM_idx.
 
@@ -99,19 +104,30 @@ class PMGroup:
     count: np.ndarray
     minimum: np.ndarray
     maximum: np.ndarray
-    rough: np.ndarray | None = None  # (n, C); NaN when not given
-    profile: np.ndarray | None = None  # (n, C, bins), float32: each curve resampled to equal time bins
-    closed: bool = False
-    history: History | None = None
-    results: dict[str, Verdicts] = field(default_factory=dict)
-    curve_source: Callable[[int, int, int, int], tuple[np.ndarray, np.ndarray]] | None = field(default=None, repr=False)
+    rough: np.ndarray  # (n, C)
+    profile: np.ndarray  # (n, C, bins), float32: each curve resampled to equal time bins
+    closed: bool
+    history: History | None
+    results: dict[str, Verdicts]
+    curve_source: CurveSource | None = field(repr=False)
 
-    def __post_init__(self) -> None:
-        n, c = self.mean.shape
-        if self.rough is None:
-            self.rough = np.full((n, c), np.nan)
-        if self.profile is None:
-            self.profile = np.full((n, c, 1), np.nan)
+    def __init__(self, context: Context, channels: list[tuple[int, str]], pmi_idx: np.ndarray, iteration: np.ndarray,
+                 start_ms: np.ndarray, end_ms: np.ndarray, duration_ms: np.ndarray, n_warn: np.ndarray, n_error: np.ndarray,
+                 truncated: np.ndarray, mean: np.ndarray, std: np.ndarray, count: np.ndarray, minimum: np.ndarray,
+                 maximum: np.ndarray, rough: np.ndarray | None = None, profile: np.ndarray | None = None, closed: bool = False,
+                 history: History | None = None, results: dict[str, Verdicts] | None = None,
+                 curve_source: CurveSource | None = None) -> None:
+        """``rough`` and ``profile`` not given (None) are NaN, (n, C) and (n, C, 1): a detector
+        always finds arrays there."""
+        self.context, self.channels = context, channels
+        self.pmi_idx, self.iteration, self.start_ms, self.end_ms, self.duration_ms = pmi_idx, iteration, start_ms, end_ms, duration_ms
+        self.n_warn, self.n_error, self.truncated = n_warn, n_error, truncated
+        self.mean, self.std, self.count, self.minimum, self.maximum = mean, std, count, minimum, maximum
+        n, c = mean.shape
+        self.rough = np.full((n, c), np.nan) if rough is None else rough
+        self.profile = np.full((n, c, 1), np.nan) if profile is None else profile
+        self.closed, self.history, self.curve_source = closed, history, curve_source
+        self.results = {} if results is None else results
 
     def __len__(self) -> int:
         return len(self.pmi_idx)
@@ -120,7 +136,7 @@ class PMGroup:
     def info_only(self) -> np.ndarray:
         """Executions whose section saw only INFO records (and that ended properly): the only
         ones that may serve as representative (made once: a group's arrays do not change)."""
-        out = (self.n_warn == 0) & (self.n_error == 0) & ~self.truncated
+        out: np.ndarray = (self.n_warn == 0) & (self.n_error == 0) & ~self.truncated
         out.flags.writeable = False
         return out
 
