@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 from importlib import metadata
 from typing import Any
@@ -17,7 +18,7 @@ from typing import Any
 import pluggy
 
 from pmwatch import hookspecs
-from pmwatch.detect.base import Detector, StreamDetector
+from pmwatch.detect.base import Detector, DetectorClass, StreamDetector
 from pmwatch.errors import PmwatchError
 
 ENTRY_POINT_GROUP = "pmwatch"
@@ -46,7 +47,7 @@ class PluginInfo:
     name: str
     source: str  # "builtin" or the distribution that provides it
     version: str
-    detectors: tuple[type, ...]
+    detectors: tuple[DetectorClass, ...]
 
 
 def plugin_manager(blocked: list[str] | tuple[str, ...] = (), autoload: bool | None = None) -> pluggy.PluginManager:
@@ -72,13 +73,36 @@ def plugin_manager(blocked: list[str] | tuple[str, ...] = (), autoload: bool | N
     return pm
 
 
-def detector_classes(pm: pluggy.PluginManager) -> dict[str, type]:
+def _classes(returned: object) -> list[DetectorClass]:
+    """What one plugin's ``pmwatch_register_detectors`` returned, checked: named Detector or
+    StreamDetector classes (nothing for None); anything else is an error."""
+    if not returned:
+        return []
+    if not isinstance(returned, Iterable):
+        raise PmwatchError(f"plugin returned {returned!r}, which is not a list of detector classes")
+    out: list[DetectorClass] = []
+    for cls in returned:
+        if not (isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector)) and cls.name):
+            raise PmwatchError(f"plugin returned {cls!r}, which is not a named Detector or StreamDetector class")
+        out.append(cls)
+    return out
+
+
+def _defaults(returned: object, plugin: str) -> dict[str, dict[str, Any]]:
+    """What one plugin's ``pmwatch_config_defaults`` returned, checked: ``{section: {key: value}}``
+    (nothing for None); anything else is an error naming the plugin."""
+    if not returned:
+        return {}
+    if not (isinstance(returned, dict) and all(isinstance(k, str) and isinstance(v, dict) for k, v in returned.items())):
+        raise PmwatchError(f"plugin {plugin}: pmwatch_config_defaults returned {returned!r}, which is not {{section: {{key: value}}}}")
+    return returned
+
+
+def detector_classes(pm: pluggy.PluginManager) -> dict[str, DetectorClass]:
     """Every registered detector class by name; a name given twice is an error."""
-    found: dict[str, type] = {}
-    for classes in pm.hook.pmwatch_register_detectors():
-        for cls in classes or []:
-            if not (isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector)) and cls.name):
-                raise PmwatchError(f"plugin returned {cls!r}, which is not a named Detector or StreamDetector class")
+    found: dict[str, DetectorClass] = {}
+    for returned in pm.hook.pmwatch_register_detectors():
+        for cls in _classes(returned):
             if cls.name in found and found[cls.name] is not cls:
                 raise PmwatchError(f"two plugins register a detector named {cls.name!r}")
             found[cls.name] = cls
@@ -91,11 +115,12 @@ def config_defaults(pm: pluggy.PluginManager) -> list[tuple[str, dict[str, dict[
     them (``detectors.<name>``; a parameter without a default, or defaulting to None, has none)."""
     out = []
     for impl in pm.hook.pmwatch_config_defaults.get_hookimpls():
-        result = impl.function()
+        name = pm.get_name(impl.plugin) or "?"
+        result = _defaults(impl.function(), name)
         if result:
-            out.append((pm.get_name(impl.plugin) or "?", result))
+            out.append((name, result))
     for impl in pm.hook.pmwatch_register_detectors.get_hookimpls():
-        detectors = {cls.name: _toml(cls.defaults()) for cls in impl.function() or [] if isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector))}
+        detectors = {cls.name: _toml(cls.defaults()) for cls in _classes(impl.function())}
         if detectors:
             out.append((pm.get_name(impl.plugin) or "?", {"detectors": detectors}))
     return out
@@ -118,7 +143,7 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
         if plugin is None:
             continue
         impls = [i for i in pm.hook.pmwatch_register_detectors.get_hookimpls() if i.plugin is plugin]
-        classes = tuple(c for i in impls for c in (i.function() or []))
+        classes = tuple(c for i in impls for c in _classes(i.function()))
         if name in dists:
             source, version = dists[name]
         else:

@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pmwatch import hookspecs
+from pmwatch import hookimpl, hookspecs
 from pmwatch.detect import Detector, StreamDetector, Verdicts
-from pmwatch.plugins import DEFAULT_PLUGINS, detector_classes, plugin_manager
+from pmwatch.errors import PmwatchError
+from pmwatch.plugins import DEFAULT_PLUGINS, config_defaults, detector_classes, plugin_infos, plugin_manager
 from pmwatch.testing import check_detector, make_group
 
 DOCS = Path(__file__).parents[1] / "docs" / "plugins.md"
@@ -51,6 +52,38 @@ def test_builtin_detectors_are_registered_through_the_hooks():
                                          "duration_residual", "shape_residual", "spread_residual", "verdict"}
     blocked = plugin_manager(["static_window"], autoload=False)
     assert "static_window" not in detector_classes(blocked)
+
+
+class _Lone(Detector):
+    name = "lone"
+
+
+def _plugin_returning(detectors: object = None, defaults: object = None) -> object:
+    class Odd:
+        @hookimpl
+        def pmwatch_register_detectors(self) -> object:
+            return detectors
+
+        @hookimpl
+        def pmwatch_config_defaults(self) -> object:
+            return defaults
+
+    return Odd()
+
+
+@pytest.mark.parametrize("detectors, defaults, readers, message", [
+    (_Lone, None, (detector_classes, config_defaults, plugin_infos), "plugin returned <class '.*_Lone'>, which is not a list of detector classes"),
+    ([int], None, (detector_classes, config_defaults, plugin_infos), "plugin returned <class 'int'>, which is not a named Detector"),
+    (None, ["cache", 100], (config_defaults,), r"plugin odd: pmwatch_config_defaults returned \['cache', 100\], which is not \{section: \{key: value\}\}"),
+])
+def test_a_plugin_returning_the_wrong_thing_is_one_error(detectors, defaults, readers, message):
+    """What a plugin's hook returns is checked where it is read: a wrong kind of value is a
+    PmwatchError (one line), not a TypeError deep in pmwatch."""
+    pm = plugin_manager(autoload=False)
+    pm.register(_plugin_returning(detectors, defaults), name="odd")
+    for read in readers:
+        with pytest.raises(PmwatchError, match=message):
+            read(pm)
 
 
 def test_every_hook_is_documented_and_named_for_pmwatch():
