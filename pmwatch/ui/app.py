@@ -118,7 +118,7 @@ class PmwatchApp(App):
             if isinstance(screen, TraceScreen):
                 screen.show(p)
             else:
-                self.push_screen(TraceScreen(p))
+                self.push_screen(TraceScreen(p, self.request_trace))
         elif isinstance(p, ThresholdApplied):
             self.threshold = p.threshold
             self.notify(f"threshold {p.threshold:.2f}: {p.anomalous} anomalous executions (was {p.before})", title="judged again")
@@ -285,12 +285,15 @@ class PmwatchApp(App):
                     self.notify("a static-window interval has no execution to trace", timeout=3)
                 return
             # a verdict on the whole execution (e.g. its duration) plots the channel chosen for σ
-            joint, parameter = (a.joint, a.parameter) if a.joint is not None else (channel or (2, "current"))
+            joint, parameter = (a.joint, a.parameter) if a.joint is not None and a.parameter is not None else (channel or (2, "current"))
             self.request_trace(view.device, a.pmi_idx, joint, parameter)
         elif isinstance(table, PMTable) and table.row_count:
-            pm_idx = int(table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value)
-            worst = [a for a in view.anomalies if a.pmi_idx is not None and any(r.pm_idx == pm_idx for r in view.pm_rows)]
-            pmi = next((a.pmi_idx for a in worst if self._pm_of(view, a.pmi_idx) == pm_idx), None)
+            key = table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value
+            if key is None:  # a row added without its PM_idx as key: nothing to trace
+                return
+            pm_idx = int(key)
+            worst = [a.pmi_idx for a in view.anomalies if a.pmi_idx is not None and any(r.pm_idx == pm_idx for r in view.pm_rows)]
+            pmi = next((p for p in worst if self._pm_of(view, p) == pm_idx), None)
             if pmi is None:
                 self.notify("no anomalous execution in this PM_idx", timeout=3)
                 return

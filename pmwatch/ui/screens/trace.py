@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from rich.table import Table
 from rich.text import Text
 from textual.app import ComposeResult
@@ -55,9 +57,11 @@ class TraceScreen(Screen):
         Binding("C", "channel(-1)", "previous channel"),
     ]
 
-    def __init__(self, view: TraceView) -> None:
+    def __init__(self, view: TraceView, request_trace: Callable[[str, int, int, str], None]) -> None:
+        """``request_trace(device, pmi_idx, joint, parameter)`` asks for another channel's traceback."""
         super().__init__()
         self.view = view
+        self._request_trace = request_trace
 
     def compose(self) -> ComposeResult:
         with Vertical(id="trace"):
@@ -97,7 +101,7 @@ class TraceScreen(Screen):
             return
         here = channels.index((self.view.joint, self.view.parameter)) if (self.view.joint, self.view.parameter) in channels else 0
         joint, parameter = channels[(here + step) % len(channels)]
-        self.app.request_trace(self.view.chain["device"], self.view.chain["pmi_idx"], joint, parameter)
+        self._request_trace(self.view.chain["device"], self.view.chain["pmi_idx"], joint, parameter)
 
     def text(self) -> str:
         return trace_text(self.view.chain)

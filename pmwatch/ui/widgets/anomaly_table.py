@@ -12,7 +12,7 @@ from pmwatch.ui.widgets.pm_table import clip
 
 
 def matches(a: AnomalyRow, words: list[str]) -> bool:
-    hay = f"{a.program} {a.motion} {a.command} {a.detector} {' '.join(a.reasons)} {channel_label(a.joint, a.parameter) if a.joint is not None else ''}".lower()
+    hay = f"{a.program} {a.motion} {a.command} {a.detector} {' '.join(a.reasons)} {channel_label(a.joint, a.parameter) if a.joint is not None and a.parameter is not None else ''}".lower()
     return all(w in hay for w in words)
 
 
@@ -43,7 +43,7 @@ class AnomalyTable(DataTable):
             why = ", ".join(snap.labels.get(r, r) for r in a.reasons) or a.detector
             self.add_row(
                 iso_utc(a.t_ms)[5:19].replace("T", " "), a.pmi_idx if a.pmi_idx is not None else "",
-                channel_label(a.joint, a.parameter) if a.joint is not None else "", Text(rel, style="bold red" if a.pmi_idx else ""),
+                channel_label(a.joint, a.parameter) if a.joint is not None and a.parameter is not None else "", Text(rel, style="bold red" if a.pmi_idx else ""),
                 why, clip(a.program, 18), clip(f"{a.motion} {a.command}".strip(), 30), key=row_key(a),
             )
         self.rows_shown = rows

@@ -16,14 +16,15 @@ class Timeline(Static):
 
     def show(self, view: DeviceView | None) -> None:
         width = max(10, self.size.width - 2)
-        times = [a.t_ms for a in (view.anomalies if view else ()) if a.pmi_idx is not None]
+        anomalies = view.anomalies if view else ()
+        times = [a.t_ms for a in anomalies if a.pmi_idx is not None]
         if not times:
             self.update(Text("no anomalies yet", style="dim"))
             return
         lo, hi = min(times), max(times) + 1
         counts = [0] * width
         seen: set[tuple[int, int]] = set()
-        for a in view.anomalies:
+        for a in anomalies:
             if a.pmi_idx is None or (a.pmi_idx, a.t_ms) in seen:
                 continue
             seen.add((a.pmi_idx, a.t_ms))
