@@ -46,7 +46,7 @@ def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int 
     c = len(engine.channels)
     floor = floor_vector(floors, engine.channels)
     rows: list[dict[str, Any]] = []
-    identity = {}
+    identity: dict[int, dict[str, Any]] = {}
     for row in engine.pm_rows.values():
         identity.setdefault(row["pm_id"], row)
     for pm_id, levels in engine.run_levels().items():
@@ -62,7 +62,7 @@ def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int 
         first = identity[pm_id]
         program, version = engine.programs.get(first["program_id"], ("", ""))
         motion, command = engine.motions.get(first["motion_id"], ("", ""))
-        slopes = theil_sen(times, medians)  # per ms
+        slopes = np.asarray(theil_sen(times, medians))  # per ms, per channel (a 2-D y gives an array)
         for ch in range(c):
             if (~np.isnan(medians[:, ch])).sum() < min_runs:
                 continue

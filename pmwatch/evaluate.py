@@ -80,8 +80,8 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
     for detector, results in engine.results.items():
         for g, verdict in results.items():
             group = engine.group(g)
-            hits = np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
-            for i, c in hits:
+            cells = np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
+            for i, c in cells:
                 spans[detector][None if c is None else int(c)].append((int(group.start_ms[i]), int(group.end_ms[i])))
     pmi_spans = np.array([(r["start_ms"], r["end_ms"]) for r in pmis.values()], dtype=np.int64).reshape(-1, 2)
     pmi_ids = np.array(list(pmis), dtype=np.int64)

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import pyarrow.compute as pc
 
+from pmwatch.detect.base import Detector, StreamDetector
 from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.ingest import DevicePipeline, Ingest
 from pmwatch.store.schema import table_rows
@@ -137,9 +138,9 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
         for i in engine.intervals.rows(max(0, len(engine.intervals) - MAX_ANOMALY_ROWS)):
             anomalies.append(AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None))
     anomalies.sort(key=lambda a: (a.t_ms, a.pmi_idx or 0), reverse=True)
-    boot, program, motion = _now(p)
+    boot, current_program, current_motion = _now(p)
     backlog = sum(max(0, s.size - s.read_pos) for s in p.streams if s.readable and not s.compressed and s.attached)
-    return DeviceView(p.device, p.style, p.indexer.counts(), channels, boot, program, motion, tuple(pm_rows),
+    return DeviceView(p.device, p.style, p.indexer.counts(), channels, boot, current_program, current_motion, tuple(pm_rows),
                       tuple(anomalies[:MAX_ANOMALY_ROWS]), anomalous_pmis, dict(p.problems.counts),
                       tuple(str(m) for m in p.problems.messages[-50:]), backlog, p.indexer.join.sense_wm)
 
@@ -177,7 +178,7 @@ def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], 
     """The newest settled anomalies of the ``main`` detector as rows (as many as can be shown:
     a live run keeps no more), and how many executions they flag in all."""
     engine, view = p.engine, p.settled_view
-    if view is None:
+    if view is None or engine is None:
         return [], 0
     table = view.newest(main)
     rows = []
@@ -250,7 +251,7 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
     """A snapshot of every device of ``ingest`` (call from the pipeline thread)."""
     views = tuple(device_view(ingest.pipelines[name], ingest) for name in sorted(ingest.pipelines))
     rate = meter.update(sum(p.samples_read for p in ingest.pipelines.values()))
-    every = [*ingest.detectors.pm, *ingest.detectors.stream] if ingest.detectors else []
+    every: list[Detector | StreamDetector] = [*ingest.detectors.pm, *ingest.detectors.stream] if ingest.detectors else []
     return Snapshot(views, relative_threshold(every), tuple(d.name for d in every), tuple(headline(every)), tuple(of_role(every, "baseline")),
                     {d.name: d.short_name() for d in every}, rate, sum(v.backlog_bytes for v in views), sum(p.read_bytes for p in ingest.pipelines.values()), paused)
 
@@ -282,7 +283,7 @@ def trace_view(ingest: Ingest, device: str, pmi_idx: int, joint: int, parameter:
         joint, parameter = p.channels.keys[0]
     rows = {e.row["pmi_idx"]: e.row for e in p.engine.groups[chain["pm_idx"]]}
     curve = p.curve(rows[pmi_idx]["start_ms"], rows[pmi_idx]["end_ms"], channel, joint)
-    entry = next((c for c in chain["channels"] if (c["joint"], c["parameter"]) == (joint, parameter)), {})
+    entry: dict[str, Any] = next((c for c in chain["channels"] if (c["joint"], c["parameter"]) == (joint, parameter)), {})
     rep = entry.get("rep_pmi_idx")
     # an execution that is its own representative has nothing to be drawn against
     rep_curve = p.curve(rows[rep]["start_ms"], rows[rep]["end_ms"], channel, joint) if rep in rows and rep != pmi_idx else None

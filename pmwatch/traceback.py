@@ -160,7 +160,7 @@ def events_near_each(engine: DetectionEngine, spans: list[tuple[int, int, int | 
         of_pmi.setdefault(int(pmis[at]), []).append(at)
     found = []  # per span: the events near it, and those inside it
     for (_, _, pmi_idx), lo, hi in zip(spans, first, last):
-        inside = of_pmi.get(pmi_idx, [])
+        inside = of_pmi.get(pmi_idx, []) if pmi_idx is not None else []
         found.append((sorted({*order[lo:hi].tolist(), *inside}), inside))
     needed = sorted({at for near, _ in found for at in near})
     made = {at: _event_record(engine.events[at], time) for at, time in zip(needed, iso_utc_many(times[needed]))}

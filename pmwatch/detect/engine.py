@@ -154,7 +154,7 @@ class DetectionEngine:
         self.results: dict[str, dict[int, Verdicts]] = {d.name: {} for d in self.detectors}
         self.measures: dict[str, dict[int, np.ndarray]] = {d.name: {} for d in self.detectors if d.population}
         self.summaries: dict[str, np.ndarray] = {}
-        self.verdicts: dict[tuple[str, int], tuple[bool, float]] = {}
+        self.verdicts: dict[tuple[str, int], tuple[bool, float | None]] = {}
         self.stream_state: dict[str, dict[int, dict[str, Any]]] = {d.name: {} for d in self.stream_detectors}
         self.intervals = RowLog("intervals", self.device)  # every interval of the stream detectors
         self._built: dict[int, PMGroup] = {}
@@ -327,7 +327,8 @@ class DetectionEngine:
         cached = self._outlines.get(g)
         if cached is None or cached[0] != len(executions):  # executions are only ever added
             rows = sorted((e.row for e in executions), key=lambda r: r["pmi_idx"])
-            cached = self._outlines[g] = (len(rows), *(np.array([r[k] for r in rows], dtype=np.int64) for k in ("pmi_idx", "start_ms", "end_ms")))
+            pmi_idx, start, end = (np.array([r[k] for r in rows], dtype=np.int64) for k in ("pmi_idx", "start_ms", "end_ms"))
+            cached = self._outlines[g] = (len(rows), pmi_idx, start, end)
         return cached[1], cached[2], cached[3]
 
     def _reference_of(self, g: int) -> list[Execution]:
@@ -436,9 +437,9 @@ class DetectionEngine:
             for g, group in zip(targets, self._groups(targets)):
                 self._attach_requirements(det, group)
                 verdict = det.judge(group, population)
-                before = self.results[det.name].get(g)
+                previous = self.results[det.name].get(g)
                 self.results[det.name][g] = verdict
-                if before is None or not _same(before, verdict):
+                if previous is None or not _same(previous, verdict):
                     mine.add(g)
             changed[det.name] = mine
             touched |= mine

@@ -74,8 +74,8 @@ class StaticWindow(StreamDetector):
         return out
 
 
-def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, run: list | None, joint: int,
-          parameter: str) -> tuple[list[Interval], list | None]:
+def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, run: list[float] | None, joint: int,
+          parameter: str) -> tuple[list[Interval], list[float] | None]:
     """Consecutive flagged windows of ``done`` as intervals; the run still open after the last
     window is returned, not emitted. ``run`` is the run left open by the previous call. A
     flagged window always follows its previous window (the score of one after a gap is 0), so
@@ -92,13 +92,13 @@ def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, 
     last = np.append(first[1:], len(f)) - 1
     top = np.maximum.reduceat(score[f], first)
     lo, hi = done[f[first]] * width, (done[f[last]] + 1) * width
-    found = [[int(a), int(b), float(c)] for a, b, c in zip(lo.tolist(), hi.tolist(), top.tolist())]
-    if continues:
+    found: list[list[float]] = [[int(a), int(b), float(c)] for a, b, c in zip(lo.tolist(), hi.tolist(), top.tolist())]
+    if continues and run is not None:
         found[0] = [run[0], found[0][1], max(run[2], found[0][2])]
     if f[-1] != len(done) - 1:  # the last run ended before the newest window
-        out.extend(Interval(a, b, joint, parameter, c) for a, b, c in found)
+        out.extend(Interval(int(a), int(b), joint, parameter, c) for a, b, c in found)
         return out, None
-    out.extend(Interval(a, b, joint, parameter, c) for a, b, c in found[:-1])
+    out.extend(Interval(int(a), int(b), joint, parameter, c) for a, b, c in found[:-1])
     return out, found[-1]
 
 

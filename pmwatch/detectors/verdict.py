@@ -42,7 +42,7 @@ class Verdict(Detector):
         self.components, self.mode, self.quantile, self.margin = list(components), mode, quantile, margin
 
     @property
-    def requires(self) -> tuple[str, ...]:  # type: ignore[override]
+    def requires(self) -> tuple[str, ...]:  # type: ignore[override]  # the base's class attribute: here the components chosen
         return tuple(self.components)
 
     def _normalised(self, group: PMGroup) -> np.ndarray:

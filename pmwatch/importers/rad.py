@@ -167,7 +167,7 @@ def import_rad(kind_name: str, csv_path: Path, outdir: Path, *, nominal: str | N
         raise PmwatchError("--nominal-copies must be at least 1")
     if copies > 1:
         report.notes.append(f"the nominal group {nominal} is executed {copies} times: copies 2..{copies} replay its samples")
-    plan = [(nominal, c) for c in range(1, copies + 1)] + [(g, 1) for g in others]
+    plan = ([(nominal, c) for c in range(1, copies + 1)] if nominal else []) + [(g, 1) for g in others]
     recording = _lay_out(groups, plan, nominal, kind.fault, t, period_ms, pause_ms, report)
     tick = 10 if period_ms % 10 == 0 and pause_ms % 10 == 0 and t % 10 == 0 else 1
     layout = Layout(program=kind.program, version="1.0.0", command="repeatMotion()", device=device, tick_ms=tick)

@@ -183,7 +183,7 @@ class Channel:
         samples, whose copying out of a pipe cost this process 0.18 s of CPU (now 0.05 s)."""
         head, sizes, shared = self.recv()
         fds = iter(self.recv_fds(sum(shared)) if any(shared) else [])
-        buffers = []
+        buffers: list[mmap.mmap | bytearray] = []
         for size, apart in zip(sizes, shared):
             if apart:
                 fd = next(fds)

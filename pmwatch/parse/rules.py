@@ -82,9 +82,9 @@ class MessageRules:
             groups = {g: (v.strip() if isinstance(v, str) else None) for g, v in m.groupdict().items() if g in GROUPS}
             command = groups.get("command")
             if command:
-                groups["command"] = re.sub(r"\s+", "", command)
+                command = groups["command"] = re.sub(r"\s+", "", command)
                 if not groups.get("name"):
-                    groups["name"] = groups["command"].split("(", 1)[0]
+                    groups["name"] = command.split("(", 1)[0]
             return Action(rule.action, **groups)
         return None
 

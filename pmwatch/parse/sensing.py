@@ -261,11 +261,12 @@ def layout(rec: Record, device: str) -> Layout | None:
                 return None
         if tick < 0:
             return None
-        samples = []
+        samples: list[tuple[int, int, int, str]] = []
         for tag, attrs, text in rec.children:
             low = tag.lower()
             joint_tok, joint = -1, POSE_JOINT
             prefix = "" if low in ("joint", "pose") else low + "."
+            values: list[tuple[int, str]] = []  # (value token, attribute) of this child
             for key, value in attrs.items():
                 if key == "id" and low == "joint":
                     if not (_all_number(value) and _is_int(value, -128, 127)):
@@ -277,12 +278,12 @@ def layout(rec: Record, device: str) -> Layout | None:
                 elif not (_all_number(value) and _is_float(value)):
                     return None
                 else:
-                    samples.append((number(value, Kind.FLOAT), key))
+                    values.append((number(value, Kind.FLOAT), key))
             if low == "joint" and joint_tok < 0:
                 return None
             if not other(text):
                 return None
-            samples = [(s[0], joint_tok, joint, prefix + s[1]) if len(s) == 2 else s for s in samples]
+            samples += [(token, joint_tok, joint, prefix + attr) for token, attr in values]
         return Layout(tuple(tokens), tuple(kinds), tick, tuple(samples))
     for text in rec.attrs.values():
         if not other(text):

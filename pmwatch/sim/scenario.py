@@ -8,6 +8,7 @@ and the truth file.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from datetime import date, datetime, timedelta
 
@@ -32,6 +33,8 @@ FAULT_LOGGING = {
 SPURIOUS_WARN_RATE = 0.003
 SPURIOUS_WARNINGS = ("Communication latency {value:.0f} ms", "Gripper sensor reading unstable")
 INFO_EVENTS = ("Glue reservoir at {value:.0f} %", "Cell door closed", "Operator login")
+#: A trajectory piece: times in ms → joint positions (n, 6).
+Joints = Callable[[np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -106,8 +109,8 @@ class Boot:
     power_loss: bool = False
     #: Slice of ``History.records`` logged during this boot (up to the next Boot:ON).
     records: slice = field(default_factory=lambda: slice(0, 0))
-    #: Pieces covering the boot: (t0, t1, function of absolute ms → joints (n, 6)).
-    pieces: list[tuple[float, float, object]] = field(default_factory=list)
+    #: Pieces covering the boot: (t0, t1, joints of absolute ms).
+    pieces: list[tuple[float, float, Joints]] = field(default_factory=list)
     #: Intervals with extra physics: ("lag", t0, t1, tau_ms), ("vibration", t0, t1, joint, amp, hz, phase).
     effects: list[tuple] = field(default_factory=list)
     #: Payload changes (t_ms, kg) and pump state changes (t_ms, on).
@@ -136,12 +139,12 @@ class History:
     orphan_ends: int = 0
 
 
-def _hold(q: np.ndarray):
+def _hold(q: np.ndarray) -> Joints:
     q = q.copy()
     return lambda t: np.broadcast_to(q, (len(t), 6)).copy()
 
 
-def _blend(qa: np.ndarray, qb: np.ndarray, t0: float, t1: float):
+def _blend(qa: np.ndarray, qb: np.ndarray, t0: float, t1: float) -> Joints:
     def f(t: np.ndarray) -> np.ndarray:
         s = quintic((np.asarray(t) - t0) / (t1 - t0))[:, None]
         return qa + (qb - qa) * s
@@ -149,7 +152,7 @@ def _blend(qa: np.ndarray, qb: np.ndarray, t0: float, t1: float):
     return f
 
 
-def _moving(execution: Execution, t0: float):
+def _moving(execution: Execution, t0: float) -> Joints:
     return lambda t: execution.joints(np.asarray(t) - t0)
 
 
