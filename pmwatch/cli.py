@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from pmwatch import __version__
-from pmwatch.errors import PmwatchError
+from pmwatch.errors import PmwatchError, StoreDamaged
 
 if TYPE_CHECKING:
     from pmwatch.config import Config
@@ -157,6 +157,7 @@ def _main_parser() -> argparse.ArgumentParser:
         "  export [LOGDIR] OUT      write the store's tables as Parquet or CSV (docs/querying.md)\n"
         "  config --show            the effective configuration and where each value came from\n"
         "  schema                   the JSON Schema of the --once --json document\n"
+        "  store check|repair       check every file of the store against its checksum; repair it\n"
         "exit status of --once: 0 nothing new, 1 new anomalies, 2 a new critical one, 3 could not run\n"
         "(pmwatch COMMAND --help for each)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -575,6 +576,7 @@ SUBCOMMANDS: dict[str, Callable[[argparse._SubParsersAction], None]] = {
     "evaluate": _evaluate_parser,
     "schema": _schema_parser,
     "import": lambda sub: __import__("pmwatch.importers.cli", fromlist=["add_parser"]).add_parser(sub),
+    "store": lambda sub: __import__("pmwatch.store.check", fromlist=["add_parser"]).add_parser(sub),
 }
 
 
@@ -584,6 +586,22 @@ def _sub_parser() -> argparse.ArgumentParser:
     for build in SUBCOMMANDS.values():
         build(sub)
     return parser
+
+
+STORE_RERUNS = 8  # a command found store files damaged this many times in a row stops with the error
+
+
+def _run_recovering(args: argparse.Namespace) -> int:
+    """``args.run(args)``, run again when it finds a store file damaged: that file is in the
+    quarantine by then, and the run again recovers the store without it, and says so under
+    ``recovery`` (docs/reliability.md)."""
+    for _ in range(STORE_RERUNS):
+        try:
+            return args.run(args)
+        except StoreDamaged:
+            while _LOCKS:
+                _LOCKS.pop().release()
+    return args.run(args)
 
 
 def _could_not_run(message: str, args_list: list[str], started_ms: int) -> int:
@@ -647,7 +665,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             else:
                 args = _main_parser().parse_args(args_list)
         args.argv = args_list
-        return args.run(args)
+        return _run_recovering(args)
     except PmwatchError as exc:
         return _could_not_run(str(exc), args_list, started)
     except KeyboardInterrupt:

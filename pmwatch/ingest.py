@@ -31,7 +31,7 @@ from pmwatch.channels import Channels
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet
 from pmwatch.detect.engine import Change, DetectionEngine, Execution
-from pmwatch.errors import PmwatchError
+from pmwatch.errors import PmwatchError, StoreDamaged
 from pmwatch.index.faults import FaultCollector
 from pmwatch.index.indexer import DeviceIndexer, Outbox
 from pmwatch.index.join import PROFILE_BINS, Features, coalesce
@@ -49,7 +49,6 @@ from pmwatch.store.device import DeviceStore
 from pmwatch.store.judged import Unreadable, judged_table, read_judged
 from pmwatch.store.migrate import migrate
 from pmwatch.store.schema import PARAMETER, SCHEMAS, TS, RowLog, rows_to_table, settled_variance_table, table_rows
-from pmwatch.store.segments import read_table
 from pmwatch.store.settled import read_settled, settled_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
@@ -141,9 +140,10 @@ class DevicePipeline:
         self._judged_settings: dict[str, Any] | None = None  # what the store's ``judged`` table was made with
 
     # --- state -------------------------------------------------------------------------------------
-    def load(self) -> list[dict[str, Any]]:
-        """Restore from the store; return the persisted streams for the follower."""
-        checkpoint, held, notes = self.store.load()
+    def load(self, check_logs: Callable[[list[dict[str, Any]], str], str | None] | None = None) -> list[dict[str, Any]]:
+        """Restore from the store; return the persisted streams for the follower. ``check_logs``:
+        see :meth:`DeviceStore.load`."""
+        checkpoint, held, notes = self.store.load(check_logs)
         self.notes.extend(notes)
         if checkpoint is None:
             return []
@@ -205,8 +205,8 @@ class DevicePipeline:
         if settings != self._settings_now():
             return
         try:
-            summaries, judged = read_judged(self.store.read("judged", SCHEMAS["judged"], verify=True))
-        except (Unreadable, OSError, ValueError) as exc:
+            summaries, judged = read_judged(self.store.read("judged", SCHEMAS["judged"]))
+        except (Unreadable, OSError, ValueError, StoreDamaged) as exc:
             self.notes.append(f"the verdicts saved at the last commit cannot be used ({exc}); the PM_idx in memory are judged again")
             return
         self.changes.extend(engine.take_judged(summaries, judged, report=self.keep_changes))
@@ -679,8 +679,7 @@ class DevicePipeline:
         """Raw samples of one channel in [start_ms, end_ms), from the store and from memory."""
         joint, parameter = self.channels.keys[channel]
         ts, vs = [], []
-        for path in self.store.raw_segments_between(start_ms, end_ms):
-            t = read_table(path)
+        for t in self.store.read_raw_between(start_ms, end_ms):
             times = t["time"].cast(pa.int64()).to_numpy()
             sel = (times >= start_ms) & (times < end_ms) & (t["joint"].to_numpy() == joint) & (t["parameter"].cast(pa.string()).to_numpy(zero_copy_only=False) == parameter)
             ts.append(times[sel])
@@ -1068,11 +1067,14 @@ class Ingest:
     """Follows one log directory into one store (see the module docstring)."""
 
     def __init__(self, logdir: Path, store: Store, config: Config, detectors: DetectorSet | None = None,
-                 settle_after_runs: int | None = None, reading_process: Started | None = None, verdict_changes: bool = False) -> None:
+                 settle_after_runs: int | None = None, reading_process: Started | None = None, verdict_changes: bool = False,
+                 repair: bool = False) -> None:
         """``reading_process``: one started before pmwatch was loaded, for a backlog (see
         :func:`~pmwatch.parse.process.start_for_backlog`); the first look at the backlog takes it
         up or ends it, and :meth:`close` ends it if nothing looked. ``verdict_changes``: keep each
-        device's verdict changes for live output, which takes them (:func:`pmwatch.report.live_lines`)."""
+        device's verdict changes for live output, which takes them (:func:`pmwatch.report.live_lines`).
+        ``repair``: a damaged device store whose logs are gone is rebuilt from the logs that
+        remain, noting what is lost, instead of refused (``pmwatch store repair``)."""
         if not logdir.is_dir():
             raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
         try:
@@ -1091,6 +1093,7 @@ class Ingest:
         self.settle_after_runs = settle_after_runs
         self.following = False  # follow() runs: its commits stage the detection snapshots
         self.verdict_changes = verdict_changes
+        self.repair = repair
         self.sensing: SensingReaders = InlineReaders()  # every device's sensing readers
         self._starting: ProcessReaders | None = None  # a second process, until it has started
         self._early = reading_process
@@ -1104,13 +1107,32 @@ class Ingest:
             p = self.pipelines[device] = DevicePipeline(device, self.config, self.rules, self.store.device(device), self.detectors,
                                                         self.settle_after_runs, keep_changes=self.verdict_changes)
             p.sensing = self.sensing
-            persisted = p.load()
+            persisted = p.load(partial(self._check_logs, p))
             self.follower.restore(persisted)
             for d in persisted:
                 p.add_stream(self.follower.streams[d["key"]])
             if self.following:
                 p.start_following()
         return p
+
+    def _check_logs(self, p: DevicePipeline, streams: list[dict[str, Any]], why: str) -> str | None:
+        """Before the store of ``p`` goes back to an older checkpoint or is rebuilt (``why``): are
+        the logs of ``streams``, read again then, still in LOGDIR (a file that starts with the same
+        first record)? If not, raise; or, in a ``repair``, return a note of what is lost."""
+        if not streams:
+            return None
+        probe = Follower(self.logdir)
+        probe.scan()
+        there = {(s.kind, s.device, s.fingerprint) for s in probe.streams.values()}
+        gone = sorted({d["rel"] for d in streams if (d["kind"], d["device"], d["fingerprint"]) not in there})
+        if not gone:
+            return None
+        named = ", ".join(gone[:3]) + (f" and {len(gone) - 3} more" if len(gone) > 3 else "")
+        if self.repair:
+            return f"{named} no longer in {self.logdir}: what only the store held of them is lost"
+        raise PmwatchError(f"the store of device {p.device!r} cannot be recovered: {why}, and the logs read since ({named}) are no "
+                           f"longer in {self.logdir}; `pmwatch store repair {self.logdir} --store {self.store.path}` rebuilds it "
+                           "from the logs that remain (what only the store held of those is lost)")
 
     def scan(self) -> None:
         """Look for new, renamed, rotated and vanished files."""

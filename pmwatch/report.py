@@ -55,6 +55,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     doc: dict[str, Any] = {
         "logdir": str(ingest.logdir),
         "store": str(ingest.store.path),
+        "recovery": ingest.store.notes,
         "devices": devices,
         "problems": dict(sorted(ingest.problems.counts.items())),
         "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
@@ -129,6 +130,7 @@ def json_parts(doc: dict[str, Any]) -> Iterator[bytes | memoryview]:
 def text(doc: dict[str, Any]) -> str:
     """A readable rendering of :func:`summary`."""
     lines = [f"pmwatch {__version__}: {doc['logdir']} (store {doc['store']})"]
+    lines.extend(f"note: {n}" for n in doc.get("recovery", ()))
     for d in doc["devices"]:
         c = d["counts"]
         lines.append(f"device {d['device']} (message style {d['style'] or '?'})")

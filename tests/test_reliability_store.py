@@ -22,6 +22,7 @@ from helpers import device_doc, make_ingest, run_once
 from pmwatch.errors import PmwatchError
 from pmwatch.store import segments
 from pmwatch.store.device import DeviceStore
+from pmwatch.store.integrity import read_signed_json, signed_json
 
 SIM = dict(seed=31, fault_rate=0.1)
 COMMITS = dict(ingest__commit_bytes=1 << 20, ingest__chunk_bytes=1 << 16)
@@ -215,12 +216,13 @@ def test_a_store_of_a_newer_schema_is_refused_with_a_message(logs, halfway, tmp_
     for where in ("marker", "checkpoint"):
         store = tmp_path / where
         shutil.copytree(halfway, store)
+        # as a newer pmwatch would write them: with their checksums
         if where == "marker":
             marker = store / "pmwatch-store.json"
-            marker.write_text(json.dumps({**json.loads(marker.read_text()), "schema": 99}))
+            marker.write_bytes(signed_json({**read_signed_json(marker), "schema": 99}, indent=1))
         else:
             checkpoint = _newest(store)["checkpoint"]
-            checkpoint.write_text(json.dumps({**json.loads(checkpoint.read_text()), "store_schema": 99}))
+            checkpoint.write_bytes(signed_json({**read_signed_json(checkpoint), "store_schema": 99}))
         result = run_pmwatch(logs, store, "--once")
         assert result.returncode == 3 and "Traceback" not in result.stderr, result.stderr
         assert "newer pmwatch" in result.stderr and "schema 99" in result.stderr

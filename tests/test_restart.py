@@ -22,6 +22,7 @@ from pmwatch.report import summary, to_json
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
+from pmwatch.store.integrity import signed_json
 from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import seal_table
 from pmwatch.tablerows import TableRows, row_texts
@@ -158,6 +159,7 @@ def _downgrade(store: Path) -> None:
     for e in segments["features"]:
         e.pop("min_pmi"), e.pop("max_pmi")
     checkpoint["store_schema"] = 1
+    checkpoint.pop("checksum")  # as an earlier pmwatch wrote it: without one
     newest.write_text(json.dumps(checkpoint))
 
 
@@ -427,7 +429,7 @@ def test_saved_verdicts_of_other_detectors_or_damaged_ones_are_judged_again(logs
         data = bytearray(file.read_bytes())
         data[len(data) // 2] ^= 0xFF
         file.write_bytes(bytes(data))
-    checkpoint.write_text(json.dumps(state))
+    checkpoint.write_bytes(signed_json(state))
     judged.clear()
     opened = _ingest(logs, damaged)
     try:
@@ -448,7 +450,7 @@ def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(lo
     checkpoint = sorted((store / "devices" / "1" / "checkpoints").glob("*.json"))[-1]
     state = json.loads(checkpoint.read_text())
     state["detection"]["judged"] = None  # as a store written before verdicts were saved
-    checkpoint.write_text(json.dumps(state))
+    checkpoint.write_bytes(signed_json(state))
     fresh = _ingest(logs, store)
     try:
         engine = fresh.pipelines["1"].engine

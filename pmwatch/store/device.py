@@ -1,17 +1,18 @@
 """The store of one device: sealed Arrow segments per table, and checkpoints that list them.
 
 A commit seals the new rows of every table as new segment files, then the samples the indexer
-still holds, then a checkpoint (JSON) that lists every live segment with its size and CRC-32,
-the indexer's state and the read offset of every log file. The checkpoint is written last: a
-crash before it leaves the previous checkpoint in force, and the files written since are removed
-on the next start. The last few checkpoints are kept, so that a checkpoint or newest segment cut
-short (a torn write) falls back to the one before, and reading resumes from its offsets.
+still holds, then a checkpoint (JSON, with a checksum of its own) that lists every live segment
+with its size and CRC-32, the indexer's state and the read offset of every log file. The
+checkpoint is written last: a crash before it leaves the previous checkpoint in force, and the
+files written since are removed on the next start. The last few checkpoints are kept, so that a
+checkpoint or newest segment cut short or damaged falls back to the one before, and reading
+resumes from its offsets. An older segment is checked when it is first read; a damaged one is
+quarantined, and the next load, without it, falls back or rebuilds the store from the logs.
 """
 
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import re
 import shutil
@@ -23,10 +24,11 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from pmwatch.errors import PmwatchError
+from pmwatch.errors import PmwatchError, StoreDamaged
 from pmwatch.parse.sensing import Samples
+from pmwatch.store.integrity import quarantine, quarantined, read_signed_json, seal_signed_json
 from pmwatch.store.schema import SCHEMA_VERSION
-from pmwatch.store.segments import compression_of, crc32_file, read_table, seal_bytes, seal_table
+from pmwatch.store.segments import Damaged, compression_of, crc32_file, read_table, seal_table
 
 KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
@@ -76,7 +78,9 @@ class DeviceStore:
 
     def __init__(self, root: Path, device: str) -> None:
         self.device = device
+        self.root = root
         self.dir = root / "devices" / safe_name(device)
+        self._checked: set[str] = set()  # segments (``table/name``) whose size and CRC-32 this store has checked, or wrote
         self.seq = 0
         self.manifest: dict[str, list[dict[str, Any]]] = {}
         self.extra: dict[str, Any] = {}  # the rest of the checkpoint (indexer state, files, …)
@@ -94,22 +98,39 @@ class DeviceStore:
             return []
         return sorted((p for p in folder.glob("*.json") if p.stem.isdigit()), key=lambda p: int(p.stem), reverse=True)
 
-    def load(self) -> tuple[dict[str, Any] | None, dict[str, Samples], list[str]]:
+    def load(self, check_logs: Callable[[list[dict[str, Any]], str], str | None] | None = None) -> tuple[dict[str, Any] | None, dict[str, Samples], list[str]]:
         """Recover the newest intact checkpoint; return (checkpoint, held samples by part, notes).
 
-        Files newer than the chosen checkpoint are deleted. ``notes`` say what recovery did.
-        """
+        A checkpoint, segment or held samples that fail their check are moved to the store's
+        quarantine; files newer than the chosen checkpoint are deleted. Before the store falls
+        back to an older checkpoint or is rebuilt, ``check_logs`` is given the streams that are
+        then read again, and why: it raises if their logs are gone (and nothing is moved), or
+        returns a note. ``notes`` say what recovery did."""
         notes: list[str] = []
+        damaged: list[tuple[Path, str]] = []
+        newest: dict[str, Any] | None = None  # the newest checkpoint intact itself (its files may not be)
+        lost_newer = False  # a checkpoint newer than that one is damaged: what it read is not known
+        why_first = ""
         for path in self._checkpoints():
-            checkpoint, held, why = self._try(path)
-            if checkpoint is None:
+            checkpoint, why = self._read_checkpoint(path, damaged)
+            if checkpoint is not None:
+                newest = newest or checkpoint
+                held, why = self._check_files(checkpoint, damaged, notes)
+            elif newest is None:
+                lost_newer = True
+            if why:
                 notes.append(f"{path.name}: {why}; falling back to an older checkpoint")
+                why_first = why_first or f"{path.name}: {why}"
                 continue
+            assert checkpoint is not None
             if checkpoint.get("store_schema", 0) > SCHEMA_VERSION:
                 raise PmwatchError(
                     f"store {self.dir} was written by a newer pmwatch (store schema {checkpoint['store_schema']}, "
                     f"this one reads {SCHEMA_VERSION}); use that version or a new --store"
                 )
+            if why_first and check_logs is not None:
+                notes.extend(filter(None, [check_logs(_read_again(newest, checkpoint, lost_newer), why_first)]))
+            self._set_aside(damaged, notes)
             self.seq = checkpoint["seq"]
             self.manifest = checkpoint["segments"]
             self.extra = checkpoint
@@ -119,40 +140,75 @@ class DeviceStore:
             self._collect_garbage()
             return checkpoint, held, notes
         if self._checkpoints():
+            if newest is not None and check_logs is not None:
+                notes.extend(filter(None, [check_logs(_read_again(newest, None, lost_newer), why_first)]))
+            self._set_aside(damaged, notes)
             notes.append("no intact checkpoint: the store is rebuilt from the logs")
         self._reset()
         return None, {}, notes
 
-    def _try(self, path: Path) -> tuple[dict[str, Any] | None, dict[str, Samples], str]:
+    def _read_checkpoint(self, path: Path, damaged: list[tuple[Path, str]]) -> tuple[dict[str, Any] | None, str]:
+        """A checkpoint, checked (its own checksum; a damaged one is added to ``damaged``), or why not."""
         try:
-            checkpoint = json.loads(path.read_text(encoding="utf-8"))
-            seq = checkpoint["seq"]
-            segments = checkpoint["segments"]
-            parts = checkpoint.get("held") or {}
-        except (OSError, ValueError, KeyError, TypeError):
-            return None, {}, "unreadable or cut short"
-        for table, entries in segments.items():
+            checkpoint = read_signed_json(path)
+        except OSError as exc:
+            return None, f"unreadable ({exc.strerror or exc})"
+        except Damaged as exc:
+            damaged.append((path, str(exc)))
+            return None, f"damaged ({exc})"
+        if not isinstance(checkpoint.get("seq"), int) or not isinstance(checkpoint.get("segments"), dict):
+            damaged.append((path, "incomplete"))
+            return None, "incomplete"
+        return checkpoint, ""
+
+    def _check_files(self, checkpoint: dict[str, Any], damaged: list[tuple[Path, str]], notes: list[str]) -> tuple[dict[str, Samples], str]:
+        """The held samples of ``checkpoint`` and, if a file it lists is missing or damaged, why
+        it cannot be used (damaged files are added to ``damaged``). Every segment's size is
+        checked, and the CRC-32 of those its commit wrote; the others are checked when read. The
+        saved verdicts (``judged``) are not needed: without them the PM_idx are judged again."""
+        seq = checkpoint["seq"]
+        for table, entries in checkpoint["segments"].items():
             for entry in entries:
                 file = self.dir / table / entry["name"]
-                try:
-                    size = file.stat().st_size
-                except OSError:
-                    return None, {}, f"segment {table}/{entry['name']} is missing"
-                if size != entry["size"]:
-                    return None, {}, f"segment {table}/{entry['name']} is cut short"
-                if entry.get("seq") == seq and crc32_file(file) != entry["crc32"]:
-                    return None, {}, f"segment {table}/{entry['name']} is damaged"
+                why = self._check_file(file, entry, entry.get("seq") == seq, damaged)
+                if why and table == "judged":
+                    notes.append(f"the saved verdicts judged/{entry['name']} {why}; the PM_idx in memory are judged again")
+                    checkpoint["segments"]["judged"] = []
+                    break
+                if why:
+                    return {}, f"segment {table}/{entry['name']} {why}"
         held: dict[str, Samples] = {}
-        for part, entry in parts.items():
+        for part, entry in (checkpoint.get("held") or {}).items():
             file = self.dir / "state" / entry["name"]
-            try:
-                if file.stat().st_size != entry["size"] or crc32_file(file) != entry["crc32"]:
-                    return None, {}, "held samples are damaged"
-                t = read_table(file)
-            except (OSError, pa.ArrowInvalid):
-                return None, {}, "held samples are unreadable"
+            why = self._check_file(file, entry, True, damaged)
+            if why:
+                return {}, f"held samples state/{entry['name']} {why}"
+            t = read_table(file)
             held[part] = Samples(t["t"].to_numpy(), t["ch"].to_numpy(), t["val"].to_numpy())
-        return checkpoint, held, ""
+        return held, ""
+
+    def _check_file(self, file: Path, entry: dict[str, Any], crc: bool, damaged: list[tuple[Path, str]]) -> str:
+        """Why the sealed ``file`` of manifest ``entry`` cannot be used ("" if it can): missing, or
+        of another size or (with ``crc``) CRC-32 than written, then added to ``damaged``."""
+        try:
+            size = file.stat().st_size
+        except OSError:
+            away = quarantined(self.root, file.relative_to(self.root).as_posix())
+            return f"is missing (damaged: moved to {away.relative_to(self.root)} earlier)" if away else "is missing"
+        why = f"has {size} bytes, not the {entry['size']} written" if size != entry["size"] else ""
+        if not why and crc and crc32_file(file) != entry["crc32"]:
+            why = "does not match its CRC-32"
+        if why:
+            damaged.append((file, why))
+        elif crc:
+            self._checked.add(file.relative_to(self.dir).as_posix())
+        return f"is damaged ({why})" if why else ""
+
+    def _set_aside(self, damaged: list[tuple[Path, str]], notes: list[str]) -> None:
+        """Move the ``damaged`` files to the quarantine, noting each."""
+        for file, why in dict(damaged).items():
+            if file.exists():
+                notes.append(f"{file.relative_to(self.root)} is damaged ({why}): moved to {quarantine(self.root, file).relative_to(self.root)}")
 
     def _reset(self) -> None:
         for child in list(self.dir.iterdir()) if self.dir.is_dir() else []:
@@ -167,8 +223,8 @@ class DeviceStore:
         keep: set[str] = set()
         for path in self._checkpoints()[:KEEP_CHECKPOINTS]:
             try:
-                checkpoint = json.loads(path.read_text(encoding="utf-8"))
-            except (OSError, ValueError):
+                checkpoint = read_signed_json(path)
+            except (OSError, Damaged):
                 continue
             for table, entries in checkpoint.get("segments", {}).items():
                 keep.update(f"{table}/{e['name']}" for e in entries)
@@ -255,6 +311,7 @@ class DeviceStore:
         except OSError as exc:
             raise self._write_failed(exc) from None
         entry.update(name=name, seq=self.seq + 1, rows=data.num_rows, **meta)
+        self._checked.add(f"{table}/{name}")
         return entry
 
     def _finish_writes(self, keep: int = 0) -> None:
@@ -297,7 +354,7 @@ class DeviceStore:
             entry["name"] = name
             document["held"][part] = entry
         try:
-            seal_bytes(self.dir / "checkpoints" / f"{seq:08d}.json", json.dumps(document, separators=(",", ":")).encode())
+            seal_signed_json(self.dir / "checkpoints" / f"{seq:08d}.json", document)
         except OSError as exc:
             raise self._write_failed(exc) from None
         self.seq, self.extra = seq, document
@@ -316,7 +373,7 @@ class DeviceStore:
                 if sum(e["size"] < SMALL_SEGMENT for e in group) < COMPACT_AFTER:
                     continue
                 for batch in _batches(group, COMPACT_ROWS, COMPACT_BYTES):
-                    merged = pa.concat_tables([read_table(self.dir / table / e["name"]) for e in batch])
+                    merged = pa.concat_tables([self.read_segment(table, e) for e in batch])
                     self.stage(table, merged, partition or None, **_merged_meta(batch))
                     entry = self._staged[table].pop()
                     names = {e["name"] for e in batch}
@@ -338,29 +395,65 @@ class DeviceStore:
         return committed + list(self._staged.get(table, []))
 
     def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None,
-             verify: bool = False, columns: list[str] | None = None) -> pa.Table:
+             columns: list[str] | None = None) -> pa.Table:
         """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
-        their manifest entries; only ``columns``, if given). With ``verify``, a segment whose
-        CRC-32 is not the one noted raises ValueError (a load checks only the newest segments)."""
-        entries = [e for e in self.segments(table) if where is None or where(e)]
-        for e in entries if verify else ():
-            if crc32_file(self.dir / table / e["name"]) != e["crc32"]:
-                raise ValueError(f"segment {table}/{e['name']} is damaged")
-        folder = f"{self.dir}/{table}/"  # a string: a Path per segment costs 6 µs, and a store has thousands
-        parts = [read_table(folder + e["name"], columns) for e in entries]
+        their manifest entries; only ``columns``, if given), each segment checked as
+        :meth:`read_segment` does."""
+        parts = [self.read_segment(table, e, columns) for e in self.segments(table) if where is None or where(e)]
         if not parts:
             if schema is None:
                 raise KeyError(table)
             return schema.empty_table() if columns is None else schema.empty_table().select(columns)
         return pa.concat_tables(parts, promote_options="permissive") if len(parts) > 1 else parts[0]
 
-    def raw_segments_between(self, start_ms: int, end_ms: int) -> list[Path]:
-        """Raw segment files that may hold samples with ``start_ms <= t < end_ms``."""
+    def read_segment(self, table: str, entry: dict[str, Any], columns: list[str] | None = None) -> pa.Table:
+        """The segment of ``table`` that manifest ``entry`` lists (only ``columns``, if given). The
+        first read of a segment this store did not write checks its size and CRC-32: a damaged one
+        is moved to the quarantine and :class:`StoreDamaged` raised, as it is for a missing one."""
+        name = f"{table}/{entry['name']}"
+        path = f"{self.dir}/{name}"  # a string: a Path per segment costs 6 µs, and a store has thousands
+        if name in self._checked:
+            return read_table(path, columns)
+        try:
+            part = read_table(path, columns, sealed=entry)
+        except FileNotFoundError:
+            raise StoreDamaged(f"store segment {self.dir.relative_to(self.root)}/{name} is missing") from None
+        except Damaged as exc:
+            raise self._damaged(Path(path), str(exc)) from None
+        self._checked.add(name)
+        return part
+
+    def _damaged(self, file: Path, why: str) -> PmwatchError:
+        """The error for a store file found damaged when read: moved to the quarantine (or, if it
+        cannot be moved, left where it is, with the command that repairs the store)."""
+        rel = file.relative_to(self.root)
+        try:
+            away = quarantine(self.root, file)
+        except OSError as exc:
+            return PmwatchError(f"store file {rel} is damaged ({why}) and cannot be moved to the quarantine "
+                                f"({exc.strerror or exc}); `pmwatch store repair` sets it aside and rebuilds the store from the logs")
+        return StoreDamaged(f"store file {rel} is damaged ({why}): moved to {away.relative_to(self.root)}")
+
+    def read_raw_between(self, start_ms: int, end_ms: int) -> list[pa.Table]:
+        """The raw segments that may hold samples with ``start_ms <= t < end_ms``, each checked."""
         return [
-            self.dir / "raw" / e["name"]
+            self.read_segment("raw", e)
             for e in self.segments("raw")
             if e.get("min_ms", -np.inf) < end_ms and e.get("max_ms", np.inf) >= start_ms
         ]
+
+
+def _read_again(newest: dict[str, Any], chosen: dict[str, Any] | None, lost_newer: bool) -> list[dict[str, Any]]:
+    """The streams whose bytes are read again when the store goes back from checkpoint
+    ``newest`` to ``chosen`` (None: to nothing): those ``newest`` had read further. If a newer
+    checkpoint than ``newest`` is lost (``lost_newer``), also every stream ``chosen`` had not read
+    to its end: how far that one had read is not known."""
+    before = {s["key"]: s.get("committed", 0) for s in (chosen or {}).get("streams", [])}
+    again = [s for s in newest.get("streams", []) if s.get("committed", 0) > before.get(s["key"], 0)]
+    if lost_newer and chosen is not None:
+        keys = {s["key"] for s in again}
+        again += [s for s in chosen.get("streams", []) if not s.get("finished") and s["key"] not in keys]
+    return again
 
 
 def _batches(entries: list[dict[str, Any]], max_rows: int, max_bytes: int) -> list[list[dict[str, Any]]]:

@@ -18,7 +18,6 @@ import pyarrow.compute as pc
 
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.schema import SCHEMAS, rows_to_table, settled_variance_table
-from pmwatch.store.segments import read_table
 
 
 def migrate(store: DeviceStore, schema: int) -> list[str]:
@@ -34,7 +33,7 @@ def _features_ranges(store: DeviceStore) -> None:
     """Note the PMI_idx range of every features segment (read from its ``pmi_idx`` column)."""
     for entry in store.manifest.get("features", []):
         if "min_pmi" not in entry:
-            pmi = read_table(store.dir / "features" / entry["name"]).column("pmi_idx")
+            pmi = store.read_segment("features", entry, ["pmi_idx"]).column("pmi_idx")
             bounds = pc.min_max(pmi).as_py()
             entry.update(min_pmi=bounds["min"] if bounds["min"] is not None else 0, max_pmi=bounds["max"] if bounds["max"] is not None else -1)
 

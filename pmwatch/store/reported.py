@@ -3,7 +3,8 @@
 The file ``STORE/reported.arrow`` lists every anomaly a new-only run has printed, by its key (see
 :func:`anomaly_key`), with the time of that run. It is rewritten whole (sealed: temporary name,
 flush, rename) after the run's output is written, so a crash in between reports the anomalies
-again rather than losing them.
+again rather than losing them. Its footer holds its CRC-32 (pmwatch/store/integrity.py): a
+damaged file is moved to the quarantine, and the run stops with a line that says so.
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ from typing import Any
 import pyarrow as pa
 
 from pmwatch.errors import PmwatchError
+from pmwatch.store.integrity import checked_table_bytes, quarantine, read_checked_table
 from pmwatch.store.schema import TS
-from pmwatch.store.segments import compression_of, read_table, seal_table
+from pmwatch.store.segments import Damaged, seal_bytes, write_options
 
 FILE = "reported.arrow"
 SCHEMA = pa.schema([
@@ -48,9 +50,15 @@ class ReportedLog:
         self._rows: list[dict[str, Any]] = []
         if self.exists:
             try:
-                self._rows = read_table(self.path).to_pylist()
-            except (OSError, pa.ArrowInvalid) as exc:
-                raise PmwatchError(f"{self.path}: unreadable ({exc}); delete it to report every anomaly again") from None
+                self._rows = read_checked_table(self.path).to_pylist()
+            except OSError as exc:
+                raise PmwatchError(f"{self.path}: unreadable ({exc.strerror or exc}); delete it to report every anomaly again") from None
+            except Damaged as exc:
+                try:
+                    away = f"moved to {quarantine(store_path, self.path).relative_to(store_path)}"
+                except OSError as err:
+                    away = f"delete it ({err.strerror or err} when moving it to the quarantine)"
+                raise PmwatchError(f"{self.path} is damaged ({exc}): {away}; the next run reports every current anomaly as new") from None
         self.keys: set[Key] = {self._key(r) for r in self._rows}
 
     @staticmethod
@@ -80,7 +88,7 @@ class ReportedLog:
 
     def save(self) -> None:
         try:
-            seal_table(self.path, pa.Table.from_pylist(self._rows, schema=SCHEMA), compression_of("reported"))
+            seal_bytes(self.path, checked_table_bytes(pa.Table.from_pylist(self._rows, schema=SCHEMA), write_options("reported")))
         except OSError as exc:
             raise PmwatchError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         self.exists = True

@@ -1,7 +1,8 @@
 """Sealed files: written to a temporary name, flushed to disk, then renamed into place.
 
-A reader therefore sees a file complete or not at all. Every sealed file is recorded in the
-checkpoint with its size and CRC-32, so that a file cut short afterwards is noticed on load.
+A reader therefore sees a file complete or not at all. Every sealed segment is recorded in the
+checkpoint with its size and CRC-32, which every read checks before the file is parsed, so that
+a file cut short or changed afterwards is noticed (pmwatch/store/integrity.py for the rest).
 """
 
 from __future__ import annotations
@@ -22,9 +23,18 @@ _WRITE_OPTIONS = {"zstd": pa.ipc.IpcWriteOptions(compression="zstd"), "lz4": pa.
 _READ_OPTIONS = pa.ipc.IpcReadOptions(use_threads=False)
 
 
+class Damaged(ValueError):
+    """A file's bytes are not those written (its size or checksum differs, or it does not parse)."""
+
+
 def compression_of(table: str) -> str:
     """The codec segments of ``table`` are written with."""
     return "zstd" if table in BULK_TABLES else "lz4"
+
+
+def write_options(table: str) -> pa.ipc.IpcWriteOptions:
+    """How segments of ``table`` are written (their codec: :func:`compression_of`)."""
+    return _WRITE_OPTIONS[compression_of(table)]
 
 
 def fsync_dir(path: Path) -> None:
@@ -76,10 +86,17 @@ def seal_table(path: Path, table: pa.Table, compression: str) -> dict:
     return seal_bytes(path, sink.getvalue())  # an Arrow buffer: written and checksummed without a copy
 
 
-def read_table(path: str | Path, columns: list[str] | None = None) -> pa.Table:
+def read_table(path: str | Path, columns: list[str] | None = None, sealed: dict | None = None) -> pa.Table:
     """An Arrow IPC file as a table (memory-mapped); only ``columns``, of those it has, if
-    given (the others are not decompressed)."""
+    given (the others are not decompressed). With ``sealed`` (its manifest entry), the file's
+    size and CRC-32 are checked first: :class:`Damaged` if they differ."""
     with pa.memory_map(str(path), "r") as source:
+        if sealed is not None:
+            if source.size() != sealed["size"]:
+                raise Damaged(f"{source.size()} bytes, not the {sealed['size']} written")
+            if zlib.crc32(source.read_buffer()) != sealed["crc32"]:
+                raise Damaged("its CRC-32 is not the one written")
+            source.seek(0)
         options = _READ_OPTIONS
         if columns is not None:
             names = pa.ipc.open_file(source).schema.names  # the footer only
