@@ -1130,7 +1130,7 @@ class Ingest:
         named = ", ".join(gone[:3]) + (f" and {len(gone) - 3} more" if len(gone) > 3 else "")
         if self.repair:
             return f"{named} no longer in {self.logdir}: what only the store held of them is lost"
-        raise PmwatchError(f"the store of device {p.device!r} cannot be recovered: {why}, and the logs read since ({named}) are no "
+        raise PmwatchError(f"the store of device {p.device!r} cannot be recovered: {why}, and logs it was read from ({named}) are no "
                            f"longer in {self.logdir}; `pmwatch store repair {self.logdir} --store {self.store.path}` rebuilds it "
                            "from the logs that remain (what only the store held of those is lost)")
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from pmwatch.errors import PmwatchError
 from pmwatch.store import MARKER
-from pmwatch.store.integrity import QUARANTINE, quarantine, read_checked_table, read_signed_json
+from pmwatch.store.integrity import QUARANTINE, quarantine, quarantined, read_checked_table, read_signed_json
 from pmwatch.store.lock import StoreLock
 from pmwatch.store.reported import FILE as REPORTED
 from pmwatch.store.segments import Damaged, crc32_file
@@ -85,7 +85,8 @@ def _check_device(report: Report, root: Path, device: Path) -> None:
         try:
             size = file.stat().st_size
         except OSError:
-            report.damaged[file.relative_to(root).as_posix()] = "missing"
+            away = quarantined(root, file.relative_to(root).as_posix())
+            report.damaged[file.relative_to(root).as_posix()] = f"missing (damaged: in {away.relative_to(root)})" if away else "missing"
             continue
         if size != entry["size"]:
             report.damaged[file.relative_to(root).as_posix()] = f"{size} bytes, not the {entry['size']} written"
@@ -106,7 +107,7 @@ def describe(root: Path, report: Report) -> list[str]:
         lines.append(f"{report.unlisted} segment files no checkpoint lists (left by an interrupted run; the next run removes them)")
     held = sum(1 for p in (root / QUARANTINE).rglob("*") if p.is_file()) if (root / QUARANTINE).is_dir() else 0
     if held:
-        lines.append(f"{QUARANTINE}/ holds {held} files set aside earlier (pmwatch no longer reads them)")
+        lines.append(f"{QUARANTINE}/ holds {held} file{'s' if held > 1 else ''} set aside earlier (pmwatch never reads them again)")
     if report.damaged:
         lines.append(f"`pmwatch store repair LOGDIR --store {root}` sets them aside and rebuilds what they held from the logs")
     return lines
