@@ -13,7 +13,10 @@ checked out in a temporary git worktree with its C modules built; both run as ch
   what settled runs left, the saved verdicts);
 - ``pmwatch export`` of that store to a new directory: it reads every table but the raw samples.
 
-It prints the median wall and CPU time of each, and the ratios checksummed / baseline.
+It prints the median wall and CPU time of each, and the ratios checksummed / baseline. On a
+shared machine these move by more from run to run than the checks cost, so the script also
+counts the checks themselves: a restart and an export of this checkout run once more in a child
+whose CRC-32 function is wrapped to add up the bytes it checked and the time it took.
 
     python benchmarks/store_checksums.py [--days 3] [--runs 5] [--backlog-runs 3] [--baseline REV] [--workdir DIR] [--keep]
 
@@ -73,6 +76,36 @@ def pmwatch(code: Path, args: list[str], out: Path) -> tuple[float, float]:
     return elapsed, usage.ru_utime + usage.ru_stime
 
 
+_PROBE = """
+import json, sys, time, zlib
+from pmwatch import cli
+from pmwatch.store import integrity, segments
+spent = {"bytes": 0, "s": 0.0}
+class Counted:
+    def crc32(self, data, value=0):
+        started = time.perf_counter()
+        try:
+            return zlib.crc32(data, value)
+        finally:
+            spent["s"] += time.perf_counter() - started
+            spent["bytes"] += memoryview(data).nbytes
+segments.zlib = integrity.zlib = Counted()
+started = time.perf_counter()
+status = cli.main(sys.argv[1:])
+spent["wall_s"] = time.perf_counter() - started
+print(json.dumps(spent), file=sys.stderr)
+"""
+
+
+def checked(args: list[str]) -> dict[str, float]:
+    """``pmwatch ARGS`` of this checkout in a child that counts its CRC-32 checks: MB checked,
+    seconds spent checking, and the run's wall time in the child (after its imports)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run([sys.executable, "-c", _PROBE, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    spent = json.loads(done.stderr.strip().splitlines()[-1])
+    return {"checked_mb": round(spent["bytes"] / 1e6, 1), "crc_s": round(spent["s"], 4), "run_s": round(spent["wall_s"], 3)}
+
+
 def which_pmwatch(code: Path) -> str:
     env = {**os.environ, "PYTHONPATH": str(code)}
     return subprocess.run([sys.executable, "-c", "import pmwatch; print(pmwatch.__file__)"], env=env, check=True,
@@ -120,6 +153,8 @@ def main() -> None:
                 out = work / "export"
                 shutil.rmtree(out, ignore_errors=True)
                 times[name]["export"].append(pmwatch(code, ["export", str(logdir), str(out), "--store", str(shared)], work / "export.txt"))
+        probes = {"restart": checked([str(logdir), "--once", "--json", "--all", "--store", str(shared)]),
+                  "export": checked(["export", str(logdir), str(work / "export-probe"), "--store", str(shared)])}
         store_bytes = sum(p.stat().st_size for p in shared.rglob("*") if p.is_file())
         raw_bytes = sum(p.stat().st_size for p in (shared / "devices").rglob("raw/**/*.arrow"))
         result = {
@@ -134,6 +169,8 @@ def main() -> None:
                 before, after = (statistics.median(t[at] for t in times[name][kind]) for name in codes)
                 result[kind][clock] = {"baseline_s": round(before, 3), "checksummed_s": round(after, 3), "ratio": round(after / before, 3),
                                        "runs_s": {name: [round(t[at], 3) for t in times[name][kind]] for name in codes}}
+            if kind in probes:
+                result[kind]["checks"] = probes[kind]
         print(json.dumps(result, indent=1))
     finally:
         if not args.keep:

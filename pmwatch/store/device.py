@@ -138,14 +138,14 @@ class DeviceStore:
                 if int(newer.stem) > self.seq:
                     newer.unlink()
             self._collect_garbage()
-            return checkpoint, held, notes
+            return checkpoint, held, list(dict.fromkeys(notes))  # (each checkpoint tried may note the same saved verdicts)
         if self._checkpoints():
             if newest is not None and check_logs is not None:
                 notes.extend(filter(None, [check_logs(_read_again(newest, None, lost_newer), why_first)]))
             self._set_aside(damaged, notes)
             notes.append("no intact checkpoint: the store is rebuilt from the logs")
         self._reset()
-        return None, {}, notes
+        return None, {}, list(dict.fromkeys(notes))
 
     def _read_checkpoint(self, path: Path, damaged: list[tuple[Path, str]]) -> tuple[dict[str, Any] | None, str]:
         """A checkpoint, checked (its own checksum; a damaged one is added to ``damaged``), or why not."""
