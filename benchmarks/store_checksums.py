@@ -16,7 +16,8 @@ checked out in a temporary git worktree with its C modules built; both run as ch
 It prints the median wall and CPU time of each, and the ratios checksummed / baseline. On a
 shared machine these move by more from run to run than the checks cost, so the script also
 counts the checks themselves: a restart and an export of this checkout run once more in a child
-whose CRC-32 function is wrapped to add up the bytes it checked and the time it took.
+whose CRC-32 function is wrapped to add up the bytes and the time of the checks the checksums
+added, and of those the baseline makes too.
 
     python benchmarks/store_checksums.py [--days 3] [--runs 5] [--backlog-runs 3] [--baseline REV] [--workdir DIR] [--keep]
 
@@ -80,30 +81,39 @@ _PROBE = """
 import json, sys, time, zlib
 from pmwatch import cli
 from pmwatch.store import integrity, segments
-spent = {"bytes": 0, "s": 0.0}
+spent = {}  # per function that computes a CRC-32: [bytes, seconds]
 class Counted:
     def crc32(self, data, value=0):
         started = time.perf_counter()
         try:
             return zlib.crc32(data, value)
         finally:
-            spent["s"] += time.perf_counter() - started
-            spent["bytes"] += memoryview(data).nbytes
+            entry = spent.setdefault(sys._getframe(1).f_code.co_name, [0, 0.0])
+            entry[0] += memoryview(data).nbytes
+            entry[1] += time.perf_counter() - started
 segments.zlib = integrity.zlib = Counted()
 started = time.perf_counter()
 status = cli.main(sys.argv[1:])
-spent["wall_s"] = time.perf_counter() - started
-print(json.dumps(spent), file=sys.stderr)
+print(json.dumps({"spent": spent, "wall_s": time.perf_counter() - started}), file=sys.stderr)
 """
+#: the checks the checksums added: of a segment when it is read, of a checkpoint, the marker and
+#: reported.arrow (the CRC-32 of what is written, and of the newest commit's segments at a
+#: start, the baseline computes too)
+NEW_CHECKS = ("read_table", "_crc_without_digits")
 
 
 def checked(args: list[str]) -> dict[str, float]:
-    """``pmwatch ARGS`` of this checkout in a child that counts its CRC-32 checks: MB checked,
-    seconds spent checking, and the run's wall time in the child (after its imports)."""
+    """``pmwatch ARGS`` of this checkout in a child that counts its CRC-32 computations: MB and
+    seconds of the checks the checksums added, of those the baseline makes too, and the run's
+    wall time in the child (after its imports)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     done = subprocess.run([sys.executable, "-c", _PROBE, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    spent = json.loads(done.stderr.strip().splitlines()[-1])
-    return {"checked_mb": round(spent["bytes"] / 1e6, 1), "crc_s": round(spent["s"], 4), "run_s": round(spent["wall_s"], 3)}
+    probe = json.loads(done.stderr.strip().splitlines()[-1])
+    new = [v for k, v in probe["spent"].items() if k in NEW_CHECKS]
+    old = [v for k, v in probe["spent"].items() if k not in NEW_CHECKS]
+    return {"added_mb": round(sum(b for b, _ in new) / 1e6, 1), "added_s": round(sum(t for _, t in new), 4),
+            "also_before_mb": round(sum(b for b, _ in old) / 1e6, 1), "also_before_s": round(sum(t for _, t in old), 4),
+            "run_s": round(probe["wall_s"], 3)}
 
 
 def which_pmwatch(code: Path) -> str:

@@ -12,6 +12,7 @@ the store held of logs that are gone is lost, and said so), and checks again.
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -49,15 +50,13 @@ def check(root: Path) -> Report:
     return report
 
 
-def _check(report: Report, root: Path, rel: str, read) -> bool:
-    """Check one self-checked file with ``read``; is it intact?"""
+def _check(report: Report, root: Path, rel: str, read: Callable[[Path], object]) -> None:
+    """Check the file ``rel``, which carries its checksum, by reading it with ``read``."""
     report.checked += 1
     try:
         read(root / rel)
     except (OSError, Damaged) as exc:
         report.damaged[rel] = getattr(exc, "strerror", None) or str(exc)
-        return False
-    return True
 
 
 def _check_device(report: Report, root: Path, device: Path) -> None:
