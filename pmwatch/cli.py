@@ -55,6 +55,17 @@ def _positive(text: str) -> float:
     return value
 
 
+def _rotation(text: str) -> str:
+    """logrotate's directives, checked (:class:`pmwatch.sim.rotation.Rotation`)."""
+    from pmwatch.sim.rotation import Rotation
+
+    try:
+        Rotation.parse(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
 def _simulate_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "simulate",
@@ -87,7 +98,8 @@ def _simulate_parser(sub: argparse._SubParsersAction) -> None:
     live = p.add_argument_group("live mode")
     live.add_argument("--live", action="store_true", help="append in real time (100 Hz), root elements left open")
     live.add_argument("--speed", type=_positive, default=1.0, help="time factor in live mode, e.g. 10 for ten times real time")
-    live.add_argument("--rotation", choices=("rename", "copytruncate"), default="rename", help="how live files are rotated with --rotate-size (default rename)")
+    live.add_argument("--rotation", type=_rotation, default="rename", metavar="DIRECTIVES",
+                      help="how live files are rotated with --rotate-size, as logrotate's directives: rename (the default), copytruncate, compress, delaycompress, dateext, 'dateformat FMT', 'extension EXT', e.g. 'compress delaycompress dateext'")
     p.set_defaults(run=_run_simulate)
 
 

@@ -12,6 +12,7 @@ import sys
 import threading
 import time
 import xml.parsers.expat
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,8 @@ import pytest
 from reference import motion_sections, operation_records, sensing_samples
 
 from pmwatch.sim import SimOptions, output, simulate
+from pmwatch.sim import rotation as rotation_module
+from pmwatch.sim.rotation import Rotation
 from pmwatch.sim.scenario import build_history
 from pmwatch.sim.truth import motion_identity
 
@@ -295,3 +298,77 @@ def test_the_truth_file_appears_whole(tmp_path, monkeypatch):
     assert seen == [(False, {"devices": [{"device": "1"}]})]
     assert [p.name for p in tmp_path.iterdir()] == ["truth.json"]
     assert json.loads((tmp_path / "truth.json").read_text()) == {"devices": [{"device": "1"}]}
+
+
+# --- logrotate's directives (live rotation) ------------------------------------------------
+
+def _rotate_three_times(tmp_path: Path, directives: str, name: str = "SensingData.xml", step_s: int = 1) -> dict[str, bytes]:
+    """Append ``b"one"`` to ``name``, rotate, ``b"two"``, rotate, ``b"three"``, rotate, ``b"four"``
+    (``step_s`` of robot time apart, from 2026-12-25 08:00 UTC); what the directory then holds,
+    archives uncompressed."""
+    rotation = Rotation.parse(directives)
+    path = tmp_path / name
+    t0 = datetime(2026, 12, 25, 8, 0, tzinfo=UTC)
+    for i, text in enumerate((b"one", b"two", b"three", b"four")):
+        with open(path, "ab") as fh:  # the writer appends (to a new file after a rotation)
+            fh.write(text)
+        if i < 3 and (rotated := rotation.rotate(path, t0 + timedelta(seconds=i * step_s))) is not None:
+            rotation.after_create(rotated)
+    return {p.name: gzip.decompress(p.read_bytes()) if p.name.endswith(".gz") else p.read_bytes() for p in tmp_path.iterdir()}
+
+
+@pytest.mark.parametrize("directives, step_s, files", [
+    ("rename", 1, {"SensingData.xml": b"four", "SensingData.xml.1": b"three", "SensingData.xml.2": b"two", "SensingData.xml.3": b"one"}),
+    ("compress", 1, {"SensingData.xml": b"four", "SensingData.xml.1.gz": b"three", "SensingData.xml.2.gz": b"two",
+                     "SensingData.xml.3.gz": b"one"}),
+    # the newest rotated file stays plain until the next rotation compresses it
+    ("compress delaycompress", 1, {"SensingData.xml": b"four", "SensingData.xml.1": b"three", "SensingData.xml.2.gz": b"two",
+                                   "SensingData.xml.3.gz": b"one"}),
+    ("copytruncate compress", 1, {"SensingData.xml": b"four", "SensingData.xml.1.gz": b"three", "SensingData.xml.2.gz": b"two",
+                                  "SensingData.xml.3.gz": b"one"}),
+    # one rotation a day with the default dateformat: the later ones are skipped, the file grows on
+    ("dateext compress", 1, {"SensingData.xml": b"twothreefour", "SensingData.xml-20261225.gz": b"one"}),
+    ("dateext compress delaycompress dateformat -%Y%m%d-%H%M%S", 1,
+     {"SensingData.xml": b"four", "SensingData.xml-20261225-080002": b"three", "SensingData.xml-20261225-080001.gz": b"two",
+      "SensingData.xml-20261225-080000.gz": b"one"}),
+    ("dateext dateformat -%s extension .xml compress", 60,
+     {"SensingData.xml": b"four", "SensingData-1798185600.xml.gz": b"one", "SensingData-1798185660.xml.gz": b"two",
+      "SensingData-1798185720.xml.gz": b"three"}),
+    ("dateext extension .xml compress delaycompress dateformat -%Y%m%d%H%M", 60,
+     {"SensingData.xml": b"four", "SensingData-202612250802.xml": b"three", "SensingData-202612250801.xml.gz": b"two",
+      "SensingData-202612250800.xml.gz": b"one"}),
+])
+def test_live_rotation_names_and_compresses_as_logrotate_does(tmp_path, directives, step_s, files):
+    assert _rotate_three_times(tmp_path, directives, step_s=step_s) == files
+
+
+def test_an_archive_is_written_in_place_then_given_the_original_times(tmp_path, monkeypatch):
+    """logrotate's compressLogFile: the archive is created under its final name (a reader may find
+    it half written) and gets the original's times; the original goes only once it is complete."""
+    path = tmp_path / "SensingData.xml.1"
+    data = os.urandom(100_000)
+    path.write_bytes(data)
+    os.utime(path, (1_000_000, 2_000_000))
+    seen = []
+    write = os.write
+
+    def spy(fd, chunk):
+        seen.append((path.exists(), (tmp_path / "SensingData.xml.1.gz").stat().st_size))
+        return write(fd, chunk)
+
+    monkeypatch.setattr(rotation_module.os, "write", spy)
+    archive = rotation_module.compress(path)
+    assert len(seen) > 1 and all(original for original, _ in seen) and seen[-1][1] > 0
+    assert not path.exists() and gzip.decompress(archive.read_bytes()) == data
+    assert archive.stat().st_mtime == 2_000_000
+
+
+@pytest.mark.parametrize("directives, message", [
+    ("compress nocompress", "unknown rotation directive 'nocompress'"),
+    ("dateext dateformat", "dateformat needs a value"),
+    ("dateext dateformat -%Y%b", "not %b"),
+    ("delaycompress", "delaycompress needs compress"),
+])
+def test_unknown_rotation_directives_are_refused_with_their_name(directives, message):
+    with pytest.raises(ValueError, match=message):
+        Rotation.parse(directives)

@@ -9,13 +9,14 @@ import threading
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from datetime import UTC, date, datetime
+from datetime import UTC, date, datetime, tzinfo
 from pathlib import Path
 from typing import IO
 
 import numpy as np
 
 from pmwatch.sim import xmlwrite
+from pmwatch.sim.rotation import Rotation
 from pmwatch.sim.scenario import Boot, History
 from pmwatch.sim.sensing import SAMPLE_MS, Thermal, boot_signals
 from pmwatch.sim.truth import truth_document
@@ -188,10 +189,10 @@ def write_truth(truth: dict, path: Path) -> None:
 
 
 class _LiveFile:
-    """A growing log file whose root element stays open; rotated by size."""
+    """A growing log file whose root element stays open; rotated by size (:mod:`pmwatch.sim.rotation`)."""
 
-    def __init__(self, path: Path, header: str, rotate_bytes: int, rotation: str) -> None:
-        self.path, self.header, self.rotate_bytes, self.rotation = path, header, rotate_bytes, rotation
+    def __init__(self, path: Path, header: str, rotate_bytes: int, rotation: Rotation, tz: tzinfo) -> None:
+        self.path, self.header, self.rotate_bytes, self.rotation, self.tz = path, header, rotate_bytes, rotation, tz
         self.fh = open(path, "ab")
         if self.fh.tell() == 0:
             self.fh.write(header.encode())
@@ -199,24 +200,17 @@ class _LiveFile:
     def write(self, text: str) -> None:
         self.fh.write(text.encode("utf-8"))
 
-    def flush(self) -> None:
+    def flush(self, t_ms: float) -> None:
+        """Flush; rotate once the file has reached its size (``t_ms``: the robot's clock)."""
         self.fh.flush()
         if self.rotate_bytes and self.fh.tell() >= self.rotate_bytes:
-            self._rotate()
-
-    def _rotate(self) -> None:
-        """Rename rotation (``x.xml`` → ``x.xml.1`` …) or copy-truncate, as logrotate does."""
-        self.fh.close()
-        first = _shift_rotated(self.path, "")
-        if self.rotation == "copytruncate":
-            with open(self.path, "rb") as src, open(first, "wb") as dst:
-                dst.write(src.read())
-            with open(self.path, "r+b") as f:
-                f.truncate(0)
-        else:
-            os.replace(self.path, first)
-        self.fh = open(self.path, "ab")
-        self.fh.write(self.header.encode())
+            self.fh.close()
+            rotated = self.rotation.rotate(self.path, datetime.fromtimestamp(t_ms / 1000, UTC).astimezone(self.tz))
+            self.fh = open(self.path, "ab")  # a new file, the truncated one, or (rotation skipped) the same
+            if self.fh.tell() == 0:
+                self.fh.write(self.header.encode())
+            if rotated is not None:
+                self.rotation.after_create(rotated)
 
     def close(self) -> None:
         self.fh.close()
@@ -235,16 +229,20 @@ def write_live(
     """Append records in (scaled) real time, 100 Hz sensing, root elements left open.
 
     ``speed`` > 1 runs faster than real time; the time a robot is powered off between boots is
-    shortened to ``max_off_seconds`` of wall time. ``on_operation`` is called with the times (ms)
-    of the operation records just written and flushed, and the wall clock (``time.time()``) after
-    the flush; ``stop`` ends writing early. Returns the truth document (written first).
+    shortened to ``max_off_seconds`` of wall time. With ``rotate_bytes``, each file is rotated
+    when it reaches that size, by ``rotation``: logrotate's directives, e.g. ``"compress
+    delaycompress dateext"`` (:class:`~pmwatch.sim.rotation.Rotation`). ``on_operation`` is
+    called with the times (ms) of the operation records just written and flushed, and the wall
+    clock (``time.time()``) after the flush; ``stop`` ends writing early. Returns the truth
+    document (written first).
     """
     o = history.options
     outdir.mkdir(parents=True, exist_ok=True)
     truth = truth_document(history, history.orphan_ends)
     write_truth(truth, outdir / "truth.json")
-    op = _LiveFile(outdir / "OperationData.xml", xmlwrite.operation_header(o.device), rotate_bytes, rotation)
-    sense = _LiveFile(outdir / "SensingData.xml", xmlwrite.sensing_header(o.device, o.tick_unit_ms), rotate_bytes, rotation)
+    rotate, tz = Rotation.parse(rotation), zone(o.timezone)
+    op = _LiveFile(outdir / "OperationData.xml", xmlwrite.operation_header(o.device), rotate_bytes, rotate, tz)
+    sense = _LiveFile(outdir / "SensingData.xml", xmlwrite.sensing_header(o.device, o.tick_unit_ms), rotate_bytes, rotate, tz)
     wall0 = time.monotonic()
     sim0: float | None = None
     skipped = 0.0
@@ -272,12 +270,12 @@ def write_live(
                 j2 = int(np.searchsorted(sense_due, t, side="right"))
                 if i2 > i:
                     op.write("".join(out.op_texts[i:i2]))
-                    op.flush()
+                    op.flush(t)
                     if on_operation is not None:
                         on_operation(out.op_times[i:i2], time.time())
                 if j2 > j:
                     sense.write(out.sensing_text(o.device, o.shape, j, j2))
-                    sense.flush()
+                    sense.flush(t)
                 i, j = i2, j2
                 wait = wall0 + (t - sim0 - skipped) / 1000.0 / speed - time.monotonic()
                 if wait > 0:
