@@ -1118,12 +1118,15 @@ class Ingest:
         self.waiting = report.waiting
         for s in report.new:
             self._pipeline(s.device).add_stream(s)
-        for rel, reason in report.errors:
-            self.problems.add(Problem("unreadable_file", rel, 0, f"cannot read: {reason}"))
+        self._unreadable(report.errors)
         for rel, original in report.duplicates:
             device = next((s.device for s in self.follower.streams.values() if s.rel == original), None)
             log = self.pipelines[device].problems if device in self.pipelines else self.problems
             log.add(Problem("duplicate_file", rel, 0, f"a copy of {original}, which is already read; ignored"))
+
+    def _unreadable(self, errors: list[tuple[str, str]]) -> None:
+        for rel, reason in errors:
+            self.problems.add(Problem("unreadable_file", rel, 0, f"cannot read: {reason}"))
 
     def pump(self, budget: int | None = None, on_progress: Callable[[int], None] | None = None) -> int:
         """Read what the files hold (up to ``budget`` bytes), pass after pass until a pass finds
@@ -1157,6 +1160,7 @@ class Ingest:
             read += p.pump(self.follower, self.chunk, min(self.chunk * 4, budget))
             if p.bytes_since_commit >= self.commit_bytes:
                 p.commit(self.follower, self.raw_days, snapshots=self.following, read_ahead=self.chunk)
+        self._unreadable(self.follower.take_errors())  # archives found truncated or damaged
         return read
 
     def _read_sensing_with(self, readers: SensingReaders) -> None:

@@ -1,5 +1,5 @@
-"""Logs misbehaving: rotation at high rates under a live writer, files deleted while being read, a
-new file on a reused inode, empty and tiny files, files with identical first records, records
+"""Logs misbehaving: rotation at high rates under a live writer (every logrotate scheme, compressed
+archives half written), files deleted while being read, a new file on a reused inode, empty and tiny files, files with identical first records, records
 completed only after a restart, a sensing log minutes ahead of or behind its operation log.
 
 Each scenario ends with the store one clean run over the same bytes gives (tests/faultkit.py
@@ -7,6 +7,7 @@ compares every table bit for bit), or says why it cannot."""
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import re
@@ -16,12 +17,14 @@ from collections import defaultdict, deque
 from pathlib import Path
 
 import pytest
-from faultkit import differences, store_content
+from faultkit import differences, run_pmwatch, store_content, verdict_view
 from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
 
 from pmwatch.parse.workers import InlineReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
+from pmwatch.sim.rotation import compress
+from pmwatch.tail import archive as archive_module
 from pmwatch.tail import follower as follower_module
 from pmwatch.tail.follower import Follower, Lent
 
@@ -50,21 +53,52 @@ def day_clean(day, tmp_path_factory) -> dict:
     return store_content(store)
 
 
-@pytest.mark.parametrize("rotation", ["rename", "copytruncate"])
-def test_rotation_every_few_hundred_records_under_a_live_writer(tmp_path, rotation):
-    """The simulator writes 100 frames a second of robot time, 100 times faster than real time,
-    and rotates every 120 kB (a rotation about every 0.1 s); pmwatch follows."""
-    logs, store = tmp_path / "logs", tmp_path / "store"
-    options = SimOptions(seed=43, boots_per_day=(2, 2), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=0.0)
-    ingest = follow_a_live_writer(logs, store, options, speed=100.0, rotate_bytes=120_000, rotation=rotation)
+#: Every rotation scheme of logrotate that users run (as the simulator's directives, pmwatch/sim/rotation.py).
+ROTATIONS = ["rename", "copytruncate", "compress", "compress delaycompress", "copytruncate compress",
+             "dateext compress delaycompress dateformat -%Y%m%d-%H%M%S",
+             "dateext extension .xml compress dateformat -%Y%m%d-%H%M%S"]
+
+
+def _follow_rotating(tmp_path: Path, options: SimOptions, rotation: str, rotate_bytes: int) -> int:
+    """The simulator writes live at 100 times real time and rotates every ``rotate_bytes`` by
+    ``rotation`` while ``Ingest.follow`` reads. Then written = indexed (the truth's counts), and
+    the follower's store equals a fresh read of the final files: every table bit for bit, and
+    what ``--once --json --all`` reports of each after a restart (counts, problems, anomalies,
+    variances), with no ``duplicate_file``. Returns the rotations of the sensing log."""
+    logs, store, clean = tmp_path / "logs", tmp_path / "store", tmp_path / "clean"
+    ingest = follow_a_live_writer(logs, store, options, speed=100.0, rotate_bytes=rotate_bytes, rotation=rotation)
     ingest.close()
-    rotated = len(list(logs.glob(f"{SENSE}.*")))
-    assert rotated >= 20, f"only {rotated} rotations"
     truth = json.loads((logs / "truth.json").read_text())["devices"][0]["counts"]
-    clean = tmp_path / "clean"
     assert device_doc(run_once(logs, clean))["counts"] == truth
     got, want = store_content(store), store_content(clean)
     assert got == want, differences(got, want)
+    fresh, followed = (json.loads(run_pmwatch(logs, s, "--once", "--json", "--all").stdout) for s in (tmp_path / "fresh", store))
+    assert verdict_view(followed) == verdict_view(fresh)
+    assert not any(d["problems"] for d in followed["devices"]) and not followed["problems"], followed["messages"]
+    return sum(1 for p in logs.iterdir() if p.name.startswith("Sensing") and p.name != SENSE)
+
+
+@pytest.mark.parametrize("rotation", ROTATIONS)
+def test_rotation_every_few_hundred_records_under_a_live_writer(tmp_path, rotation):
+    """100 frames a second of robot time at 100 times real time, rotated every 120 kB (a
+    rotation about every 0.1 s); compressed rotation gzips each rotated file while the follower
+    may still be reading it, so it sees archives half written, and originals deleted before it
+    looked at them."""
+    options = SimOptions(seed=43, boots_per_day=(2, 2), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=0.0)
+    rotated = _follow_rotating(tmp_path, options, rotation, 120_000)
+    assert rotated >= 20, f"only {rotated} rotations"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [43, 9, 77])
+@pytest.mark.parametrize("rotation", ROTATIONS[2:])
+def test_compressed_rotation_at_150_kb_under_a_longer_live_writer(tmp_path, rotation, seed):
+    """The scenario of the report that found the losses: rotated every 150 kB, six boots of two
+    program runs; before the fix the follower's store had hundreds of thousands of late samples
+    and a false ``duplicate_file`` for every archive."""
+    options = SimOptions(seed=seed, boots_per_day=(6, 6), runs_per_boot=(2, 2), iterations=(3, 3))
+    rotated = _follow_rotating(tmp_path, options, rotation, 150_000)
+    assert rotated >= 100, f"only {rotated} rotations"
 
 
 def test_a_file_deleted_while_being_read_is_read_to_its_end(day, day_clean, tmp_path):
@@ -306,6 +340,98 @@ def _as_the_copy_and_the_new_file(day: Path, tmp_path: Path) -> None:
     run_once(clean, tmp_path / "cleanstore")
     got, want = store_content(tmp_path / "store", without=("file",)), store_content(tmp_path / "cleanstore", without=("file",))
     assert got == want, differences(got, want)
+
+
+def _logrotate_compress(logs: Path, sense: bytes, cut: int, done: float) -> bytes:
+    """logrotate's ``compress`` on the first half of the sensing log, stopped part of the way:
+    ``x`` renamed ``x.1``, a new ``x`` with the second half, ``x.1.gz`` written to ``done`` of
+    its bytes (``x.1`` stays until the archive is complete). Returns the whole archive."""
+    os.replace(logs / SENSE, logs / f"{SENSE}.1")
+    (logs / SENSE).write_bytes(_header(sense) + sense[cut:])
+    archive = gzip.compress(sense[:cut])
+    (logs / f"{SENSE}.1.gz").write_bytes(archive[: int(len(archive) * done)])
+    return archive
+
+
+def test_an_archive_written_beside_its_file_is_no_copy_and_carries_the_stream_on(day, tmp_path):
+    """The follower has read part of ``x`` when logrotate rotates it and starts compressing
+    ``x.1``: the half-written archive is not a duplicate, and once ``x.1`` is deleted the stream
+    reads on in the archive from where it was."""
+    logs, sense, cut = _first_half(day, tmp_path)
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=1 << 16)
+    try:
+        ingest.scan()
+        ingest.pump(budget=cut // 3)
+        archive = _logrotate_compress(logs, sense, cut, 0.4)
+        ingest.scan()
+        (logs / f"{SENSE}.1.gz").write_bytes(archive)
+        ingest.scan()  # complete, but x.1 is still there
+        (logs / f"{SENSE}.1").unlink()
+        doc = _read_on(ingest)
+    finally:
+        ingest.close()
+    assert not doc["problems"], doc["messages"]
+    assert {f["path"]: f["compressed"] for f in doc["files"] if f["kind"] == "sensing"} == {f"{SENSE}.1.gz": True, SENSE: False}
+    _as_the_copy_and_the_new_file(day, tmp_path)
+
+
+def test_an_archive_found_half_written_is_read_as_it_is_written_and_holds_newer_files_back(day, tmp_path):
+    """An archive whose original is gone before pmwatch saw it, found half written: what it holds
+    so far is read, the newer file waits (its samples must come after the archive's), and the
+    rest is read once written; nothing is finished early, or read twice."""
+    logs, sense, cut = _first_half(day, tmp_path)
+    archive = _logrotate_compress(logs, sense, cut, 0.6)
+    (logs / f"{SENSE}.1").unlink()  # not what logrotate does, but what a scan may see of another tool
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=1 << 16)
+    try:
+        doc = _read_on(ingest)
+        read = {f["path"]: f["committed_bytes"] for f in doc["files"]}
+        assert 0 < read[f"{SENSE}.1.gz"] < cut and read[SENSE] == 0 and not doc["problems"], doc
+        (logs / f"{SENSE}.1.gz").write_bytes(archive)
+        doc = _read_on(ingest)
+    finally:
+        ingest.close()
+    assert not doc["problems"], doc["messages"]
+    _as_the_copy_and_the_new_file(day, tmp_path)
+
+
+def test_an_archive_truncated_for_good_is_read_to_where_it_ends_and_reported(day, tmp_path, monkeypatch):
+    """An archive that ends mid-data and no longer changes (here: at once) is read as far as it
+    goes and named, and the newer files are read after it."""
+    monkeypatch.setattr(archive_module, "ARCHIVE_SETTLE_S", 0.0)
+    logs, sense, cut = _first_half(day, tmp_path)
+    _logrotate_compress(logs, sense, cut, 0.6)
+    (logs / f"{SENSE}.1").unlink()
+    doc = run_once(logs, tmp_path / "store")
+    [refused] = doc["refused_files"]  # exit status 1 on every run while it is there, as for any unreadable log
+    assert refused.startswith(f"{SENSE}.1.gz: cannot read: a truncated gzip archive: its data ends after byte "), refused
+    read = {f["path"]: f["committed_bytes"] for f in device_doc(doc)["files"]}
+    assert 0 < read[f"{SENSE}.1.gz"] < cut and read[SENSE] == (logs / SENSE).stat().st_size
+
+
+def test_an_archive_is_known_by_what_it_holds_not_by_its_first_record(day, tmp_path):
+    """A closed operation log read whole, then gzipped (its original deleted): the archive is
+    the same stream, nothing is read again and nothing is a duplicate. A second archive that
+    only starts with the same record is another file, and is read."""
+    op, sense = _pair(day)
+    first_end = op.index(b"</DataFrame>") + len(b"</DataFrame>")
+    cut_op = _split_by_time(op, sense, 0.5)[0]
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / "OperationData-a.xml").write_bytes(op[:cut_op] + b"</OperationData>\n")
+    (logs / SENSE).write_bytes(sense)
+    store = tmp_path / "store"
+    first = device_doc(run_once(logs, store))
+    compress(logs / "OperationData-a.xml")
+    again = device_doc(run_once(logs, store))
+    assert again["counts"] == first["counts"] and not again["problems"], again["messages"]
+    other = op[:first_end] + b"\n" + op[cut_op:]
+    (logs / "OperationData-b.xml.gz").write_bytes(gzip.compress(other))
+    doc = device_doc(run_once(logs, store))
+    assert "duplicate_file" not in doc["problems"], doc["messages"]
+    read = {f["path"]: f["committed_bytes"] for f in doc["files"]}
+    assert read == {"OperationData-a.xml.gz": cut_op + len(b"</OperationData>\n"), "OperationData-b.xml.gz": len(other),
+                    SENSE: len(sense)}
 
 
 class _ReadWhenTaken(InlineReaders):

@@ -4,7 +4,16 @@ A stream is created when a file's first record is complete. It keeps its identit
 fingerprint of its first record and its inode) while the file is renamed (rename rotation); when
 its file is truncated or replaced (copy-truncate, inode reuse), the old stream continues in the
 copy that holds its bytes, if there is one, and the file starts a new stream. A copy of a stream
-whose original is still there is a duplicate and is not read. Gzip archives are read once.
+whose original is still there is a duplicate and is not read.
+
+A gzip archive of a stream (logrotate's ``compress``, ``delaycompress``) is recognised by what
+it holds, not by its name: its first record, then the bytes before the stream's committed offset
+(the hash kept at the last commit, and the last bytes read). While the stream's own file is still
+there, its archive is being written or is a copy (:data:`~pmwatch.tail.archive.ARCHIVE_SETTLE_S`
+tells which); once the file is gone, the archive carries the stream on from its committed offset.
+An archive is read as it is written (:mod:`pmwatch.tail.archive`): one that ends mid-data holds
+back the newer files of its device until it is complete, or is reported as truncated once it
+has stopped changing.
 
 Open file handles follow a file across renames and deletion, so a stream is read to its end even
 when logrotate moves it away; handles of files that stopped growing are closed after a while.
@@ -14,7 +23,6 @@ from __future__ import annotations
 
 import base64
 import errno
-import gzip
 import hashlib
 import os
 import stat
@@ -24,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
+from pmwatch.tail.archive import Archive
 from pmwatch.tail.discover import Candidate, scan
 from pmwatch.tail.head import MAX_HEAD, not_a_log, read_head
 
@@ -90,7 +99,7 @@ class Stream:
     read_pos: int = 0
     size: int = 0
     attached: bool = True  # a file in LOGDIR still carries this stream
-    fh: IO[bytes] | None = field(default=None, repr=False)
+    fh: IO[bytes] | Archive | None = field(default=None, repr=False)
     last_growth: float = 0.0
     moved: bool = False  # it now continues in another file: reading restarts at ``committed``
     recent: bytearray = field(default_factory=bytearray, repr=False)  # the last bytes read, up to read_pos
@@ -153,20 +162,29 @@ class Follower:
         self.streams: dict[str, Stream] = {}
         self._reported: set[tuple[int, int, str]] = set()
         self._reported_errors: set[tuple[str, str]] = set()
+        self._errors: list[tuple[str, str]] = []  # archives found truncated or damaged while read
 
     def restore(self, persisted: list[dict[str, Any]]) -> None:
         for d in persisted:
             s = Stream.from_persisted(d, self.logdir)
             self.streams[s.key] = s
 
+    def take_errors(self) -> list[tuple[str, str]]:
+        """The (file, reason) of archives that reading found truncated or damaged since the last call."""
+        errors, self._errors = self._errors, []
+        return errors
+
     # --- scanning -------------------------------------------------------------------------------
     def scan(self) -> ScanReport:
         """Look at every log file in LOGDIR; attach files to streams, create new streams.
 
         Files in a sub-directory belong to the device it names; files directly in LOGDIR to the
-        device their root element names (default "1").
+        device their root element names (default "1"). The files of known streams are looked at
+        first, then streams whose file has vanished are let go, then the new files, plain ones
+        before archives (so that an archive is compared with the file it was made of).
         """
         opened, errors = self._open_snapshot()
+        errors.extend(self.take_errors())
         by_inode = {(s.dev, s.ino): s for s in self.streams.values()}
         seen: set[str] = set()
         new: list[Stream] = []
@@ -183,25 +201,26 @@ class Follower:
                         continue
                     self._detach(tracked)  # truncated or replaced in place
                 unknown.append((c, fh, st))
+            for s in self.streams.values():
+                if s.key not in seen:
+                    self._detach(s, vanished=True)
+            unknown.sort(key=lambda u: u[0].compressed)
             for c, fh, st in unknown:  # then new files: new streams, or copies of known ones
                 stream = self._identify(c, st, fh, errors, duplicates, waiting)
                 if stream is not None:
                     self.streams[stream.key] = stream
                     by_inode[(stream.dev, stream.ino)] = stream
                     new.append(stream)
-                seen.update(s.key for s in self.streams.values() if (s.dev, s.ino) == (st.st_dev, st.st_ino))
         finally:
             for _, fh, _ in opened:
                 fh.close()
         for s in self.streams.values():
-            if s.key not in seen:
-                self._detach(s, vanished=True)
             self._close_if_idle(s)
             if s.attached:
                 s.searching = 0
             elif s.searching:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
-        return ScanReport(new, errors, duplicates, waiting)
+        return ScanReport(new, errors, duplicates, sorted(waiting))
 
     def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]]]:
         """Open every log file in LOGDIR, as one consistent view of it.
@@ -253,8 +272,8 @@ class Follower:
 
     def _still_same(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes]) -> bool:
         """Does the file on this inode still hold the stream's bytes (not truncated, not replaced)?"""
-        if s.compressed:
-            return c.compressed and st.st_size == s.size  # archives do not change
+        if s.compressed:  # an archive does not change once written; one being written only grows
+            return c.compressed and (st.st_size == s.size or (not s.finished and st.st_size > s.size))
         if st.st_size < s.committed:
             return False
         return s.refused or self._holds(s, fh)
@@ -276,21 +295,30 @@ class Follower:
         s.attached = False
 
     def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list) -> Stream | None:
+        truncated = partial = False  # an archive that ends before its first record; and is being written
         try:
             if c.compressed:
-                with gzip.GzipFile(fileobj=fh, mode="rb") as gz:
-                    data = gz.read(MAX_HEAD)
+                head_of = Archive(os.dup(fh.fileno()))
+                try:
+                    data = head_of.read(MAX_HEAD)
+                    truncated = not head_of.complete and len(data) < MAX_HEAD
+                    partial = truncated and not head_of.settled()
+                finally:
+                    head_of.close()
             else:
                 data = os.pread(fh.fileno(), MAX_HEAD, 0)
-        except (OSError, EOFError, zlib.error, gzip.BadGzipFile) as exc:
+        except (OSError, zlib.error) as exc:
             marker = (st.st_dev, st.st_ino, "unreadable")
             if marker not in self._reported:
                 self._reported.add(marker)
-                errors.append((c.rel, getattr(exc, "strerror", None) or str(exc)))
+                reason = getattr(exc, "strerror", None) or str(exc)
+                errors.append((c.rel, f"not a gzip archive, or a damaged one ({reason})" if isinstance(exc, zlib.error) else reason))
             return None
         head = read_head(data, c.kind)
         if head is None:
             reason = not_a_log(data)
+            if reason is None and truncated and not partial:
+                reason = "a truncated gzip archive: it ends before its first record"
             if reason is None:
                 waiting.append(c.rel)  # empty, or its first record is not complete yet
             elif (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
@@ -301,7 +329,9 @@ class Follower:
         for s in self.streams.values():
             if s.fingerprint != head.fingerprint or s.kind != c.kind or s.device != device:
                 continue
-            verdict = self._copy_of(s, c, st, fh)
+            verdict, archive = self._copy_of(s, c, st, fh, data)
+            if verdict == "pending":
+                return None  # an archive of a file still there, being written: looked at again later
             if verdict == "duplicate":
                 marker = (st.st_dev, st.st_ino, s.key)
                 if marker not in self._reported:
@@ -313,69 +343,159 @@ class Follower:
                 s.rel, s.path, s.dev, s.ino, s.compressed = c.rel, c.path, st.st_dev, st.st_ino, c.compressed
                 s.attached, s.size, s.read_pos, s.moved = True, st.st_size, s.committed, True
                 s.recent = bytearray()
+                if archive is not None and s.readable:
+                    s.fh = archive  # read on from the committed offset, where the comparison left it
+                elif archive is not None:
+                    archive.close()
                 return None
         key = f"{head.fingerprint[:16]}-{st.st_dev:x}-{st.st_ino:x}"
         s = Stream(key, c.kind, device, head.fingerprint, head.first_end, head.header, head.first_stamp, head.tick_unit,
                    c.rel, st.st_dev, st.st_ino, c.compressed, path=c.path, size=st.st_size, last_growth=time.monotonic())
         return s
 
-    def _copy_of(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes]) -> str:
-        """How a new file with stream ``s``'s fingerprint relates to it.
+    def _copy_of(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes], head: bytes) -> tuple[str, Archive | None]:
+        """How a new file with stream ``s``'s fingerprint (and its first bytes, ``head``) relates to it.
 
         ``continues``: it holds ``s``'s bytes up to where ``s`` was read and ``s`` has lost its
-        own file (copy-truncate, or an archive of a rotated file) — read on from there.
+        own file (copy-truncate, or an archive of a rotated file) — read on from there (for an
+        archive, the :class:`Archive` positioned there is returned with the verdict).
         ``duplicate``: a copy of what ``s`` already has (or still has in its own file).
         ``distinct``: another file that merely starts alike.
+        ``pending``: an archive of ``s`` being written (look again later).
         """
         if c.compressed:
-            return "duplicate" if s.finished or s.attached else "continues"
+            return self._archive_of(s, fh, head)
         if st.st_size <= s.committed:
-            return "distinct" if self._differs(s, fh, st.st_size) else "duplicate"
+            return ("distinct" if self._differs(s, _Plain(fh.fileno()), st.st_size) else "duplicate"), None
         if s.tail_at:
             lo = max(0, s.tail_at - TAIL_BYTES)
             try:
                 tail = os.pread(fh.fileno(), s.tail_at - lo, lo)
             except OSError:
-                return "distinct"
+                return "distinct", None
             if hashlib.sha256(tail).hexdigest() != s.tail_hash:
-                return "distinct"
+                return "distinct", None
         if s.attached:
-            differs = self._differs(s, fh, st.st_size)
+            differs = self._differs(s, _Plain(fh.fileno()), st.st_size)
             if differs is None:  # its own file was truncated meanwhile (copy-truncate): this copy carries it on
-                return "continues"
-            return "distinct" if differs else "duplicate"
-        return "continues"
+                return "continues", None
+            return ("distinct" if differs else "duplicate"), None
+        return "continues", None
 
-    def _differs(self, s: Stream, fh: IO[bytes], size: int) -> bool | None:
-        """Do the file open as ``fh`` (``size`` bytes) and ``s``'s own file differ after their
+    def _archive_of(self, s: Stream, fh: IO[bytes], head: bytes) -> tuple[str, Archive | None]:
+        """:meth:`_copy_of` for an archive, proven by the bytes it holds (see the module docstring)."""
+        archive = Archive(os.dup(fh.fileno()))
+        keep = False
+        try:
+            if s.attached:  # s's own file is still in LOGDIR: this archive is a copy of it, or another file
+                if not self._starts_as_own(s, head):
+                    return "distinct", None
+                if not archive.settled():
+                    return "pending", None  # logrotate deletes the file once the archive is complete
+                differs = self._differs(s, archive, _uncompressed_length(fh))
+                if differs is None:
+                    return "continues", None
+                return ("distinct" if differs else "duplicate"), None
+            held = self._holds_read(s, archive)
+            if held is None:  # it ends before s's committed offset
+                return ("pending" if not archive.complete and not archive.settled() else "duplicate"), None
+            if not held:
+                return "distinct", None
+            keep = True
+            return "continues", archive
+        except (OSError, zlib.error):
+            return "distinct", None
+        finally:
+            if not keep:
+                archive.close()
+
+    @staticmethod
+    def _starts_as_own(s: Stream, head: bytes) -> bool:
+        """Does ``s``'s own file start with ``head`` (as far as both go)? True when it cannot be read."""
+        try:
+            with open_regular(s.path) as own:
+                if s.compressed:
+                    prefix = Archive(os.dup(own.fileno()))
+                    try:
+                        mine = prefix.read(len(head))
+                    finally:
+                        prefix.close()
+                else:
+                    mine = os.pread(own.fileno(), len(head), 0)
+        except (OSError, zlib.error):
+            return True
+        n = min(len(head), len(mine))
+        return head[:n] == mine[:n]
+
+    @staticmethod
+    def _holds_read(s: Stream, archive: Archive) -> bool | None:
+        """Does ``archive`` hold what ``s`` read before its committed offset? Compared where
+        ``s`` has bytes to compare with: the hash sealed at its last commit and the bytes read
+        last (its first record, the fingerprint, was compared already). None if the archive ends
+        before the committed offset. The archive is left positioned there."""
+        end = s.committed
+        start = s.read_pos - len(s.recent)  # file offset of s.recent[0]
+        windows: list[tuple[int, int, str | None]] = []  # (from, to, the hash they must have; None: s.recent)
+        if s.tail_at:
+            windows.append((max(0, s.tail_at - TAIL_BYTES), s.tail_at, s.tail_hash))
+        if (lo := max(start, end - TAIL_BYTES, 0)) < end:
+            windows.append((lo, end, None))
+        lowest = min((w[0] for w in windows), default=end)
+        spans = [(lowest, end)] if end - lowest <= 4 * TAIL_BYTES else sorted((a, b) for a, b, _ in windows)
+        held: list[tuple[int, bytes]] = []
+        for a, b in spans:
+            data = archive.read_at(a, b - a)
+            if archive.pos != b:
+                return None
+            held.append((a, data))
+        if archive.pos < end:
+            archive.skip(end - archive.pos)
+            if archive.pos < end:
+                return None
+        for lo, hi, digest in windows:
+            data = next(d[lo - a : hi - a] for a, d in held if a <= lo and hi <= a + len(d))
+            if digest is not None and hashlib.sha256(data).hexdigest() != digest:
+                return False
+            if digest is None and data != bytes(s.recent[lo - start : hi - start]):
+                return False
+        return True
+
+    def _differs(self, s: Stream, theirs: _Plain | Archive, size: int) -> bool | None:
+        """Do a file (``theirs``, ``size`` bytes) and ``s``'s own file differ after their
         common first record? Compared at a few windows spread over the bytes both have, so a
         file that merely starts with the same record is not taken for a copy. False when
         ``s``'s file is no longer at hand (nothing to compare with); None when it no longer
         holds ``s`` after the comparison (truncated and rewritten while we compared: a
         difference then says nothing)."""
         try:
-            own = s.fh if s.fh is not None else open_regular(s.path)
+            own_fh = s.fh if s.fh is not None and not s.compressed else open_regular(s.path)
         except OSError:
             return False
+        own: _Plain | Archive | None = None
         try:
-            st = os.fstat(own.fileno())
+            st = os.fstat(own_fh.fileno())
             if (st.st_dev, st.st_ino) != (s.dev, s.ino):
                 return False
-            end = min(size, st.st_size)
+            own = Archive(os.dup(own_fh.fileno())) if s.compressed else _Plain(own_fh.fileno())
+            end = min(size, _uncompressed_length(own_fh) if s.compressed else st.st_size)
             span = end - s.first_end
             if span <= 0:
                 return False
             for i in range(COMPARE_WINDOWS + 1):
                 at = s.first_end + max(0, span - TAIL_BYTES) * i // COMPARE_WINDOWS
                 n = min(TAIL_BYTES, end - at)
-                if os.pread(fh.fileno(), n, at) != os.pread(own.fileno(), n, at):
-                    return True if os.fstat(own.fileno()).st_size >= end and self._holds(s, own) else None
+                if theirs.read_at(at, n) != own.read_at(at, n):
+                    if s.compressed:
+                        return True  # an archive does not change
+                    return True if os.fstat(own_fh.fileno()).st_size >= end and self._holds(s, own_fh) else None
             return False
-        except OSError:
+        except (OSError, zlib.error):
             return False
         finally:
-            if own is not s.fh:
+            if isinstance(own, Archive):
                 own.close()
+            if own_fh is not s.fh:
+                own_fh.close()
 
     @staticmethod
     def _holds(s: Stream, fh: IO[bytes]) -> bool:
@@ -383,18 +503,37 @@ class Follower:
         return starts_with(fh.fileno(), s.first_end, s.fingerprint)
 
     # --- reading ------------------------------------------------------------------------------
-    def _open(self, s: Stream) -> IO[bytes] | None:
+    def _open(self, s: Stream) -> IO[bytes] | Archive | None:
+        if s.compressed and isinstance(s.fh, Archive) and s.fh.pos != s.read_pos:
+            s.close()  # read again from an earlier offset (a new reader): an archive reads forward only
         if s.fh is None:
             try:
-                if s.compressed:
-                    open_regular(s.path).close()  # not a pipe or device
-                    fh: IO[bytes] = gzip.open(s.path, "rb")
-                    _skip(fh, s.read_pos)
-                else:
-                    fh = open_regular(s.path)
-            except (OSError, EOFError, zlib.error, gzip.BadGzipFile):
+                fh = open_regular(s.path)
+            except OSError:
                 return None
-            s.fh = fh
+            if not s.compressed:
+                s.fh = fh
+                return fh
+            try:
+                st = os.fstat(fh.fileno())
+                archive = Archive(os.dup(fh.fileno()))
+            except OSError:
+                return None
+            finally:
+                fh.close()
+            if (st.st_dev, st.st_ino) != (s.dev, s.ino):
+                archive.close()
+                return None  # the name is another file's now: a scan finds where the archive went
+            try:
+                skipped = archive.skip(s.read_pos)
+            except (OSError, zlib.error) as exc:
+                archive.close()
+                self._give_up(s, exc)
+                return None
+            if skipped < s.read_pos:
+                archive.close()
+                return None  # it holds less than was read from it: being written again
+            s.fh = archive
         return s.fh
 
     def read(self, s: Stream, max_bytes: int) -> bytes:
@@ -402,26 +541,53 @@ class Follower:
 
         A plain file is checked before and after reading to still start with the stream's first
         record: a file truncated and rewritten (copy-truncate) is never read from the middle.
+        An archive that ends mid-data gives nothing until more of it is written; once it has
+        stopped changing (:meth:`Archive.settled`), it is read to where it ends and reported.
         """
         fh = self._readable(s)
         if fh is None:
             return b""
+        if isinstance(fh, Archive):
+            return self._read_archive(s, fh, max_bytes)
         try:
-            if s.compressed:
-                data = fh.read(max_bytes)
-            else:
-                if not self._intact(s, fh):
-                    return b""
-                data = os.pread(fh.fileno(), max_bytes, s.read_pos)
-                if data and not self._intact(s, fh):
-                    return b""
-        except (OSError, EOFError, zlib.error, gzip.BadGzipFile):
+            if not self._intact(s, fh):
+                return b""
+            data = os.pread(fh.fileno(), max_bytes, s.read_pos)
+            if data and not self._intact(s, fh):
+                return b""
+        except OSError:
             data = b""
         if data:
             self._advance(s, len(data), data)
         else:
             self._nothing_new(s)
         return data
+
+    def _read_archive(self, s: Stream, archive: Archive, max_bytes: int) -> bytes:
+        try:
+            data = archive.read(max_bytes)
+            if data:
+                self._advance(s, len(data), data)
+                return data
+            if archive.complete:
+                s.close()
+                s.finished = True  # an archive does not grow
+            elif archive.settled():
+                self._give_up(s, None)
+        except (OSError, zlib.error) as exc:
+            self._give_up(s, exc)
+        return b""
+
+    def _give_up(self, s: Stream, exc: Exception | None) -> None:
+        """An archive that cannot be read on (truncated for good, damaged): what was read of it
+        is kept, the rest is reported."""
+        s.close()
+        s.finished = True
+        if exc is None:
+            self._errors.append((s.rel, f"a truncated gzip archive: its data ends after byte {s.read_pos}"))
+        else:
+            reason = getattr(exc, "strerror", None) or str(exc)
+            self._errors.append((s.rel, f"a damaged gzip archive: its data cannot be read after byte {s.read_pos} ({reason})"))
 
     def lend(self, s: Stream, max_bytes: int) -> tuple[int, Lent] | None:
         """Up to ``max_bytes`` new bytes of the plain file of ``s``, for a reader to read itself
@@ -447,7 +613,7 @@ class Follower:
         self._advance(s, size, tail)
         return fh.fileno(), Lent(at, size, s.first_end, s.fingerprint)
 
-    def _readable(self, s: Stream) -> IO[bytes] | None:
+    def _readable(self, s: Stream) -> IO[bytes] | Archive | None:
         """The open file of ``s``, if it may have bytes to read."""
         if not s.readable or (not s.attached and s.fh is None):
             return None
@@ -462,11 +628,8 @@ class Follower:
         del s.recent[: max(0, len(s.recent) - 2 * TAIL_BYTES)]
 
     def _nothing_new(self, s: Stream) -> None:
-        """A read found nothing: an archive or a vanished file is at its end, an idle file closes."""
-        if s.compressed:
-            s.close()
-            s.finished = True  # an archive does not grow
-        elif not s.attached:
+        """A read of a plain file found nothing: a vanished file is at its end, an idle file closes."""
+        if not s.attached:
             s.close()  # vanished and read to its end
         elif time.monotonic() - s.last_growth > self.close_inactive_s:
             s.close()
@@ -554,9 +717,20 @@ def open_regular(path: Path) -> IO[bytes]:
     return os.fdopen(fd, "rb")
 
 
-def _skip(fh: IO[bytes], n: int) -> None:
-    while n > 0:
-        chunk = fh.read(min(n, 1 << 20))
-        if not chunk:
-            break
-        n -= len(chunk)
+class _Plain:
+    """A plain file open as ``fd``, read at offsets (beside :class:`Archive`, for comparisons)."""
+
+    def __init__(self, fd: int) -> None:
+        self.fd = fd
+
+    def read_at(self, at: int, n: int) -> bytes:
+        return os.pread(self.fd, n, at)
+
+
+def _uncompressed_length(fh: IO[bytes]) -> int:
+    """The size of what the archive open as ``fh`` holds, uncompressed."""
+    archive = Archive(os.dup(fh.fileno()))
+    try:
+        return archive.length()
+    finally:
+        archive.close()
