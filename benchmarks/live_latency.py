@@ -37,7 +37,7 @@ from pmwatch.sim import SimOptions
 from pmwatch.sim.output import write_live
 from pmwatch.sim.scenario import build_history
 from pmwatch.store.device import DeviceStore
-from pmwatch.store.schema import SCHEMAS
+from pmwatch.tables import SCHEMAS
 
 
 def writer(out: Path, device: str, seed: int, speed: float, stop: threading.Event, written: dict[int, float]) -> None:

@@ -31,10 +31,10 @@ def follow(logdir: Path, store: Path, out: Path) -> None:
     """The child: follow ``logdir`` to its end as the UI does; write what it holds to ``out``."""
     os.environ.setdefault("ARROW_DEFAULT_MEMORY_POOL", "system")  # as pmwatch's main() sets up, before Arrow loads
     from pmwatch import arrow_without_pandas
-    from pmwatch.allocator import tune_allocator
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
-    from pmwatch.ingest import Ingest
+    from pmwatch.glibc_heap import tune_allocator
+    from pmwatch.pipeline import Ingest
     from pmwatch.snapshot import RateMeter, build_snapshot
     from pmwatch.store import Store
 

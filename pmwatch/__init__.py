@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import pluggy
+
 __version__ = "0.1.0"
 
-from pmwatch.hookspecs import hookimpl  # noqa: E402  (after the version, which plugins may read)
+#: Marks a plugin's implementation of a hook (:mod:`pmwatch.hookspecs`).
+hookimpl = pluggy.HookimplMarker("pmwatch")
 
 __all__ = ["__version__", "hookimpl"]

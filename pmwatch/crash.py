@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pmwatch import __version__
-from pmwatch.state import state_home
+from pmwatch.paths import state_home
 
 
 def write_report(error: BaseException | str, argv: Sequence[str] | None = None, context: str = "", appendix: str = "") -> Path | None:

@@ -27,9 +27,9 @@ import pyarrow.dataset as ds
 
 from pmwatch import __version__
 from pmwatch.errors import PmwatchError
-from pmwatch.ingest import Ingest
-from pmwatch.store.schema import SCHEMAS
+from pmwatch.pipeline import Ingest
 from pmwatch.store.segments import fsync_dir, seal_bytes
+from pmwatch.tables import SCHEMAS
 
 MARKER = "pmwatch-export.json"
 MANIFEST_VERSION = 1  # the manifest's format; a change that older pmwatch cannot read bumps it

@@ -15,8 +15,8 @@ import pluggy
 if TYPE_CHECKING:
     from pmwatch.detect import DetectorClass
 
+
 hookspec = pluggy.HookspecMarker("pmwatch")
-hookimpl = pluggy.HookimplMarker("pmwatch")
 
 
 @hookspec

@@ -18,7 +18,7 @@ from pmwatch import __version__
 from pmwatch.config import Config
 from pmwatch.errors import PmwatchError
 from pmwatch.index.join import NEVER
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 from pmwatch.severity import STATUS_NAMES, exit_status, is_critical
 from pmwatch.store.reported import ReportedLog
 from pmwatch.timebase import iso_utc

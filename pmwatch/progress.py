@@ -13,7 +13,7 @@ from typing import TextIO
 from rich.console import Console
 from rich.progress import BarColumn, DownloadColumn, Progress, TaskID, TextColumn, TimeRemainingColumn, TransferSpeedColumn
 
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 
 
 class ReadProgress:

@@ -9,12 +9,12 @@ from typing import Any
 import pyarrow as pa
 
 from pmwatch import __version__
+from pmwatch.arrow_json import TableRows
 from pmwatch.channels import channel_label
+from pmwatch.detect.records import anomaly_records, default_detectors, score_records, variance_table, variance_texts
 from pmwatch.drift import drift_rows
-from pmwatch.ingest import Ingest
-from pmwatch.store.schema import SCHEMAS
-from pmwatch.tablerows import TableRows
-from pmwatch.traceback import anomaly_records, default_detectors, score_records, variance_table, variance_texts
+from pmwatch.pipeline import Ingest
+from pmwatch.tables import SCHEMAS
 
 MESSAGES_PER_DEVICE = 50
 _VARIANCE = SCHEMAS["pm_variance"].set(0, pa.field("device", pa.string()))  # the rows of every device
@@ -211,7 +211,7 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
             continue
         changes, p.changes = p.changes, []
         settled, p.settled_records = p.settled_records, []  # those of groups that settled (and left memory) meanwhile
-        records = None
+        records: dict[tuple[str, int | None], list[dict[str, Any]]] | None = None
         wanted = default_detectors(p.engine)
         for c in changes:
             if wanted is not None and c.detector not in wanted and not all_detectors:

@@ -16,10 +16,10 @@ import numpy as np
 import pyarrow.compute as pc
 
 from pmwatch.detect.base import Detector, StreamDetector
+from pmwatch.detect.records import reasons, settled_anomalies_of, trace
 from pmwatch.detect.roles import headline, of_role, relative_threshold
-from pmwatch.ingest import DevicePipeline, Ingest
-from pmwatch.store.schema import table_rows
-from pmwatch.traceback import reasons, settled_anomalies_of, trace
+from pmwatch.pipeline import DevicePipeline, Ingest
+from pmwatch.tables import table_rows
 
 MAX_ANOMALY_ROWS = 2000
 
@@ -258,7 +258,7 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
 
 @dataclass(frozen=True)
 class TraceView:
-    """A traceback (see :func:`pmwatch.traceback.trace`) with the curves to plot."""
+    """A traceback (see :func:`pmwatch.detect.records.trace`) with the curves to plot."""
 
     chain: dict[str, Any]
     joint: int

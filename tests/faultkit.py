@@ -14,7 +14,7 @@ from typing import Any
 import pyarrow as pa
 
 from pmwatch.store.device import DeviceStore
-from pmwatch.store.schema import SCHEMAS
+from pmwatch.tables import SCHEMAS
 
 #: Tables and the columns that order their rows; together they are everything pmwatch learned.
 KEYS = {

@@ -10,8 +10,8 @@ from typing import Any
 import pyarrow as pa
 
 from pmwatch.config import load_config
-from pmwatch.ingest import Ingest
-from pmwatch.parse.process import Started
+from pmwatch.parse.second_process import Started
+from pmwatch.pipeline import Ingest
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
@@ -100,7 +100,7 @@ def device_doc(doc: dict, device: str = "1") -> dict:
 
 def table(store: Path, name: str, device: str = "1") -> pa.Table:
     from pmwatch.store.device import DeviceStore
-    from pmwatch.store.schema import SCHEMAS
+    from pmwatch.tables import SCHEMAS
 
     ds = DeviceStore(store, device)
     ds.load()

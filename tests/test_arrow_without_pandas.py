@@ -14,7 +14,7 @@ SCRIPT = """
 import sys
 from pmwatch import arrow_without_pandas
 arrow_without_pandas.install()
-from pmwatch.store.schema import SCHEMAS, rows_to_table
+from pmwatch.tables import SCHEMAS, rows_to_table
 from pmwatch.store.segments import read_table, seal_table
 from pathlib import Path
 table = rows_to_table("problems", "1", [{"kind": "k", "file": "f", "offset": 1, "message": "m"}])

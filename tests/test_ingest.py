@@ -29,7 +29,8 @@ from helpers import (
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pmwatch.ingest import COMMIT_DEFER_S, Ingest
+from pmwatch.pipeline import Ingest
+from pmwatch.pipeline.ingest import COMMIT_DEFER_S
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 
@@ -93,7 +94,7 @@ def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_
     (appended), then the current part."""
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
-    from pmwatch.ingest import Ingest
+    from pmwatch.pipeline import Ingest
     from pmwatch.store import Store
     from pmwatch.store.device import DeviceStore
 
@@ -486,7 +487,7 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     a robot), nor rewrite them at every commit: a live run keeps the newest, as the views show
     them, and appends what settles to the snapshots, whose current part alone is rewritten. The
     snapshots, the report and the UI's count of flagged executions stay those of a backlog."""
-    from pmwatch import ingest as ingest_module
+    from pmwatch.pipeline import DevicePipeline, restoring
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
     from pmwatch.snapshot import RateMeter, build_snapshot
@@ -496,7 +497,7 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     logs = tmp_path / "logs"  # runs of 6 iterations and some faults: settled runs with verdicts
     simulate(logs, SimOptions(seed=23, boots_per_day=(3, 3), runs_per_boot=(2, 2), iterations=(6, 6), fault_rate=0.15, power_loss_rate=0.0))
     for name, rows in (("LIVE_ANOMALIES", 3), ("LIVE_VARIANCE_ROWS", 40), ("LIVE_INTERVALS", 5)):
-        monkeypatch.setattr(ingest_module, name, rows)
+        monkeypatch.setattr(restoring, name, rows)
     config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1, "ingest.commit_interval_s": 0.05})
 
     def stores_snapshots(store: Path) -> dict[str, list]:
@@ -514,7 +515,7 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     # what the start of following reads of the store: a restart's settled rows and intervals, a
     # segment at a time (a store of months holds millions of them)
     reads: list[tuple[str, int]] = []
-    read, start_following = DeviceStore.read, ingest_module.DevicePipeline.start_following
+    read, start_following = DeviceStore.read, DevicePipeline.start_following
 
     def recorded_read(self, table, *args, **kwargs):
         got = read(self, table, *args, **kwargs)
@@ -528,7 +529,7 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
         finally:
             monkeypatch.setattr(DeviceStore, "read", read)
 
-    monkeypatch.setattr(ingest_module.DevicePipeline, "start_following", recorded_start)
+    monkeypatch.setattr(DevicePipeline, "start_following", recorded_start)
     for attempt in ("first", "restart"):
         ingest = Ingest(logs, Store(tmp_path / "live", logs), config, build_detectors(config, None, None))
         ingest.chunk = 65536  # below what the configuration allows: many rounds, and commits between them

@@ -24,7 +24,7 @@ C_SOURCES = {"parse/_scan.c", "index/_features.c"}  # compiled by setup.py, not 
 # for a user's type checker, not read at run time: the marker and the compiled modules' stubs
 TYPE_FILES = {"py.typed"} | {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.pyi")}
 # Modules allowed to name their own file: the reading process puts this pmwatch on its child's path.
-OWN_PATH_USERS = {"parse/process.py"}
+OWN_PATH_USERS = {"parse/second_process.py"}
 
 
 def _package_tree() -> set[str]:

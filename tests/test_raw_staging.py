@@ -18,11 +18,11 @@ from hypothesis import strategies as st
 
 from pmwatch.channels import Channels
 from pmwatch.errors import PmwatchError
-from pmwatch.ingest import RAW_CHUNK_SAMPLES, raw_days, raw_table, samples_table
 from pmwatch.parse.sensing import Samples
 from pmwatch.store import device as store_device
 from pmwatch.store import segments
 from pmwatch.store.device import DeviceStore
+from pmwatch.store.tables import RAW_CHUNK_SAMPLES, raw_days, raw_table, samples_table
 
 
 def _slow_segment(start: int, rows: int, delay: float, built_on: list[str]):

@@ -24,11 +24,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pmwatch.cli import main
-from pmwatch.ingest import Ingest
-from pmwatch.parse import process
-from pmwatch.parse.process import Channel, start_for_backlog
+from pmwatch.parse import second_process
+from pmwatch.parse.readers import InlineReaders, ProcessReaders
+from pmwatch.parse.second_process import Channel, start_for_backlog
 from pmwatch.parse.sensing_reader import SensingFile
-from pmwatch.parse.workers import InlineReaders, ProcessReaders
+from pmwatch.pipeline import Ingest
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.tail.follower import Lent
@@ -41,8 +41,8 @@ HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n'
 def _a_second_core(monkeypatch):
     """The second process is started on a machine of one core too: these tests are about what
     it reads, not about when it pays."""
-    monkeypatch.setattr(process, "second_core", lambda: True)
-    monkeypatch.setattr("pmwatch.ingest.second_core", lambda: True)
+    monkeypatch.setattr(second_process, "second_core", lambda: True)
+    monkeypatch.setattr("pmwatch.pipeline.ingest.second_core", lambda: True)
 
 
 @pytest.fixture(scope="module")
@@ -257,7 +257,7 @@ def test_bytes_a_new_reader_reads_again_are_counted_once(logs, tmp_path, readers
         switched.close()
 
 def test_the_reader_process_ends_when_its_parent_is_killed():
-    code = "import time; from pmwatch.parse.workers import InlineReaders, ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
+    code = "import time; from pmwatch.parse.readers import InlineReaders, ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
     parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
     pid = int(parent.stdout.readline())
     parent.kill()
@@ -328,7 +328,7 @@ def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_lo
 def test_the_reading_process_reads_one_chunk_ahead_of_the_one_it_parses():
     """Of the chunks lent, the request thread reads only one ahead of the one being parsed; the
     rest wait in the file (their descriptors held) until a parse ends."""
-    from pmwatch.parse import workers
+    from pmwatch.parse import readers
 
     class Requests:  # the socket's side the request thread sees: four lent chunks, then closed
         def __init__(self) -> None:
@@ -352,9 +352,9 @@ def test_the_reading_process_reads_one_chunk_ahead_of_the_one_it_parses():
             read.append(self.i)
             return b"x"
 
-    arrived: workers.queue.SimpleQueue = workers.queue.SimpleQueue()
-    room = threading.Semaphore(1 + workers.READ_AHEAD)
-    threading.Thread(target=workers._take_requests, args=(Requests(), arrived, room), daemon=True).start()
+    arrived: readers.queue.SimpleQueue = readers.queue.SimpleQueue()
+    room = threading.Semaphore(1 + readers.READ_AHEAD)
+    threading.Thread(target=readers._take_requests, args=(Requests(), arrived, room), daemon=True).start()
     def reads_once_settled(n: int) -> list[int]:
         deadline = time.monotonic() + 10
         while len(read) < n and time.monotonic() < deadline:
@@ -364,17 +364,17 @@ def test_the_reading_process_reads_one_chunk_ahead_of_the_one_it_parses():
 
     for parsed in range(3):
         message = arrived.get(timeout=5)  # the worker takes the next chunk and parses it
-        ahead = parsed + 1 + workers.READ_AHEAD
+        ahead = parsed + 1 + readers.READ_AHEAD
         assert message[2] == b"x" and message[3] and reads_once_settled(ahead) == list(range(ahead))
         room.release()  # the parse has ended
     assert arrived.get(timeout=5)[1] == "k3" and arrived.get(timeout=5) is None
 
 
-@pytest.mark.parametrize("shared", [True, False] if process.SHARED else [False])
+@pytest.mark.parametrize("shared", [True, False] if second_process.SHARED else [False])
 def test_results_cross_with_their_large_arrays_in_memory_of_their_own(monkeypatch, shared):
     """In shared memory (Linux) or through the socket: the same arrays, writable, and no
     descriptor left open once they are gone."""
-    monkeypatch.setattr(process, "SHARED", shared)
+    monkeypatch.setattr(second_process, "SHARED", shared)
     fds = len(os.listdir("/proc/self/fd")) if os.path.isdir("/proc/self/fd") else None
     a, b = socket.socketpair()
     sender, receiver = Channel(a), Channel(b)
@@ -436,13 +436,13 @@ def test_once_on_a_new_store_reads_with_the_process_started_first(logs, tmp_path
     """``pmwatch --once`` on a first run starts the reading process before it loads the rest,
     and gives the store of reading everything in this process."""
     started: list = []
-    real = process.start
+    real = second_process.start
 
     def spy():
         started.append(real())
         return started[-1]
 
-    monkeypatch.setattr(process, "start", spy)
+    monkeypatch.setattr(second_process, "start", spy)
     config = tmp_path / "config.toml"
     for name, least in (("early", 1), ("here", 0)):
         config.write_text(f"[ingest]\nreader_process_bytes = {least}\n")

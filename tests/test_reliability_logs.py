@@ -20,7 +20,7 @@ import pytest
 from faultkit import differences, run_pmwatch, store_content, verdict_view
 from helpers import device_doc, follow_a_live_writer, make_ingest, run_once, table
 
-from pmwatch.parse.workers import InlineReaders
+from pmwatch.parse.readers import InlineReaders
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.sim.rotation import compress

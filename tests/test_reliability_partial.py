@@ -20,8 +20,8 @@ from helpers import device_doc, fig8_records, make_ingest, op_log, run_once
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
-from pmwatch.ingest import Ingest
 from pmwatch.parse import bulk as bulk_module
+from pmwatch.pipeline import Ingest
 from pmwatch.report import summary
 from pmwatch.store import Store
 

@@ -15,17 +15,17 @@ from faultkit import differences, store_content
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from pmwatch.arrow_json import TableRows, row_texts
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest, restoring
 from pmwatch.report import summary, to_json
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.integrity import signed_json
-from pmwatch.store.schema import SCHEMAS, RowLog, rows_to_table, table_rows
 from pmwatch.store.segments import seal_table
-from pmwatch.tablerows import TableRows, row_texts
+from pmwatch.tables import SCHEMAS, RowLog, rows_to_table, table_rows
 
 AFTER = 2
 _V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
@@ -107,7 +107,7 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
         assert set(read) == needed
         read.clear()
         newest = features[-1]
-        got = again.pipelines["1"]._features_of(np.array([newest["max_pmi"]]))
+        got = restoring.features_of(again.pipelines["1"], np.array([newest["max_pmi"]]))
         assert read == [newest["name"]] and set(got["pmi_idx"].to_pylist()) == {newest["max_pmi"]}
     finally:
         again.close()
@@ -264,7 +264,7 @@ def test_a_backlog_reads_back_the_rows_its_commits_let_go_as_they_were(logs, fir
 def test_fault_samples_sealed_as_they_gather_make_the_same_store(logs, first, tmp_path, monkeypatch):
     """Fault samples are sealed once enough of them wait, not only at a commit: the store holds
     the same rows, in more segments."""
-    monkeypatch.setattr("pmwatch.ingest.FAULT_FLUSH_SAMPLES", 0)
+    monkeypatch.setattr("pmwatch.pipeline.device.FAULT_FLUSH_SAMPLES", 0)
     store = tmp_path / "store"
     _once(logs, store)
     got, want = store_content(store), store_content(first[0])

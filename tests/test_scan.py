@@ -126,7 +126,7 @@ def test_the_reading_process_reads_without_loading_arrow():
         "import sys\n"
         "from pmwatch.channels import Channels\n"
         "from pmwatch.parse.sensing_reader import SensingFile, SensingReader\n"
-        "import pmwatch.parse.workers\n"
+        "import pmwatch.parse.readers\n"
         "reader = SensingReader(SensingFile('f', '1', None, 0, False, 10, 1 << 20, ()), Channels())\n"
         "parsed = reader.feed(open(sys.argv[1], 'rb').read())\n"
         "assert len(parsed.samples) > 10_000 and not parsed.problems, parsed.problems\n"

@@ -13,11 +13,11 @@ from hypothesis import strategies as st
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.detect.engine import _HISTORY_KEYS
+from pmwatch.detect.records import anomaly_records, anomaly_rows
 from pmwatch.drift import drift_rows
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
-from pmwatch.traceback import anomaly_records, anomaly_rows
 
 AFTER = 2  # a run settles once two later runs have closed
 #: detectors whose verdicts do not depend on a population cut: settling must not change them

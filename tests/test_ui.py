@@ -14,7 +14,7 @@ from terminal import ANOMALY_ROW, Terminal, needs_tmux, walk_the_ui
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 from pmwatch.store import Store
 from pmwatch.ui import make_app, outcome
 from pmwatch.ui.screens.trace import TraceScreen

@@ -34,7 +34,7 @@ from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, 
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
 from pmwatch.detect.pmrows import PMRows
 from pmwatch.errors import PmwatchError
-from pmwatch.store.schema import RowLog
+from pmwatch.tables import RowLog
 
 
 def dependency_order(detectors: list[Detector]) -> list[Detector]:

@@ -10,7 +10,6 @@ from pmwatch.problems import Problem
 from pmwatch.timebase import parse_datetime_ms, sane_ms
 
 LEVELS = {"INFO": 1, "WARN": 2, "WARNING": 2, "ERROR": 3, "1": 1, "2": 2, "3": 3}
-LEVEL_NAMES = {1: "INFO", 2: "WARN", 3: "ERROR"}
 SECTION_IDENTIFIERS = ("#BOOT", "#PROGRAM", "#MOTION")
 
 

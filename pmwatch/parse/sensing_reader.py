@@ -2,7 +2,7 @@
 
 :class:`SensingReader` holds everything reading one sensing file needs, and nothing of the
 device pipeline, so that it can run in this process or in a second one
-(:mod:`pmwatch.parse.workers`): it starts from a :class:`SensingFile` and answers every chunk of
+(:mod:`pmwatch.parse.readers`): it starts from a :class:`SensingFile` and answers every chunk of
 bytes with a :class:`Parsed`, all plain picklable data.
 """
 

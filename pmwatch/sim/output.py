@@ -11,7 +11,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, tzinfo
 from pathlib import Path
-from typing import IO
+from typing import BinaryIO
 
 import numpy as np
 
@@ -103,7 +103,7 @@ class _BatchFile:
     def _open(self) -> None:
         target = self.path.with_name(self.path.name + ".gz") if self.compress else self.path
         self._raw = open(target, "wb")
-        self.fh: IO[bytes] = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0) if self.compress else self._raw
+        self.fh: gzip.GzipFile | BinaryIO = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0) if self.compress else self._raw
         self.size = 0
         self.write(self.header)
 

@@ -7,11 +7,11 @@ from pathlib import Path
 
 from pmwatch import __version__
 from pmwatch.errors import PmwatchError
-from pmwatch.state import default_store_path
+from pmwatch.paths import default_store_path
 from pmwatch.store.device import DeviceStore
 from pmwatch.store.integrity import is_signed, parse_signed_json, quarantine, read_signed_json, seal_signed_json
-from pmwatch.store.schema import SCHEMA_VERSION, SCHEMAS
 from pmwatch.store.segments import Damaged
+from pmwatch.tables import SCHEMA_VERSION, SCHEMAS
 
 __all__ = ["SCHEMAS", "DeviceStore", "Store", "default_store_path"]
 
@@ -84,7 +84,7 @@ class Store:
 
     def devices(self) -> list[str]:
         """Names of the devices this store holds (from their newest intact checkpoints)."""
-        names = []
+        names: list[str] = []
         folder = self.path / "devices"
         if not folder.is_dir():
             return names

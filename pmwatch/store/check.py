@@ -11,7 +11,6 @@ the store held of logs that are gone is lost, and said so), and checks again.
 
 from __future__ import annotations
 
-import argparse
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,7 +18,6 @@ from pathlib import Path
 from pmwatch.errors import PmwatchError
 from pmwatch.store import MARKER
 from pmwatch.store.integrity import QUARANTINE, quarantine, quarantined, read_checked_table, read_signed_json
-from pmwatch.store.lock import StoreLock
 from pmwatch.store.reported import FILE as REPORTED
 from pmwatch.store.segments import Damaged, crc32_file
 
@@ -94,8 +92,8 @@ def _check_device(report: Report, root: Path, device: Path) -> None:
     unusable = [cp for cp, files in by_checkpoint.items() if any(f in report.damaged for f in files)]
     if unusable:
         report.unusable[device.relative_to(root).as_posix()] = unusable
-    files = {f.relative_to(device).as_posix() for f in device.rglob("*.arrow")}
-    report.unlisted += len(files - set(listed))
+    on_disk = {f.relative_to(device).as_posix() for f in device.rglob("*.arrow")}
+    report.unlisted += len(on_disk - set(listed))
 
 
 def describe(root: Path, report: Report) -> list[str]:
@@ -127,62 +125,3 @@ def set_aside(root: Path, report: Report) -> list[str]:
             away = quarantine(root, root / rel)
             lines.append(f"moved to the quarantine: {rel} ({why}) -> {away.relative_to(root)}")
     return lines
-
-
-def add_parser(sub: argparse._SubParsersAction) -> None:
-    """Add ``store check`` and ``store repair`` to ``sub``."""
-    p = sub.add_parser("store", help="check every file of a store against its checksum, or repair it",
-                       description="check: verify every file of the store (marker, reported anomalies, checkpoints, segments) "
-                       "against its checksum and name those damaged or missing; exit status 0 when all are intact, 1 when not. "
-                       "repair: move the damaged files to STORE/quarantine/ and bring the store up to date with the logs, "
-                       "rebuilding what they held (docs/operations.md).")
-    p.add_argument("action", choices=("check", "repair"))
-    p.add_argument("logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)")
-    p.add_argument("--store", type=Path, help="store directory (default: the LOGDIR's)")
-    p.add_argument("--config", type=Path, help="configuration file")
-    p.set_defaults(run=run)
-
-
-def run(args: argparse.Namespace) -> int:
-    """``pmwatch store check|repair``."""
-    from pmwatch import cli
-    from pmwatch.config import load_config
-
-    config = load_config(args.config)
-    logdir = cli._resolve_logdir(args, config)
-    if args.action == "repair":
-        return _repair(args, config, logdir)
-    root = cli._store_path(args, config, logdir)
-    if not (root / MARKER).is_file():
-        raise PmwatchError(f"{root} is not a pmwatch store (no {MARKER})")
-    lock = StoreLock(root)
-    lock.acquire(float(config.get("ingest.lock_wait_s")))  # a run that writes meanwhile would show files half-collected
-    try:
-        report = check(root)
-    finally:
-        lock.release()
-    print("\n".join(describe(root, report)))
-    return EXIT_DAMAGED if report.damaged else 0
-
-
-def _repair(args: argparse.Namespace, config, logdir: Path) -> int:
-    from pmwatch import cli
-    from pmwatch.detect.configure import build_detectors
-    from pmwatch.ingest import Ingest
-
-    root = cli._store_path(args, config, logdir)
-    if not (root / MARKER).is_file():
-        raise PmwatchError(f"{root} is not a pmwatch store (no {MARKER})")
-    if not logdir.is_dir():
-        raise PmwatchError(f"{logdir}: no such log directory; a repair rebuilds the store from its logs")
-    store = cli._open_store(args, config, logdir)  # locked; a damaged marker is set aside and written again
-    lines = [*store.notes, *set_aside(root, check(root))]
-    ingest = Ingest(logdir, store, config, build_detectors(config), repair=True)
-    try:
-        ingest.run_once()
-    finally:
-        ingest.close()
-    lines += [f"device {name}: {note}" for name, p in sorted(ingest.pipelines.items()) for note in p.notes]
-    report = check(root)
-    print("\n".join([*lines, *describe(root, report)]))
-    return EXIT_DAMAGED if report.damaged else 0

@@ -27,8 +27,8 @@ import pyarrow as pa
 from pmwatch.errors import PmwatchError, StoreDamaged
 from pmwatch.parse.sensing import Samples
 from pmwatch.store.integrity import quarantine, quarantined, read_signed_json, seal_signed_json
-from pmwatch.store.schema import SCHEMA_VERSION
 from pmwatch.store.segments import Damaged, compression_of, crc32_file, read_table, seal_table
+from pmwatch.tables import SCHEMA_VERSION
 
 KEEP_CHECKPOINTS = 3
 COMPACT_AFTER = 24  # small segments of one table (or raw partition) before they are merged
@@ -128,7 +128,7 @@ class DeviceStore:
                     f"store {self.dir} was written by a newer pmwatch (store schema {checkpoint['store_schema']}, "
                     f"this one reads {SCHEMA_VERSION}); use that version or a new --store"
                 )
-            if why_first and check_logs is not None:
+            if why_first and check_logs is not None and newest is not None:
                 notes.extend(filter(None, [check_logs(_read_again(newest, checkpoint, lost_newer), why_first)]))
             self._set_aside(damaged, notes)
             self.seq = checkpoint["seq"]

@@ -17,7 +17,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from pmwatch.store.device import DeviceStore
-from pmwatch.store.schema import SCHEMAS, rows_to_table, settled_variance_table
+from pmwatch.tables import SCHEMAS, rows_to_table, settled_variance_table
 
 
 def migrate(store: DeviceStore, schema: int) -> list[str]:

@@ -17,8 +17,8 @@ import pyarrow as pa
 
 from pmwatch.errors import PmwatchError
 from pmwatch.store.integrity import checked_table_bytes, quarantine, read_checked_table
-from pmwatch.store.schema import TS
 from pmwatch.store.segments import Damaged, seal_bytes, write_options
+from pmwatch.tables import TS
 
 FILE = "reported.arrow"
 SCHEMA = pa.schema([

@@ -15,7 +15,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.compute as pc
 
-from pmwatch.store.schema import SCHEMAS
+from pmwatch.tables import SCHEMAS
 
 #: per PM_id, its levels as (program_idx, time_ms, E_PMI per channel)
 Levels = dict[int, list[tuple[int, int, np.ndarray]]]

@@ -8,7 +8,7 @@ from pathlib import Path
 from pmwatch import crash
 from pmwatch.config import Config
 from pmwatch.detect.configure import DetectorSet
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 from pmwatch.store import Store
 from pmwatch.ui.app import PmwatchApp
 from pmwatch.ui.pipeline import PipelineThread

@@ -1,6 +1,6 @@
 """The pipeline thread of the live UI: follow, judge and publish, without any Textual.
 
-It runs :meth:`pmwatch.ingest.Ingest.follow` and hands the UI plain objects through ``publish``
+It runs :meth:`pmwatch.pipeline.Ingest.follow` and hands the UI plain objects through ``publish``
 (a snapshot at most every ``interval_s``, so a 100 Hz robot does not flood the screen). Requests
 from the UI — a new threshold, a traceback, pause — arrive through a queue and are served between
 two rounds of reading.
@@ -19,7 +19,7 @@ from pmwatch import crash
 from pmwatch.config import Config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.errors import PmwatchError
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 from pmwatch.snapshot import RateMeter, Snapshot, TraceView, build_snapshot, trace_view
 
 

@@ -7,9 +7,11 @@ from collections.abc import Callable
 import numpy as np
 import pyarrow as pa
 
-from pmwatch.tablerows import row_texts
+from pmwatch.arrow_json import row_texts
 
 TS = pa.timestamp("ms", tz="UTC")
+#: the operation log's levels by number, as the events table names them
+LEVEL_NAMES = {1: "INFO", 2: "WARN", 3: "ERROR"}
 DEVICE = pa.dictionary(pa.int8(), pa.string())
 PARAMETER = pa.dictionary(pa.int16(), pa.string())
 
@@ -103,7 +105,7 @@ SCHEMAS["settled_anomalies"] = SCHEMAS["anomalies"].append(pa.field("reasons", p
 # (with each row's text in the JSON report, not formatted again at every report; see TableRows)
 SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"].append(pa.field("json", pa.string()))
 
-# the verdicts of the PM_idx in memory at a commit, one row per array (pmwatch/store/judged.py)
+# the verdicts of the PM_idx in memory at a commit, one row per array (pmwatch/pipeline/judged.py)
 SCHEMAS["judged"] = pa.schema([
     ("device", DEVICE), ("pm_idx", pa.int32()), ("detector", pa.string()), ("array", pa.string()), ("dtype", pa.string()),
     ("shape", pa.list_(pa.int32())), ("values", pa.large_binary()), ("cut", pa.float64()),
@@ -124,8 +126,6 @@ def rows_to_table(name: str, device: str, rows: list[dict]) -> pa.Table:
     n = len(rows)
     columns["device"] = [device] * n
     if name == "events":
-        from pmwatch.parse.operation import LEVEL_NAMES
-
         columns["level_name"] = [LEVEL_NAMES.get(v, str(v)) for v in columns["level"]]
     arrays = []
     for f in schema:

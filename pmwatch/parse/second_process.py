@@ -1,7 +1,7 @@
 """The reading process: starting it, and the channel between it and this process.
 
 Nothing here imports numpy or Arrow: :func:`start_for_backlog` starts the process before the
-rest of pmwatch is loaded, so that the two load at once (see :mod:`pmwatch.parse.workers` for
+rest of pmwatch is loaded, so that the two load at once (see :mod:`pmwatch.parse.readers` for
 what the process does).
 """
 
@@ -57,13 +57,13 @@ def _reap(process: subprocess.Popen) -> None:
 
 
 def start() -> Started:
-    """Start the reading process: a fresh interpreter (``python -m pmwatch.parse.workers``), not
+    """Start the reading process: a fresh interpreter (``python -m pmwatch.parse.readers``), not
     a fork or a multiprocessing spawn, which imports only what reading needs, whatever this
     process's main module is. Raises ``OSError`` if it cannot be started."""
     requests, inbox = socket.socketpair()
     results, outbox = socket.socketpair()
     try:
-        process = subprocess.Popen([sys.executable, "-m", "pmwatch.parse.workers", str(inbox.fileno()), str(outbox.fileno())],
+        process = subprocess.Popen([sys.executable, "-m", "pmwatch.parse.readers", str(inbox.fileno()), str(outbox.fileno())],
                                    pass_fds=(inbox.fileno(), outbox.fileno()), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
                                    start_new_session=True)  # Ctrl-C is the parent's
     except OSError:

@@ -8,7 +8,7 @@ when it is handed over, in this process. Both answer the same chunks with the sa
 :class:`Parsed` results in the same order; only when the work is done differs.
 
 Requests go to the worker over one Unix socket and results come back over another
-(:mod:`pmwatch.parse.process` starts the worker and holds the channels); threads in the worker
+(:mod:`pmwatch.parse.second_process` starts the worker and holds the channels); threads in the worker
 take requests off the one and put results on the other, so neither side ever waits on a full
 socket while the other waits on it, and the worker reads on while a result waits for its turn.
 What is large does not go through them (on the frame benchmark the main process spent
@@ -37,9 +37,9 @@ from collections import defaultdict, deque
 from typing import Protocol
 
 from pmwatch import arrow_without_pandas
-from pmwatch.allocator import release_freed_memory, tune_allocator
 from pmwatch.channels import Channels
-from pmwatch.parse.process import Channel, Started, start
+from pmwatch.glibc_heap import release_freed_memory, tune_allocator
+from pmwatch.parse.second_process import Channel, Started, start
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
 from pmwatch.tail.follower import Lent
 
@@ -138,7 +138,7 @@ class ProcessReaders:
     concurrent = True
 
     def __init__(self, started: Started | None = None) -> None:
-        """Read with the process ``started`` (:mod:`pmwatch.parse.process`), or start one (raises
+        """Read with the process ``started`` (:mod:`pmwatch.parse.second_process`), or start one (raises
         ``OSError`` if it cannot be started)."""
         self._started = started if started is not None else start()
         self._process, self._requests, self._results = self._started.process, self._started.requests, self._started.results

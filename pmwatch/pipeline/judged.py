@@ -20,7 +20,7 @@ import pyarrow as pa
 
 from pmwatch.detect.base import Verdicts
 from pmwatch.detect.engine import DetectionEngine, Judged
-from pmwatch.store.schema import SCHEMAS
+from pmwatch.tables import SCHEMAS
 
 SCHEMA = SCHEMAS["judged"]
 
@@ -47,7 +47,7 @@ def judged_table(engine: DetectionEngine) -> pa.Table:
 
     add([(-1, name, "summary", np.asarray(s), None) for name, s in summaries.items() if not np.asarray(s).dtype.hasobject])
     for g, j in judged.items():
-        rows = [(g, "", "executions", j.pmi_idx, None), (g, "", "reference", j.reference, None), (g, "", "closed", np.array(j.closed), None)]
+        rows: list[tuple[int, str, str, np.ndarray, float | None]] = [(g, "", "executions", j.pmi_idx, None), (g, "", "reference", j.reference, None), (g, "", "closed", np.array(j.closed), None)]
         if j.level is not None:
             rows += [(g, "", "level_ms", np.array(j.level[0], np.int64), None), (g, "", "level", np.asarray(j.level[1]), None)]
         for name, v in j.verdicts.items():

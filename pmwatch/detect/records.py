@@ -17,8 +17,7 @@ import pyarrow.compute as pc
 
 from pmwatch.detect.engine import DetectionEngine
 from pmwatch.detect.roles import of_role
-from pmwatch.parse.operation import LEVEL_NAMES
-from pmwatch.store.schema import rows_to_table, table_rows
+from pmwatch.tables import LEVEL_NAMES, rows_to_table, table_rows
 from pmwatch.timebase import iso_utc, iso_utc_many
 
 _DETAIL_FIELDS = ("e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual")

@@ -1,0 +1,123 @@
+"""What the command line's commands share: exit statuses, options, the log directory, the store and its lock."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from pmwatch.errors import PmwatchError
+
+if TYPE_CHECKING:
+    from pmwatch.config import Config
+    from pmwatch.parse.second_process import Started
+
+EXIT_USAGE = 3
+
+
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
+
+def positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def store_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--store", type=Path, help="store directory (default: one per LOGDIR under the user's state directory)")
+    p.add_argument("--config", type=Path, help="configuration file (default: the user's config directory, then /etc/pmwatch.toml)")
+
+
+def detector_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--threshold", type=positive, help="relative threshold of every detector that has one (default 0.15, the paper's)")
+    p.add_argument("--detector", action="append", metavar="NAME", help="run only this detector (repeatable; requirements are added)")
+
+
+def ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True, reading_process: Started | None = None,
+              config: Config | None = None):
+    """Config, detectors and a finished --once ingest for commands that need the judged index.
+
+    With ``progress``, a long run on a terminal shows a progress bar on stderr. Without
+    ``settle``, every program run stays in memory, judged (docs/performance.md).
+    ``reading_process``: see :func:`start_reading_early` (the ingest takes it up or ends it).
+    ``config``: the configuration, if already loaded."""
+    from pmwatch.config import load_config
+    from pmwatch.detect.configure import build_detectors
+    from pmwatch.pipeline import Ingest
+
+    config = config if config is not None else load_config(args.config)
+    detectors = build_detectors(config, args.detector, args.threshold)
+    logdir = resolve_logdir(args, config)
+    ingest = Ingest(logdir, open_store(args, config, logdir), config, detectors, settle_after_runs=None if settle else 0,
+                    reading_process=reading_process)
+    bar = None
+    if progress and sys.stderr.isatty():
+        from pmwatch.progress import ReadProgress
+
+        bar = ReadProgress(ingest, float(config.get("progress.after_s")))
+    try:
+        ingest.run_once(on_progress=bar)
+    except BaseException:
+        ingest.close()
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    return config, ingest
+
+
+def resolve_logdir(args: argparse.Namespace, config) -> Path:
+    if args.logdir is not None:
+        return args.logdir
+    env = os.environ.get("PMWATCH_LOGDIR")
+    if env:
+        return Path(env)
+    return Path(config.get("logdir"))
+
+
+LOCKS: list = []  # the store locks this call of main() holds, released when it returns
+
+
+def store_path(args: argparse.Namespace, config, logdir: Path) -> Path:
+    from pmwatch.paths import default_store_path
+
+    return args.store or (Path(config.get("store")) if config.get("store") else default_store_path(logdir))
+
+
+def open_store(args: argparse.Namespace, config, logdir: Path):
+    from pmwatch.store import Store
+    from pmwatch.store.lock import StoreLock
+
+    path = store_path(args, config, logdir)
+    resolved, root = path.resolve(), logdir.resolve()
+    if resolved == root or root in resolved.parents:
+        raise PmwatchError(f"the store {path} is inside the log directory {logdir}; pmwatch never writes there (use --store)")
+    store = Store(path, logdir)
+    lock = StoreLock(path)
+    lock.acquire(float(config.get("ingest.lock_wait_s")))
+    LOCKS.append(lock)
+    return store
+
+
+def outside(path: Path, logdir: Path, what: str) -> None:
+    """Refuse to write ``path`` inside the log directory."""
+    resolved, root = path.resolve(), logdir.resolve()
+    if resolved == root or root in resolved.parents:
+        raise PmwatchError(f"{what} {path} is inside the log directory {logdir}; pmwatch never writes there")
+
+
+def start_reading_early(args: argparse.Namespace, config: Config) -> Started | None:
+    """For a first run over a large backlog, the reading process, started before the rest of
+    pmwatch is loaded (:func:`~pmwatch.parse.second_process.start_for_backlog`)."""
+    from pmwatch.parse.second_process import start_for_backlog
+
+    logdir = resolve_logdir(args, config)
+    if not logdir.is_dir():
+        return None  # the ingest says why
+    return start_for_backlog(logdir, store_path(args, config, logdir), int(config.get("ingest.reader_process_bytes")))
