@@ -64,13 +64,15 @@ def _follow_rotating(tmp_path: Path, options: SimOptions, rotation: str, rotate_
     ``rotation`` while ``Ingest.follow`` reads. Then written = indexed (the truth's counts), and
     the follower's store equals a fresh read of the final files: every table bit for bit, and
     what ``--once --json --all`` reports of each after a restart (counts, problems, anomalies,
-    variances), with no ``duplicate_file``. Returns the rotations of the sensing log."""
+    variances), with no ``duplicate_file``. (A record's file is named as it was when read: a
+    live run read it from ``x``, a fresh one from ``x.3.gz``.) Returns the rotations of the
+    sensing log."""
     logs, store, clean = tmp_path / "logs", tmp_path / "store", tmp_path / "clean"
     ingest = follow_a_live_writer(logs, store, options, speed=100.0, rotate_bytes=rotate_bytes, rotation=rotation)
     ingest.close()
     truth = json.loads((logs / "truth.json").read_text())["devices"][0]["counts"]
     assert device_doc(run_once(logs, clean))["counts"] == truth
-    got, want = store_content(store), store_content(clean)
+    got, want = store_content(store, without=("file",)), store_content(clean, without=("file",))
     assert got == want, differences(got, want)
     fresh, followed = (json.loads(run_pmwatch(logs, s, "--once", "--json", "--all").stdout) for s in (tmp_path / "fresh", store))
     assert verdict_view(followed) == verdict_view(fresh)
@@ -233,6 +235,23 @@ def test_a_copy_with_the_same_first_record_is_still_a_duplicate(day, tmp_path):
     (logs / "OperationData.xml.bak").write_bytes(op[: len(op) // 2])  # a partial copy of what was read
     doc = device_doc(run_once(logs, store))
     assert doc["problems"].get("duplicate_file") == 1
+
+
+def test_a_file_under_two_names_is_one_stream(day, day_clean, tmp_path):
+    """A hard link, or what a scan sees of a directory rotated faster than it can be listed
+    twice alike (the follower then takes the last listing as it is): one file under two names
+    is read once, as one stream (found by the 150 kB compressed-rotation soak, where the stale
+    second stream of an archive held every newer file of its device back for good)."""
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    op, sense = _pair(day)
+    (logs / OP).write_bytes(op)
+    (logs / SENSE).write_bytes(sense)
+    os.link(logs / SENSE, logs / f"{SENSE}.1")
+    doc = device_doc(run_once(logs, tmp_path / "store"))
+    assert not doc["problems"], doc["messages"]
+    got = store_content(tmp_path / "store")
+    assert got == day_clean, differences(got, day_clean)
 
 
 def test_a_rotation_while_a_scan_opens_the_files_hides_none_of_them(day, tmp_path, monkeypatch):

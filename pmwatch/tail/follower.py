@@ -190,6 +190,7 @@ class Follower:
         new: list[Stream] = []
         duplicates: list[tuple[str, str]] = []
         waiting: list[str] = []
+        looked_at: set[tuple[int, int]] = set()  # a file under two names (a directory that never settled) counts once
         try:
             unknown = []
             for c, fh, st in opened:  # first the files of known streams (renamed, grown, truncated)
@@ -198,6 +199,7 @@ class Follower:
                     seen.add(tracked.key)
                     if self._still_same(tracked, c, st, fh):
                         tracked.rel, tracked.path, tracked.attached, tracked.size = c.rel, c.path, True, st.st_size
+                        looked_at.add((st.st_dev, st.st_ino))
                         continue
                     self._detach(tracked)  # truncated or replaced in place
                 unknown.append((c, fh, st))
@@ -206,6 +208,9 @@ class Follower:
                     self._detach(s, vanished=True)
             unknown.sort(key=lambda u: u[0].compressed)
             for c, fh, st in unknown:  # then new files: new streams, or copies of known ones
+                if (st.st_dev, st.st_ino) in looked_at:
+                    continue
+                looked_at.add((st.st_dev, st.st_ino))
                 stream = self._identify(c, st, fh, errors, duplicates, waiting)
                 if stream is not None:
                     self.streams[stream.key] = stream
@@ -349,6 +354,8 @@ class Follower:
                     archive.close()
                 return None
         key = f"{head.fingerprint[:16]}-{st.st_dev:x}-{st.st_ino:x}"
+        while key in self.streams:  # a file that starts alike on a reused inode: another stream all the same
+            key += "+"
         s = Stream(key, c.kind, device, head.fingerprint, head.first_end, head.header, head.first_stamp, head.tick_unit,
                    c.rel, st.st_dev, st.st_ino, c.compressed, path=c.path, size=st.st_size, last_growth=time.monotonic())
         return s
@@ -411,9 +418,13 @@ class Follower:
 
     @staticmethod
     def _starts_as_own(s: Stream, head: bytes) -> bool:
-        """Does ``s``'s own file start with ``head`` (as far as both go)? True when it cannot be read."""
+        """Does ``s``'s own file start with ``head`` (as far as both go)? True when it cannot be
+        read, or its name is another file's now (rotated again since the listing)."""
         try:
             with open_regular(s.path) as own:
+                st = os.fstat(own.fileno())
+                if (st.st_dev, st.st_ino) != (s.dev, s.ino):
+                    return True
                 if s.compressed:
                     prefix = Archive(os.dup(own.fileno()))
                     try:
