@@ -303,7 +303,7 @@ def test_rotation_while_writing_loses_and_repeats_nothing(tmp_path, rotation):
     assert rotated, "the writer did not rotate"
     truth = __import__("json").loads((logs / "truth.json").read_text())["devices"][0]
     assert doc["counts"] == truth["counts"]
-    assert set(doc["problems"]) <= ({"duplicate_file"} if rotation == "copytruncate" else set()), doc["messages"]
+    assert not doc["problems"], doc["messages"]  # a copy being made beside its original is no duplicate
     # every frame written was indexed exactly once
     written = sum(p.read_bytes().count(b"<Frame ") for p in logs.glob("SensingData*"))
     raw = table(store, "raw")

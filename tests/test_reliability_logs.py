@@ -224,7 +224,9 @@ def test_files_with_identical_first_records_are_both_read(day, tmp_path):
     assert read["OperationData-b.xml"] == (logs / "OperationData-b.xml").stat().st_size
 
 
-def test_a_copy_with_the_same_first_record_is_still_a_duplicate(day, tmp_path):
+def test_a_copy_with_the_same_first_record_is_still_a_duplicate(day, tmp_path, monkeypatch):
+    """A copy that stays beside its original (here: at once) is a duplicate; until it has not
+    changed for a while it may be a copy being made (copytruncate), and nothing is said."""
     op, sense = _pair(day)
     logs = tmp_path / "logs"
     logs.mkdir()
@@ -233,6 +235,8 @@ def test_a_copy_with_the_same_first_record_is_still_a_duplicate(day, tmp_path):
     store = tmp_path / "store"
     run_once(logs, store)
     (logs / "OperationData.xml.bak").write_bytes(op[: len(op) // 2])  # a partial copy of what was read
+    assert not device_doc(run_once(logs, store))["problems"]
+    monkeypatch.setattr(archive_module, "SETTLE_S", 0.0)
     doc = device_doc(run_once(logs, store))
     assert doc["problems"].get("duplicate_file") == 1
 
@@ -417,7 +421,7 @@ def test_an_archive_found_half_written_is_read_as_it_is_written_and_holds_newer_
 def test_an_archive_truncated_for_good_is_read_to_where_it_ends_and_reported(day, tmp_path, monkeypatch):
     """An archive that ends mid-data and no longer changes (here: at once) is read as far as it
     goes and named, and the newer files are read after it."""
-    monkeypatch.setattr(archive_module, "ARCHIVE_SETTLE_S", 0.0)
+    monkeypatch.setattr(archive_module, "SETTLE_S", 0.0)
     logs, sense, cut = _first_half(day, tmp_path)
     _logrotate_compress(logs, sense, cut, 0.6)
     (logs / f"{SENSE}.1").unlink()

@@ -16,9 +16,17 @@ import zlib
 
 GZIP_WBITS = 31  # zlib's gzip container: header and trailer (CRC-32, length) checked
 RAW_CHUNK = 1 << 16
-#: An archive that ends before its data does is being written while it changed less than this
-#: long ago (its ctime; logrotate sets the mtime back to the original's), truncated for good after.
-ARCHIVE_SETTLE_S = 60.0
+#: A file that changed less than this long ago may still be being written — an archive that ends
+#: before its data does, a copy beside its original (logrotate's copytruncate truncates the
+#: original only once it is copied) — and one unchanged for longer is what it will stay. Told by
+#: the ctime: logrotate sets an archive's mtime back to the original's.
+SETTLE_S = 60.0
+
+
+def settled(fd: int) -> bool:
+    """Has the file open as ``fd`` stopped changing (deleted, or unchanged for ``SETTLE_S``)?"""
+    st = os.fstat(fd)
+    return st.st_nlink == 0 or time.time() - st.st_ctime > SETTLE_S
 
 
 class Archive:
@@ -93,6 +101,5 @@ class Archive:
         return self.pos
 
     def settled(self) -> bool:
-        """Has the file stopped changing (deleted, or unchanged for ``ARCHIVE_SETTLE_S``)?"""
-        st = os.fstat(self.fd)
-        return st.st_nlink == 0 or time.time() - st.st_ctime > ARCHIVE_SETTLE_S
+        """Has the file stopped changing (:func:`settled`)?"""
+        return settled(self.fd)

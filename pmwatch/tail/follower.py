@@ -4,16 +4,17 @@ A stream is created when a file's first record is complete. It keeps its identit
 fingerprint of its first record and its inode) while the file is renamed (rename rotation); when
 its file is truncated or replaced (copy-truncate, inode reuse), the old stream continues in the
 copy that holds its bytes, if there is one, and the file starts a new stream. A copy of a stream
-whose original is still there is a duplicate and is not read.
+whose original is still there is a duplicate and is not read (once it has stopped changing,
+:data:`~pmwatch.tail.archive.SETTLE_S`: until then it may be a copy being made, as logrotate's
+copytruncate makes one before it truncates the original, and is looked at again later).
 
 A gzip archive of a stream (logrotate's ``compress``, ``delaycompress``) is recognised by what
 it holds, not by its name: its first record, then the bytes before the stream's committed offset
 (the hash kept at the last commit, and the last bytes read). While the stream's own file is still
-there, its archive is being written or is a copy (:data:`~pmwatch.tail.archive.ARCHIVE_SETTLE_S`
-tells which); once the file is gone, the archive carries the stream on from its committed offset.
-An archive is read as it is written (:mod:`pmwatch.tail.archive`): one that ends mid-data holds
-back the newer files of its device until it is complete, or is reported as truncated once it
-has stopped changing.
+there, its archive is being written or is a copy (as a plain copy is); once the file is gone,
+the archive carries the stream on from its committed offset. An archive is read as it is
+written (:mod:`pmwatch.tail.archive`): one that ends mid-data holds back the newer files of its
+device until it is complete, or is reported as truncated once it has stopped changing.
 
 Open file handles follow a file across renames and deletion, so a stream is read to its end even
 when logrotate moves it away; handles of files that stopped growing are closed after a while.
@@ -32,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from pmwatch.tail.archive import Archive
+from pmwatch.tail.archive import Archive, settled
 from pmwatch.tail.discover import Candidate, scan
 from pmwatch.tail.head import MAX_HEAD, not_a_log, read_head
 
@@ -336,7 +337,7 @@ class Follower:
                 continue
             verdict, archive = self._copy_of(s, c, st, fh, data)
             if verdict == "pending":
-                return None  # an archive of a file still there, being written: looked at again later
+                return None  # a copy of a file still there, being made: looked at again later
             if verdict == "duplicate":
                 marker = (st.st_dev, st.st_ino, s.key)
                 if marker not in self._reported:
@@ -368,12 +369,14 @@ class Follower:
         archive, the :class:`Archive` positioned there is returned with the verdict).
         ``duplicate``: a copy of what ``s`` already has (or still has in its own file).
         ``distinct``: another file that merely starts alike.
-        ``pending``: an archive of ``s`` being written (look again later).
+        ``pending``: a copy of ``s`` beside its file that is still changing: being made (look again later).
         """
         if c.compressed:
             return self._archive_of(s, fh, head)
         if st.st_size <= s.committed:
-            return ("distinct" if self._differs(s, _Plain(fh.fileno()), st.st_size) else "duplicate"), None
+            if self._differs(s, _Plain(fh.fileno()), st.st_size):
+                return "distinct", None
+            return ("pending" if s.attached and not settled(fh.fileno()) else "duplicate"), None
         if s.tail_at:
             lo = max(0, s.tail_at - TAIL_BYTES)
             try:
@@ -386,7 +389,9 @@ class Follower:
             differs = self._differs(s, _Plain(fh.fileno()), st.st_size)
             if differs is None:  # its own file was truncated meanwhile (copy-truncate): this copy carries it on
                 return "continues", None
-            return ("distinct" if differs else "duplicate"), None
+            if differs:
+                return "distinct", None
+            return ("duplicate" if settled(fh.fileno()) else "pending"), None
         return "continues", None
 
     def _archive_of(self, s: Stream, fh: IO[bytes], head: bytes) -> tuple[str, Archive | None]:
