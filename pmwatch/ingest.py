@@ -53,7 +53,7 @@ from pmwatch.store.segments import read_table
 from pmwatch.store.settled import read_settled, settled_table
 from pmwatch.tail.discover import OPERATION, SENSING
 from pmwatch.tail.follower import Follower, Stream
-from pmwatch.tail.watch import Wakeup
+from pmwatch.tail.watch import Rescans, Wakeup
 from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
 #: Raw samples are handed to the store's writer this many at a time. The batch is held several
@@ -66,7 +66,6 @@ RAW_CHUNK_SAMPLES = 65_536
 #: fault samples are sealed (on the writer thread) once this many wait, not only at the commit:
 #: a 128 MB commit of the 16-day log gathered 4-12 MB of them
 FAULT_FLUSH_SAMPLES = 250_000
-WAITING_RESCAN_S = 0.1  # while a file's first record is incomplete, rescan this often (live)
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 JUDGED_FORMAT = 1  # of the ``judged`` table (pmwatch/store/judged.py)
@@ -1112,8 +1111,8 @@ class Ingest:
                 p.start_following()
         return p
 
-    def scan(self) -> None:
-        """Look for new, renamed, rotated and vanished files."""
+    def scan(self) -> bool:
+        """Look for new, renamed, rotated and vanished files; return whether a stream is new."""
         report = self.follower.scan()
         self.waiting = report.waiting
         for s in report.new:
@@ -1123,6 +1122,7 @@ class Ingest:
             device = next((s.device for s in self.follower.streams.values() if s.rel == original), None)
             log = self.pipelines[device].problems if device in self.pipelines else self.problems
             log.add(Problem("duplicate_file", rel, 0, f"a copy of {original}, which is already read; ignored"))
+        return bool(report.new)
 
     def _unreadable(self, errors: list[tuple[str, str]]) -> None:
         for rel, reason in errors:
@@ -1250,8 +1250,9 @@ class Ingest:
         control: Callable[[Ingest], bool] | None = None,
     ) -> None:
         """Follow the logs until ``stop`` is set: read new bytes when notified (or polled),
-        rescan when files appear, move or vanish (and every ``WAITING_RESCAN_S`` while a file
-        has no complete first record: its writes are not structural), judge, and commit each
+        rescan when files appear, move or vanish, or a file that is not read yet is written
+        (:class:`~pmwatch.tail.watch.Rescans`: a follower with nothing new does next to
+        nothing, whatever LOGDIR holds), judge, and commit each
         device that read something every ``commit_interval_s`` (one device a round, so that the
         commits of many devices do not hold up one round). A large sensing backlog found at the
         start is read by a second process, as by :meth:`run_once`, until a round finds nothing
@@ -1266,21 +1267,17 @@ class Ingest:
             p.start_following()
         wake = self._wake = Wakeup(self.logdir, float(self.config.get("ingest.poll_interval_s")))
         interval = float(self.config.get("ingest.commit_interval_s"))
-        last_scan = time.monotonic()
+        rescans = Rescans(wake, max(interval, 2.0))
         last_commit: dict[str, float] = {}
         try:
-            self.scan()
+            self._rescan(rescans)
             self._start_reader_process()  # for the backlog; live appends are read here
             while not stop.is_set():
                 reading = control(self) if control is not None else True
                 now = time.monotonic()
                 rescan = any(p.need_scan for p in self.pipelines.values())
-                due = WAITING_RESCAN_S if self.waiting else max(interval, 2.0)
-                if reading and (rescan or wake.take_structural() or now - last_scan >= due):
-                    self.scan()
-                    last_scan = now
-                    for p in self.pipelines.values():
-                        p.need_scan = False
+                if reading and (rescan or rescans.due(now)):
+                    self._rescan(rescans)
                 got = self._step_reading(step_bytes or 1 << 62) if reading else 0
                 if reading and not got:
                     self._stop_reader_process()  # caught up: nothing is in flight
@@ -1293,7 +1290,7 @@ class Ingest:
                 if committed and on_step is not None:
                     on_step(self)
                 if not got and not committed:  # another device may be due too
-                    wake.wait(WAITING_RESCAN_S if self.waiting else None)
+                    wake.wait(rescans.timeout(time.monotonic()))
         finally:
             wake.close()
             self._wake = None
@@ -1302,6 +1299,15 @@ class Ingest:
                     self.commit()
             finally:
                 self._stop_reader_process()
+
+    def _rescan(self, rescans: Rescans) -> None:
+        started = time.monotonic()
+        rescans.begin()
+        found = self.scan()
+        for p in self.pipelines.values():
+            p.need_scan = False
+        streams = frozenset(str(s.path) for s in self.follower.streams.values() if s.attached)
+        rescans.done(started, time.monotonic() - started, self.waiting, streams, found)
 
     def _commit_oldest(self, last_commit: dict[str, float], interval: float) -> bool:
         """Commit the device that read something and whose last commit (``last_commit``, noted

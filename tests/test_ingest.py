@@ -348,8 +348,9 @@ def test_files_appearing_later_are_followed(tmp_path, small_log):
 
 
 def test_a_file_whose_first_record_comes_after_its_creation_is_followed(tmp_path, small_log):
-    """Writes to a file that has no stream yet are not structural changes: following rescans
-    while such a file waits, instead of leaving it to the periodic rescan (here an hour)."""
+    """Writes to a file that has no stream yet are no structural change, but following rescans
+    when such a file is written (its notification), instead of leaving it to the periodic
+    rescan (here an hour)."""
     logs, store = tmp_path / "logs", tmp_path / "store"
     logs.mkdir()
     files = {p.name: p.read_bytes() for p in small_log.glob("*.xml")}

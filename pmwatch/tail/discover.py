@@ -47,11 +47,12 @@ def scan(logdir: Path) -> tuple[list[Candidate], list[tuple[str, str]]]:
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         rel_folder = os.path.relpath(folder, logdir)
         device = None if rel_folder == "." else Path(rel_folder).parts[0]
+        here = Path(folder)
         for name in sorted(files):
             kind = kind_of(name)
             if kind is None:
                 continue
-            path = Path(folder) / name
+            path = here / name
             rel = name if device is None else f"{rel_folder}/{name}"
             found.append(Candidate(path, rel, kind, device, name.lower().endswith(".gz")))
     return found, errors

@@ -163,6 +163,9 @@ class Follower:
         self.streams: dict[str, Stream] = {}
         self._reported: set[tuple[int, int, str]] = set()
         self._reported_errors: set[tuple[str, str]] = set()
+        # files that are no stream (incomplete, not a log), as they were when last looked at:
+        # rel -> (signature, waiting); one unchanged since is not opened again
+        self._inert: dict[str, tuple[tuple[int, ...], bool]] = {}
         self._errors: list[tuple[str, str]] = []  # archives found truncated or damaged while read
 
     def restore(self, persisted: list[dict[str, Any]]) -> None:
@@ -184,13 +187,14 @@ class Follower:
         first, then streams whose file has vanished are let go, then the new files, plain ones
         before archives (so that an archive is compared with the file it was made of).
         """
-        opened, errors = self._open_snapshot()
+        opened, errors, inert = self._open_snapshot()
         errors.extend(self.take_errors())
         by_inode = {(s.dev, s.ino): s for s in self.streams.values()}
         seen: set[str] = set()
         new: list[Stream] = []
         duplicates: list[tuple[str, str]] = []
-        waiting: list[str] = []
+        waiting = [rel for rel, is_waiting in inert if is_waiting]
+        self._inert = {rel: self._inert[rel] for rel, _ in inert}
         looked_at: set[tuple[int, int]] = set()  # a file under two names (a directory that never settled) counts once
         try:
             unknown = []
@@ -228,8 +232,10 @@ class Follower:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
         return ScanReport(new, errors, duplicates, sorted(waiting))
 
-    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]]]:
-        """Open every log file in LOGDIR, as one consistent view of it.
+    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]], list[tuple[str, bool]]]:
+        """Open every log file in LOGDIR, as one consistent view of it; files that are no stream
+        and have not changed since they were last looked at are not opened, but listed apart
+        (name, and whether it is waiting for its first record).
 
         A file is opened once and looked at through that handle only, since its name may be
         rotated under us. But a rotation *during* the listing and opening (logrotate renaming
@@ -242,9 +248,18 @@ class Follower:
         for attempt in range(SNAPSHOT_TRIES):
             candidates, errors = scan(self.logdir)
             opened: list[tuple[Candidate, IO[bytes], os.stat_result]] = []
+            inert: list[tuple[str, bool]] = []
             failed: list[tuple[str, str]] = []
             missing: list[Path] = []  # listed, but not there when opened (renamed away, or a dangling link)
             for c in candidates:
+                known = self._inert.get(c.rel)
+                if known is not None:
+                    try:
+                        if _signature(os.stat(c.path)) == known[0]:
+                            inert.append((c.rel, known[1]))
+                            continue
+                    except OSError:
+                        pass
                 try:
                     fh = open_regular(c.path)
                 except OSError as exc:
@@ -261,7 +276,7 @@ class Follower:
             if (rel, reason) not in self._reported_errors:  # once per file and reason, not every scan
                 self._reported_errors.add((rel, reason))
                 errors.append((rel, reason))
-        return opened, errors
+        return opened, errors, inert
 
     def _close_if_idle(self, s: Stream) -> None:
         """Close the handle of a stream read to its end that has not grown for
@@ -301,6 +316,7 @@ class Follower:
         s.attached = False
 
     def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list) -> Stream | None:
+        sig = _signature(st)
         truncated = partial = False  # an archive that ends before its first record; and is being written
         try:
             if c.compressed:
@@ -314,6 +330,8 @@ class Follower:
             else:
                 data = os.pread(fh.fileno(), MAX_HEAD, 0)
         except (OSError, zlib.error) as exc:
+            if isinstance(exc, zlib.error):
+                self._inert[c.rel] = (sig, False)
             marker = (st.st_dev, st.st_ino, "unreadable")
             if marker not in self._reported:
                 self._reported.add(marker)
@@ -327,9 +345,13 @@ class Follower:
                 reason = "a truncated gzip archive: it ends before its first record"
             if reason is None:
                 waiting.append(c.rel)  # empty, or its first record is not complete yet
-            elif (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
-                self._reported.add(marker)
-                errors.append((c.rel, reason))
+                if not partial:
+                    self._inert[c.rel] = (sig, True)
+            else:
+                self._inert[c.rel] = (sig, False)
+                if (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
+                    self._reported.add(marker)
+                    errors.append((c.rel, reason))
             return None
         device = c.folder_device or head.device or "1"
         for s in self.streams.values():
@@ -750,3 +772,8 @@ def _uncompressed_length(fh: IO[bytes]) -> int:
         return archive.length()
     finally:
         archive.close()
+
+
+def _signature(st: os.stat_result) -> tuple[int, ...]:
+    """What changes when a file is replaced, written or touched."""
+    return st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
