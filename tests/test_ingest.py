@@ -304,7 +304,7 @@ def test_rotation_while_writing_loses_and_repeats_nothing(tmp_path, rotation):
     assert rotated, "the writer did not rotate"
     truth = __import__("json").loads((logs / "truth.json").read_text())["devices"][0]
     assert doc["counts"] == truth["counts"]
-    assert set(doc["problems"]) <= ({"duplicate_file"} if rotation == "copytruncate" else set()), doc["messages"]
+    assert not doc["problems"], doc["messages"]  # a copy being made beside its original is no duplicate
     # every frame written was indexed exactly once
     written = sum(p.read_bytes().count(b"<Frame ") for p in logs.glob("SensingData*"))
     raw = table(store, "raw")
@@ -349,8 +349,9 @@ def test_files_appearing_later_are_followed(tmp_path, small_log):
 
 
 def test_a_file_whose_first_record_comes_after_its_creation_is_followed(tmp_path, small_log):
-    """Writes to a file that has no stream yet are not structural changes: following rescans
-    while such a file waits, instead of leaving it to the periodic rescan (here an hour)."""
+    """Writes to a file that has no stream yet are no structural change, but following rescans
+    when such a file is written (its notification), instead of leaving it to the periodic
+    rescan (here an hour)."""
     logs, store = tmp_path / "logs", tmp_path / "store"
     logs.mkdir()
     files = {p.name: p.read_bytes() for p in small_log.glob("*.xml")}

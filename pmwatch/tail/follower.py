@@ -4,16 +4,17 @@ A stream is created when a file's first record is complete. It keeps its identit
 fingerprint of its first record and its inode) while the file is renamed (rename rotation); when
 its file is truncated or replaced (copy-truncate, inode reuse), the old stream continues in the
 copy that holds its bytes, if there is one, and the file starts a new stream. A copy of a stream
-whose original is still there is a duplicate and is not read.
+whose original is still there is a duplicate and is not read (once it has stopped changing,
+:data:`~pmwatch.tail.archive.SETTLE_S`: until then it may be a copy being made, as logrotate's
+copytruncate makes one before it truncates the original, and is looked at again later).
 
 A gzip archive of a stream (logrotate's ``compress``, ``delaycompress``) is recognised by what
 it holds, not by its name: its first record, then the bytes before the stream's committed offset
 (the hash kept at the last commit, and the last bytes read). While the stream's own file is still
-there, its archive is being written or is a copy (:data:`~pmwatch.tail.archive.ARCHIVE_SETTLE_S`
-tells which); once the file is gone, the archive carries the stream on from its committed offset.
-An archive is read as it is written (:mod:`pmwatch.tail.archive`): one that ends mid-data holds
-back the newer files of its device until it is complete, or is reported as truncated once it
-has stopped changing.
+there, its archive is being written or is a copy (as a plain copy is); once the file is gone,
+the archive carries the stream on from its committed offset. An archive is read as it is
+written (:mod:`pmwatch.tail.archive`): one that ends mid-data holds back the newer files of its
+device until it is complete, or is reported as truncated once it has stopped changing.
 
 Open file handles follow a file across renames and deletion, so a stream is read to its end even
 when logrotate moves it away; handles of files that stopped growing are closed after a while.
@@ -32,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
-from pmwatch.tail.archive import Archive
+from pmwatch.tail.archive import Archive, settled
 from pmwatch.tail.discover import Candidate, scan
 from pmwatch.tail.head import MAX_HEAD, not_a_log, read_head
 
@@ -162,6 +163,9 @@ class Follower:
         self.streams: dict[str, Stream] = {}
         self._reported: set[tuple[int, int, str]] = set()
         self._reported_errors: set[tuple[str, str]] = set()
+        # files that are no stream (incomplete, not a log), as they were when last looked at:
+        # rel -> (signature, waiting); one unchanged since is not opened again
+        self._inert: dict[str, tuple[tuple[int, ...], bool]] = {}
         self._errors: list[tuple[str, str]] = []  # archives found truncated or damaged while read
 
     def restore(self, persisted: list[dict[str, Any]]) -> None:
@@ -183,13 +187,15 @@ class Follower:
         first, then streams whose file has vanished are let go, then the new files, plain ones
         before archives (so that an archive is compared with the file it was made of).
         """
-        opened, errors = self._open_snapshot()
+        opened, errors, inert = self._open_snapshot()
         errors.extend(self.take_errors())
         by_inode = {(s.dev, s.ino): s for s in self.streams.values()}
         seen: set[str] = set()
         new: list[Stream] = []
         duplicates: list[tuple[str, str]] = []
-        waiting: list[str] = []
+        waiting = [rel for rel, is_waiting in inert if is_waiting]
+        self._inert = {rel: self._inert[rel] for rel, _ in inert}
+        looked_at: set[tuple[int, int]] = set()  # a file under two names (a directory that never settled) counts once
         try:
             unknown = []
             for c, fh, st in opened:  # first the files of known streams (renamed, grown, truncated)
@@ -198,6 +204,7 @@ class Follower:
                     seen.add(tracked.key)
                     if self._still_same(tracked, c, st, fh):
                         tracked.rel, tracked.path, tracked.attached, tracked.size = c.rel, c.path, True, st.st_size
+                        looked_at.add((st.st_dev, st.st_ino))
                         continue
                     self._detach(tracked)  # truncated or replaced in place
                 unknown.append((c, fh, st))
@@ -206,6 +213,9 @@ class Follower:
                     self._detach(s, vanished=True)
             unknown.sort(key=lambda u: u[0].compressed)
             for c, fh, st in unknown:  # then new files: new streams, or copies of known ones
+                if (st.st_dev, st.st_ino) in looked_at:
+                    continue
+                looked_at.add((st.st_dev, st.st_ino))
                 stream = self._identify(c, st, fh, errors, duplicates, waiting)
                 if stream is not None:
                     self.streams[stream.key] = stream
@@ -222,8 +232,10 @@ class Follower:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
         return ScanReport(new, errors, duplicates, sorted(waiting))
 
-    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]]]:
-        """Open every log file in LOGDIR, as one consistent view of it.
+    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]], list[tuple[str, bool]]]:
+        """Open every log file in LOGDIR, as one consistent view of it; files that are no stream
+        and have not changed since they were last looked at are not opened, but listed apart
+        (name, and whether it is waiting for its first record).
 
         A file is opened once and looked at through that handle only, since its name may be
         rotated under us. But a rotation *during* the listing and opening (logrotate renaming
@@ -236,9 +248,18 @@ class Follower:
         for attempt in range(SNAPSHOT_TRIES):
             candidates, errors = scan(self.logdir)
             opened: list[tuple[Candidate, IO[bytes], os.stat_result]] = []
+            inert: list[tuple[str, bool]] = []
             failed: list[tuple[str, str]] = []
             missing: list[Path] = []  # listed, but not there when opened (renamed away, or a dangling link)
             for c in candidates:
+                known = self._inert.get(c.rel)
+                if known is not None:
+                    try:
+                        if _signature(os.stat(c.path)) == known[0]:
+                            inert.append((c.rel, known[1]))
+                            continue
+                    except OSError:
+                        pass
                 try:
                     fh = open_regular(c.path)
                 except OSError as exc:
@@ -255,7 +276,7 @@ class Follower:
             if (rel, reason) not in self._reported_errors:  # once per file and reason, not every scan
                 self._reported_errors.add((rel, reason))
                 errors.append((rel, reason))
-        return opened, errors
+        return opened, errors, inert
 
     def _close_if_idle(self, s: Stream) -> None:
         """Close the handle of a stream read to its end that has not grown for
@@ -295,6 +316,7 @@ class Follower:
         s.attached = False
 
     def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list) -> Stream | None:
+        sig = _signature(st)
         truncated = partial = False  # an archive that ends before its first record; and is being written
         try:
             if c.compressed:
@@ -308,6 +330,8 @@ class Follower:
             else:
                 data = os.pread(fh.fileno(), MAX_HEAD, 0)
         except (OSError, zlib.error) as exc:
+            if isinstance(exc, zlib.error):
+                self._inert[c.rel] = (sig, False)
             marker = (st.st_dev, st.st_ino, "unreadable")
             if marker not in self._reported:
                 self._reported.add(marker)
@@ -321,9 +345,13 @@ class Follower:
                 reason = "a truncated gzip archive: it ends before its first record"
             if reason is None:
                 waiting.append(c.rel)  # empty, or its first record is not complete yet
-            elif (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
-                self._reported.add(marker)
-                errors.append((c.rel, reason))
+                if not partial:
+                    self._inert[c.rel] = (sig, True)
+            else:
+                self._inert[c.rel] = (sig, False)
+                if (marker := (st.st_dev, st.st_ino, "not a log")) not in self._reported:
+                    self._reported.add(marker)
+                    errors.append((c.rel, reason))
             return None
         device = c.folder_device or head.device or "1"
         for s in self.streams.values():
@@ -331,7 +359,7 @@ class Follower:
                 continue
             verdict, archive = self._copy_of(s, c, st, fh, data)
             if verdict == "pending":
-                return None  # an archive of a file still there, being written: looked at again later
+                return None  # a copy of a file still there, being made: looked at again later
             if verdict == "duplicate":
                 marker = (st.st_dev, st.st_ino, s.key)
                 if marker not in self._reported:
@@ -349,6 +377,8 @@ class Follower:
                     archive.close()
                 return None
         key = f"{head.fingerprint[:16]}-{st.st_dev:x}-{st.st_ino:x}"
+        while key in self.streams:  # a file that starts alike on a reused inode: another stream all the same
+            key += "+"
         s = Stream(key, c.kind, device, head.fingerprint, head.first_end, head.header, head.first_stamp, head.tick_unit,
                    c.rel, st.st_dev, st.st_ino, c.compressed, path=c.path, size=st.st_size, last_growth=time.monotonic())
         return s
@@ -361,12 +391,14 @@ class Follower:
         archive, the :class:`Archive` positioned there is returned with the verdict).
         ``duplicate``: a copy of what ``s`` already has (or still has in its own file).
         ``distinct``: another file that merely starts alike.
-        ``pending``: an archive of ``s`` being written (look again later).
+        ``pending``: a copy of ``s`` beside its file that is still changing: being made (look again later).
         """
         if c.compressed:
             return self._archive_of(s, fh, head)
         if st.st_size <= s.committed:
-            return ("distinct" if self._differs(s, _Plain(fh.fileno()), st.st_size) else "duplicate"), None
+            if self._differs(s, _Plain(fh.fileno()), st.st_size):
+                return "distinct", None
+            return ("pending" if s.attached and not settled(fh.fileno()) else "duplicate"), None
         if s.tail_at:
             lo = max(0, s.tail_at - TAIL_BYTES)
             try:
@@ -379,7 +411,9 @@ class Follower:
             differs = self._differs(s, _Plain(fh.fileno()), st.st_size)
             if differs is None:  # its own file was truncated meanwhile (copy-truncate): this copy carries it on
                 return "continues", None
-            return ("distinct" if differs else "duplicate"), None
+            if differs:
+                return "distinct", None
+            return ("duplicate" if settled(fh.fileno()) else "pending"), None
         return "continues", None
 
     def _archive_of(self, s: Stream, fh: IO[bytes], head: bytes) -> tuple[str, Archive | None]:
@@ -411,9 +445,13 @@ class Follower:
 
     @staticmethod
     def _starts_as_own(s: Stream, head: bytes) -> bool:
-        """Does ``s``'s own file start with ``head`` (as far as both go)? True when it cannot be read."""
+        """Does ``s``'s own file start with ``head`` (as far as both go)? True when it cannot be
+        read, or its name is another file's now (rotated again since the listing)."""
         try:
             with open_regular(s.path) as own:
+                st = os.fstat(own.fileno())
+                if (st.st_dev, st.st_ino) != (s.dev, s.ino):
+                    return True
                 if s.compressed:
                     prefix = Archive(os.dup(own.fileno()))
                     try:
@@ -734,3 +772,8 @@ def _uncompressed_length(fh: IO[bytes]) -> int:
         return archive.length()
     finally:
         archive.close()
+
+
+def _signature(st: os.stat_result) -> tuple[int, ...]:
+    """What changes when a file is replaced, written or touched."""
+    return st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns
