@@ -488,9 +488,9 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     a robot), nor rewrite them at every commit: a live run keeps the newest, as the views show
     them, and appends what settles to the snapshots, whose current part alone is rewritten. The
     snapshots, the report and the UI's count of flagged executions stay those of a backlog."""
-    from pmwatch.pipeline import DevicePipeline, restoring
     from pmwatch.config import load_config
     from pmwatch.detect.configure import build_detectors
+    from pmwatch.pipeline import DevicePipeline, restoring
     from pmwatch.snapshot import RateMeter, build_snapshot
     from pmwatch.store import Store
     from pmwatch.store.device import DeviceStore

@@ -31,11 +31,17 @@ import time
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, Protocol
 
 from pmwatch.tail.archive import Archive, settled
 from pmwatch.tail.discover import Candidate, scan
 from pmwatch.tail.head import MAX_HEAD, not_a_log, read_head
+
+
+class HasFd(Protocol):
+    """An open file, plain or an archive: what is compared through its descriptor."""
+
+    def fileno(self) -> int: ...
 
 TAIL_BYTES = 4096
 SNAPSHOT_TRIES = 8  # listings of LOGDIR tried for one consistent view (see Follower._open_snapshot)
@@ -297,7 +303,7 @@ class Follower:
             return c.compressed and (st.st_size == s.size or (not s.finished and st.st_size > s.size))
         if st.st_size < s.committed:
             return False
-        return s.refused or self._holds(s, fh)
+        return bool(s.refused) or self._holds(s, fh)
 
     def _detach(self, s: Stream, vanished: bool = False) -> None:
         """The stream's file is gone from LOGDIR, truncated or replaced.
@@ -536,7 +542,7 @@ class Follower:
                 own_fh.close()
 
     @staticmethod
-    def _holds(s: Stream, fh: IO[bytes]) -> bool:
+    def _holds(s: Stream, fh: HasFd) -> bool:
         """Does the file open as ``fh`` still start with ``s``'s first record?"""
         return starts_with(fh.fileno(), s.first_end, s.fingerprint)
 
@@ -672,7 +678,7 @@ class Follower:
         elif time.monotonic() - s.last_growth > self.close_inactive_s:
             s.close()
 
-    def _intact(self, s: Stream, fh: IO[bytes]) -> bool:
+    def _intact(self, s: Stream, fh: HasFd) -> bool:
         """Does the file still hold this stream? If not, let it go (a scan finds where it went)."""
         if s.refused or self._holds(s, fh):
             return True
@@ -765,7 +771,7 @@ class _Plain:
         return os.pread(self.fd, n, at)
 
 
-def _uncompressed_length(fh: IO[bytes]) -> int:
+def _uncompressed_length(fh: HasFd) -> int:
     """The size of what the archive open as ``fh`` holds, uncompressed."""
     archive = Archive(os.dup(fh.fileno()))
     try:
