@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pmwatch.detect.base import above, quiet_nan
 from pmwatch.detect.group import History
 from pmwatch.detectors.shape_residual import _halve, _nanmean_bins
+
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
 
 SPECIAL = [0.0, -0.0, np.nan, np.inf, -np.inf, 1.5, -2.25, 1e-300, np.finfo(float).max]
 

@@ -15,6 +15,8 @@ from pmwatch.detectors.pm_method import PMMethod
 from pmwatch.detectors.static_window import StaticWindow
 from pmwatch.detectors.variance_filter import VarianceFilter
 
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
+
 CHANNELS = [(2, "current"), (1, "angle")]
 
 

@@ -14,7 +14,7 @@ from types import SimpleNamespace
 
 import pytest
 from helpers import make_ingest
-from pmwatch.ingest import Ingest
+from pmwatch.pipeline import Ingest
 
 from pmwatch.tail import follower as follower_module
 from pmwatch.tail import watch as watch_module

@@ -7,6 +7,7 @@ from __future__ import annotations
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -14,6 +15,8 @@ from pmwatch.index.guard import TimeGuard
 from pmwatch.index.join import SampleJoin, features
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import cut
+
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
 
 REORDER_MS = 30
 

@@ -10,6 +10,8 @@ from hypothesis import strategies as st
 
 from pmwatch.detect.pmrows import FIELDS, PMRows
 
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
+
 
 def _row(g: int, k: int) -> dict[str, int]:
     return {"pm_idx": g, "program_idx": k, "motion_id": 40 + k, "pm_id": 40 + k, "program_id": 7, "boot_idx": 300 + g, "first_pmi_idx": 5 * g}

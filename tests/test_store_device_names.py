@@ -14,6 +14,8 @@ import pytest
 
 from pmwatch.store.device import MAX_DIR_NAME, safe_name
 
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
+
 SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
 TRICKY = [".", "..", "...", "", "/", "a/b", "../x", "x\x00y", "%", "%2E", "%00", " ", "é", "€", " AC", "%20AC", "1", "x" * 300,
           "x" * 300 + "y", "ロボット", "\\", "con", "-rf", "a" * MAX_DIR_NAME]

@@ -13,6 +13,8 @@ from hypothesis import strategies as st
 
 from pmwatch.parse.xmlstream import HostileDocument, RecordStream
 
+pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
+
 DOC = (
     b'<?xml version="1.0" encoding="UTF-8"?>\n<OperationData device="7">\n'
     b"  <DataFrame><DateTime>2020-05-19 14:22:30.001</DateTime><Message>Boot:ON &amp; more</Message></DataFrame>\n"
