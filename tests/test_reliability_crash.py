@@ -157,14 +157,15 @@ def test_two_hundred_sigkills_during_once(clean, tmp_path):
     _report("--once (slow)", clean, tally)
 
 
-def _follow_with_kills(tmp_path: Path, kills: int, seed: int) -> tuple[int, Path, Path]:
-    """A live simulator writing (with rename rotation) while ``pmwatch --jsonl`` follows and is
-    SIGKILLed at random moments and restarted; returns (kills, logdir, store)."""
+def _follow_with_kills(tmp_path: Path, kills: int, seed: int, rotation: str, rotate_bytes: int) -> tuple[int, Path, Path]:
+    """A live simulator writing (rotating every ``rotate_bytes`` by ``rotation``) while
+    ``pmwatch --jsonl`` follows and is SIGKILLed at random moments and restarted; returns
+    (kills, logdir, store)."""
     logdir, store = tmp_path / "logs", tmp_path / "store"
     boots = max(2, kills // 2)  # about 3 s of writing per boot: time for the kills
     options = SimOptions(seed=5, boots_per_day=(boots, boots), runs_per_boot=(1, 1), iterations=(2, 3), power_loss_rate=0.0, fault_rate=0.15)
     writer = threading.Thread(target=simulate, args=(logdir, options),
-                              kwargs=dict(live=True, speed=40.0, rotate_bytes=1_500_000, rotation="rename"))
+                              kwargs=dict(live=True, speed=40.0, rotate_bytes=rotate_bytes, rotation=rotation))
     writer.start()
     while not logdir.exists():
         time.sleep(0.01)
@@ -189,22 +190,29 @@ def _follow_with_kills(tmp_path: Path, kills: int, seed: int) -> tuple[int, Path
     return min(done, kills), logdir, store
 
 
-def _check_follow(tmp_path: Path, kills: int, seed: int) -> None:
-    done, logdir, store = _follow_with_kills(tmp_path, kills, seed)
+def _check_follow(tmp_path: Path, kills: int, seed: int, rotation: str = "rename", rotate_bytes: int = 1_500_000) -> None:
+    done, logdir, store = _follow_with_kills(tmp_path, kills, seed, rotation, rotate_bytes)
     assert done > 0, "the writer finished before any kill"
     final = run_pmwatch(logdir, store, "--once", "--json", "--all")
     assert final.returncode in OK, final.stderr
     clean = run_pmwatch(logdir, tmp_path / "clean", "--once", "--json", "--all")
     assert verdict_view(json.loads(final.stdout)) == verdict_view(json.loads(clean.stdout))
-    got, want = store_content(store), store_content(tmp_path / "clean")
+    # a record's file is named as when it was read: x for a live run, x.3.gz for a fresh one
+    got, want = store_content(store, without=("file",)), store_content(tmp_path / "clean", without=("file",))
     assert got == want, differences(got, want)
-    print(f"\n--jsonl under a live writer: {done} SIGKILLs, store equal to a clean run")
+    print(f"\n--jsonl under a live writer ({rotation}): {done} SIGKILLs, store equal to a clean run")
 
 
 def test_sigkill_while_following_a_live_writer(tmp_path):
     _check_follow(tmp_path, _kills(4), seed=3)
 
 
+def test_sigkill_while_following_compressed_rotation(tmp_path):
+    """logrotate's compress every 150 kB: kills land while archives are half written."""
+    _check_follow(tmp_path, _kills(4), seed=6, rotation="compress", rotate_bytes=150_000)
+
+
 @pytest.mark.slow
-def test_many_sigkills_while_following_a_live_writer(tmp_path):
-    _check_follow(tmp_path, _kills(40), seed=4)
+@pytest.mark.parametrize("rotation, rotate_bytes", [("rename", 1_500_000), ("compress delaycompress", 150_000)])
+def test_many_sigkills_while_following_a_live_writer(tmp_path, rotation, rotate_bytes):
+    _check_follow(tmp_path, _kills(40), seed=4, rotation=rotation, rotate_bytes=rotate_bytes)

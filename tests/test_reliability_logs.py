@@ -75,8 +75,8 @@ def _follow_rotating(tmp_path: Path, options: SimOptions, rotation: str, rotate_
     got, want = store_content(store, without=("file",)), store_content(clean, without=("file",))
     assert got == want, differences(got, want)
     fresh, followed = (json.loads(run_pmwatch(logs, s, "--once", "--json", "--all").stdout) for s in (tmp_path / "fresh", store))
-    assert verdict_view(followed) == verdict_view(fresh)
-    assert not any(d["problems"] for d in followed["devices"]) and not followed["problems"], followed["messages"]
+    assert verdict_view(followed) == verdict_view(fresh)  # the same problems too: those the logs have
+    assert not any("duplicate_file" in d["problems"] for d in followed["devices"]) and not followed["refused_files"], followed
     return sum(1 for p in logs.iterdir() if p.name.startswith("Sensing") and p.name != SENSE)
 
 
@@ -320,6 +320,25 @@ def test_a_copy_truncate_between_two_looks_of_one_scan_continues_in_the_copy(day
         ingest.close()
     assert truncated and "late_sample" not in doc["problems"], doc["messages"]
     _as_the_copy_and_the_new_file(day, tmp_path)
+
+
+def test_a_copy_that_missed_what_was_read_after_it_is_no_duplicate(day, tmp_path):
+    """copytruncate copies ``x``, the writer appends, then ``x`` is truncated: the follower read
+    the appended bytes from ``x``, which the copy lacks. The copy is the stream's rotated file
+    with nothing new in it: not a duplicate, not read again."""
+    logs, sense, cut = _first_half(day, tmp_path)
+    ingest = make_ingest(logs, tmp_path / "store")
+    try:
+        ingest.scan()
+        ingest.pump()
+        (logs / f"{SENSE}.1").write_bytes(sense[: cut * 4 // 5])  # copied before the last fifth was written
+        _second_half_in_place(logs / SENSE, sense, cut)
+        doc = _read_on(ingest)
+    finally:
+        ingest.close()
+    assert not doc["problems"], doc["messages"]
+    read = {f["path"]: f["committed_bytes"] for f in doc["files"] if f["kind"] == "sensing"}
+    assert read == {SENSE: len(_header(sense) + sense[cut:])}, read  # the first half's stream has no file of its own now
 
 
 def _read_on(ingest) -> dict:

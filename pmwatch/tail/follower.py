@@ -360,6 +360,8 @@ class Follower:
             verdict, archive = self._copy_of(s, c, st, fh, data)
             if verdict == "pending":
                 return None  # a copy of a file still there, being made: looked at again later
+            if verdict == "read":
+                return None  # a rotated copy of what s read, s's own file gone: nothing to read or to say
             if verdict == "duplicate":
                 marker = (st.st_dev, st.st_ino, s.key)
                 if marker not in self._reported:
@@ -389,16 +391,20 @@ class Follower:
         ``continues``: it holds ``s``'s bytes up to where ``s`` was read and ``s`` has lost its
         own file (copy-truncate, or an archive of a rotated file) — read on from there (for an
         archive, the :class:`Archive` positioned there is returned with the verdict).
-        ``duplicate``: a copy of what ``s`` already has (or still has in its own file).
+        ``duplicate``: a copy of what ``s`` still has in its own file.
+        ``read``: a copy of part of what ``s`` read, whose own file is gone (copy-truncate after
+        ``s`` read bytes the copy missed): nothing to read, and no duplicate.
         ``distinct``: another file that merely starts alike.
         ``pending``: a copy of ``s`` beside its file that is still changing: being made (look again later).
         """
         if c.compressed:
             return self._archive_of(s, fh, head)
         if st.st_size <= s.committed:
+            if not s.attached:
+                return ("read" if self._holds_read(s, _Plain(fh.fileno()), st.st_size) else "distinct"), None
             if self._differs(s, _Plain(fh.fileno()), st.st_size):
                 return "distinct", None
-            return ("pending" if s.attached and not settled(fh.fileno()) else "duplicate"), None
+            return ("duplicate" if settled(fh.fileno()) else "pending"), None
         if s.tail_at:
             lo = max(0, s.tail_at - TAIL_BYTES)
             try:
@@ -430,11 +436,13 @@ class Follower:
                 if differs is None:
                     return "continues", None
                 return ("distinct" if differs else "duplicate"), None
-            held = self._holds_read(s, archive)
-            if held is None:  # it ends before s's committed offset
-                return ("pending" if not archive.complete and not archive.settled() else "duplicate"), None
-            if not held:
+            held = self._holds_read(s, archive, s.committed)
+            if held is False:
                 return "distinct", None
+            if held:
+                archive.skip(s.committed - archive.pos)
+            if held is None or archive.pos < s.committed:  # it ends before s's committed offset
+                return ("pending" if not archive.complete and not archive.settled() else "read"), None
             keep = True
             return "continues", archive
         except (OSError, zlib.error):
@@ -466,15 +474,14 @@ class Follower:
         return head[:n] == mine[:n]
 
     @staticmethod
-    def _holds_read(s: Stream, archive: Archive) -> bool | None:
-        """Does ``archive`` hold what ``s`` read before its committed offset? Compared where
-        ``s`` has bytes to compare with: the hash sealed at its last commit and the bytes read
-        last (its first record, the fingerprint, was compared already). None if the archive ends
-        before the committed offset. The archive is left positioned there."""
-        end = s.committed
+    def _holds_read(s: Stream, theirs: _Plain | Archive, end: int) -> bool | None:
+        """Does a file hold what ``s`` read before ``end`` (at most its committed offset)?
+        Compared where ``s`` has bytes to compare with: the hash sealed at its last commit and
+        the bytes read last (its first record, the fingerprint, was compared already). None if
+        the file ends before. An archive is read forward, to the last bytes compared."""
         start = s.read_pos - len(s.recent)  # file offset of s.recent[0]
         windows: list[tuple[int, int, str | None]] = []  # (from, to, the hash they must have; None: s.recent)
-        if s.tail_at:
+        if s.tail_at and s.tail_at <= end:
             windows.append((max(0, s.tail_at - TAIL_BYTES), s.tail_at, s.tail_hash))
         if (lo := max(start, end - TAIL_BYTES, 0)) < end:
             windows.append((lo, end, None))
@@ -482,14 +489,10 @@ class Follower:
         spans = [(lowest, end)] if end - lowest <= 4 * TAIL_BYTES else sorted((a, b) for a, b, _ in windows)
         held: list[tuple[int, bytes]] = []
         for a, b in spans:
-            data = archive.read_at(a, b - a)
-            if archive.pos != b:
+            data = theirs.read_at(a, b - a) if b > a else b""
+            if len(data) != b - a:
                 return None
             held.append((a, data))
-        if archive.pos < end:
-            archive.skip(end - archive.pos)
-            if archive.pos < end:
-                return None
         for lo, hi, digest in windows:
             data = next(d[lo - a : hi - a] for a, d in held if a <= lo and hi <= a + len(d))
             if digest is not None and hashlib.sha256(data).hexdigest() != digest:
