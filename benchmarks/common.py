@@ -40,7 +40,21 @@ _TICK = {"frame": re.compile(rb'<Frame tick="(-?\d+)"'), "value": re.compile(rb"
 def simulate(out: Path, shape: str, seed: int, days: int, boots: str) -> None:
     """Write a log directory with pmwatch's simulator; one that an earlier run with the same
     arguments finished (a kept ``--workdir``: the simulator is deterministic) is used as it is."""
-    cmd = [sys.executable, "-m", "pmwatch", "simulate", str(out), "--seed", str(seed), "--days", str(days), "--boots", boots, "--shape", shape]
+    cmd = [
+        sys.executable,
+        "-m",
+        "pmwatch",
+        "simulate",
+        str(out),
+        "--seed",
+        str(seed),
+        "--days",
+        str(days),
+        "--boots",
+        boots,
+        "--shape",
+        shape,
+    ]
     made = out.with_name(out.name + ".simulated")  # beside the logs, not in them
     if out.is_dir() and made.is_file() and made.read_text() == " ".join(cmd[3:]):
         return
@@ -148,7 +162,11 @@ def run_child(cmd: list[str], stdout: Path | None = None, sample_s: float = 0.25
     result = json.loads(_launcher.stdout.readline())
     done.set()
     sampler.join()
-    return result["elapsed"], max(result["maxrss_kb"] / 1024, peak[0]), os.waitstatus_to_exitcode(result["status"])  # KiB on Linux
+    return (
+        result["elapsed"],
+        max(result["maxrss_kb"] / 1024, peak[0]),
+        os.waitstatus_to_exitcode(result["status"]),
+    )  # KiB on Linux
 
 
 def _sample_tree_pss(pid: int, peak: list[float], done: threading.Event, every: float) -> None:
@@ -188,13 +206,27 @@ def once(logdir: Path, store: Path, config: Path | None = None, sample_s: float 
     """``pmwatch LOGDIR --once`` from an empty store: wall time (s) and peak RSS (MB), the
     latter sampled every ``sample_s`` while two processes read (see :func:`run_child`)."""
     extra = ["--config", str(config)] if config is not None else []
-    elapsed, rss, code = run_child([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store), *extra], sample_s=sample_s)
+    elapsed, rss, code = run_child(
+        [sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store), *extra], sample_s=sample_s
+    )
     if code not in (0, 1, 2):  # 1 and 2: new anomalies (docs/operations.md); 3: could not run
         raise SystemExit(f"pmwatch --once failed with exit status {code}")
     return elapsed, rss
 
 
 def machine() -> dict[str, object]:
-    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")), platform.processor())
-    return {"machine": platform.platform(), "cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")}
+    cpu = next(
+        (
+            line.split(":", 1)[1].strip()
+            for line in Path("/proc/cpuinfo").read_text().splitlines()
+            if line.startswith("model name")
+        ),
+        platform.processor(),
+    )
+    return {
+        "machine": platform.platform(),
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "python": platform.python_version(),
+        "date": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
+    }

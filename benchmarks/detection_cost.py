@@ -26,19 +26,43 @@ from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.detect.engine import DetectionEngine, Execution
 
-CHANNELS = [(j, p) for j in range(1, 7) for p in ("angle", "current", "voltage", "temperature")] + [(0, a) for a in ("x", "y", "z", "roll", "pitch", "yaw")]
+CHANNELS = [(j, p) for j in range(1, 7) for p in ("angle", "current", "voltage", "temperature")] + [
+    (0, a) for a in ("x", "y", "z", "roll", "pitch", "yaw")
+]
 BINS = 16
 
 
 def execution(rng: np.random.Generator, pmi: int, group: int, iteration: int) -> Execution:
     c = len(CHANNELS)
     mean = 1.0 + rng.normal(0, 0.01, c)
-    row = {"pmi_idx": pmi, "pm_idx": group, "pm_id": group % 9, "motion_id": group % 9, "program_id": 1, "program_idx": group // 9,
-           "boot_idx": 1, "iteration": iteration, "start_ms": pmi * 2000, "end_ms": pmi * 2000 + 1500, "duration_ms": 1500,
-           "n_warn": 0, "n_error": 0, "truncated": False}
+    row = {
+        "pmi_idx": pmi,
+        "pm_idx": group,
+        "pm_id": group % 9,
+        "motion_id": group % 9,
+        "program_id": 1,
+        "program_idx": group // 9,
+        "boot_idx": 1,
+        "iteration": iteration,
+        "start_ms": pmi * 2000,
+        "end_ms": pmi * 2000 + 1500,
+        "duration_ms": 1500,
+        "n_warn": 0,
+        "n_error": 0,
+        "truncated": False,
+    }
     profile = mean[:, None] + rng.normal(0, 0.01, (c, BINS))
-    return Execution(row, np.arange(c, dtype=np.int32), np.full(c, 150.0), mean, np.full(c, 0.05), mean - 0.1, mean + 0.1,
-                     np.full(c, 0.01), profile)
+    return Execution(
+        row,
+        np.arange(c, dtype=np.int32),
+        np.full(c, 150.0),
+        mean,
+        np.full(c, 0.05),
+        mean - 0.1,
+        mean + 0.1,
+        np.full(c, 0.01),
+        profile,
+    )
 
 
 def measure(size: int, groups: int, runs: int) -> dict[str, float]:
@@ -48,8 +72,14 @@ def measure(size: int, groups: int, runs: int) -> dict[str, float]:
         rng = np.random.default_rng(r)
         engine = DetectionEngine("1", list(build_detectors(config, None, None).pm))
         engine.set_channels(CHANNELS)
-        engine.add_identities([{"program_id": 1, "name": "P", "version": "1"}], [{"motion_id": m, "name": f"M{m}", "command": "movePose()"} for m in range(9)],
-                              [{"pm_idx": g, "pm_id": g % 9, "motion_id": g % 9, "program_id": 1, "program_idx": g // 9, "boot_idx": 1} for g in range(groups)])
+        engine.add_identities(
+            [{"program_id": 1, "name": "P", "version": "1"}],
+            [{"motion_id": m, "name": f"M{m}", "command": "movePose()"} for m in range(9)],
+            [
+                {"pm_idx": g, "pm_id": g % 9, "motion_id": g % 9, "program_id": 1, "program_idx": g // 9, "boot_idx": 1}
+                for g in range(groups)
+            ],
+        )
         pmi = 0
         for g in range(groups):
             for i in range(size):
@@ -63,8 +93,14 @@ def measure(size: int, groups: int, runs: int) -> dict[str, float]:
         engine.run()
         one.append(time.perf_counter() - started)
     f, o = statistics.median(full), statistics.median(one)
-    return {"pmis_per_pm_idx": size, "groups": groups, "judge_all_s": f, "ms_per_group": f / groups * 1e3,
-            "us_per_pmi": f / (groups * size) * 1e6, "one_more_ms": o * 1e3}
+    return {
+        "pmis_per_pm_idx": size,
+        "groups": groups,
+        "judge_all_s": f,
+        "ms_per_group": f / groups * 1e3,
+        "us_per_pmi": f / (groups * size) * 1e6,
+        "one_more_ms": o * 1e3,
+    }
 
 
 def main() -> None:
@@ -77,7 +113,9 @@ def main() -> None:
     print(f"default detectors, {len(CHANNELS)} channels, {args.groups} PM_idx, medians of {args.runs} runs")
     print(f"{'PMIs/PM_idx':>11} | {'judge all s':>11} {'ms/PM_idx':>9} {'µs/PMI':>7} | {'one END ms':>10}")
     for r in results:
-        print(f"{r['pmis_per_pm_idx']:11d} | {r['judge_all_s']:11.3f} {r['ms_per_group']:9.2f} {r['us_per_pmi']:7.0f} | {r['one_more_ms']:10.1f}")
+        print(
+            f"{r['pmis_per_pm_idx']:11d} | {r['judge_all_s']:11.3f} {r['ms_per_group']:9.2f} {r['us_per_pmi']:7.0f} | {r['one_more_ms']:10.1f}"
+        )
     print(json.dumps({"benchmark": "detection_cost", **machine(), "results": results}))
 
 

@@ -51,8 +51,23 @@ def make_logs(logdir: Path, rotate_size: int) -> int:
     """Two days of one robot, rotated every ``rotate_size`` bytes; returns the number of log files.
     The simulator's last rotation leaves a sensing file that holds its root element and nothing
     else (a file that never completes): it is removed, so that the first scenario has none."""
-    cmd = [sys.executable, "-m", "pmwatch", "simulate", str(logdir), "--seed", "5", "--days", "2", "--boots", "3-3",
-           "--runs", "2-2", "--rotate-size", str(rotate_size)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "pmwatch",
+        "simulate",
+        str(logdir),
+        "--seed",
+        "5",
+        "--days",
+        "2",
+        "--boots",
+        "3-3",
+        "--runs",
+        "2-2",
+        "--rotate-size",
+        str(rotate_size),
+    ]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     logs = [p for p in logdir.iterdir() if "Data.xml" in p.name]
     for p in logs:
@@ -71,8 +86,11 @@ def add_junk(logdir: Path, n: int) -> None:
 def idle_cpu(logdir: Path, store: Path, settle_s: float, windows: int, window_s: float) -> tuple[float, list[float]]:
     """Follow ``logdir`` headless; after ``settle_s``, the CPU of the whole measurement and of
     each window, in % of a core."""
-    child = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logdir), "--jsonl", "--store", str(store)],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    child = subprocess.Popen(
+        [sys.executable, "-m", "pmwatch", str(logdir), "--jsonl", "--store", str(store)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
     try:
         time.sleep(settle_s)
         if child.poll() is not None:
@@ -97,7 +115,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--windows", type=int, default=6, help="measurement windows per scenario (default 6)")
     parser.add_argument("--window", type=float, default=10.0, help="seconds per window (default 10)")
-    parser.add_argument("--settle", type=float, default=20.0, help="seconds to let the follower read the backlog first (default 20)")
+    parser.add_argument(
+        "--settle", type=float, default=20.0, help="seconds to let the follower read the backlog first (default 20)"
+    )
     parser.add_argument("--junk", type=int, default=10_000, help="junk files in the last scenario (default 10000)")
     parser.add_argument("--rotate-size", type=int, default=20_000, help="rotation size of the simulated logs (default 20000)")
     args = parser.parse_args()
@@ -106,23 +126,37 @@ def main() -> None:
     try:
         logdir = work / "logs"
         files = make_logs(logdir, args.rotate_size)
-        scenarios = [(f"{files} log files", None), ("+ an empty OperationData-empty.xml", lambda: (logdir / "OperationData-empty.xml").write_bytes(b"")),
-                     (f"+ {args.junk} junk SensingData-N.xml", lambda: add_junk(logdir, args.junk))]
+        scenarios = [
+            (f"{files} log files", None),
+            ("+ an empty OperationData-empty.xml", lambda: (logdir / "OperationData-empty.xml").write_bytes(b"")),
+            (f"+ {args.junk} junk SensingData-N.xml", lambda: add_junk(logdir, args.junk)),
+        ]
         for name, change in scenarios:
             if change is not None:
                 change()
             store = work / "store"
             shutil.rmtree(store, ignore_errors=True)
             whole, shares = idle_cpu(logdir, store, args.settle, args.windows, args.window)
-            results.append({"scenario": name, "whole_pct": whole, "median_pct": statistics.median(shares), "max_pct": max(shares),
-                            "windows_pct": shares})
+            results.append(
+                {
+                    "scenario": name,
+                    "whole_pct": whole,
+                    "median_pct": statistics.median(shares),
+                    "max_pct": max(shares),
+                    "windows_pct": shares,
+                }
+            )
     finally:
         shutil.rmtree(work, ignore_errors=True)
     print(f"% of a core over {args.windows} x {args.window:g} s")
     print(f"{'scenario':<40} {'whole':>6} {'median window':>14} {'highest window':>15}")
     for r in results:
         print(f"{r['scenario']:<40} {r['whole_pct']:6.2f} {r['median_pct']:14.2f} {r['max_pct']:15.2f}")
-    print(json.dumps({"benchmark": "idle_follower", **machine(), "window_s": args.window, "settle_s": args.settle, "results": results}))
+    print(
+        json.dumps(
+            {"benchmark": "idle_follower", **machine(), "window_s": args.window, "settle_s": args.settle, "results": results}
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -70,13 +70,28 @@ def measure(logdir: Path, shape: str, runs: int, work: Path) -> list[dict[str, o
     out = []
     for mode, (pm_s, rss, ratios) in timed.items():
         p = statistics.median(pm_s)
-        out.append({
-            "shape": shape, "mode": mode, "mb": size / 1e6, "ticks": n_ticks, "runs": runs,
-            "expat_s": e, "expat_mb_s": size / 1e6 / e, "expat_ticks_s": n_ticks / e,
-            "pmwatch_s": p, "pmwatch_mb_s": size / 1e6 / p, "pmwatch_ticks_s": n_ticks / p, "realtime_x": n_ticks / p / 100,
-            "ratio": statistics.median(ratios), "ratio_runs": ratios, "pmwatch_runs_s": pm_s, "expat_runs_s": expat_s,
-            "peak_rss_mb": statistics.median(rss), "peak_rss_max_mb": max(rss),
-        })
+        out.append(
+            {
+                "shape": shape,
+                "mode": mode,
+                "mb": size / 1e6,
+                "ticks": n_ticks,
+                "runs": runs,
+                "expat_s": e,
+                "expat_mb_s": size / 1e6 / e,
+                "expat_ticks_s": n_ticks / e,
+                "pmwatch_s": p,
+                "pmwatch_mb_s": size / 1e6 / p,
+                "pmwatch_ticks_s": n_ticks / p,
+                "realtime_x": n_ticks / p / 100,
+                "ratio": statistics.median(ratios),
+                "ratio_runs": ratios,
+                "pmwatch_runs_s": pm_s,
+                "expat_runs_s": expat_s,
+                "peak_rss_mb": statistics.median(rss),
+                "peak_rss_max_mb": max(rss),
+            }
+        )
     return out
 
 
@@ -90,15 +105,23 @@ def main() -> None:
     work = args.workdir or Path(tempfile.mkdtemp(prefix="pmwatch-ingest-bench-"))
     work.mkdir(parents=True, exist_ok=True)
     try:
-        results = [r for shape, seed, boots in RECIPES for r in measure(make_log(work, shape, seed, boots, args.min_mb), shape, args.runs, work)]
+        results = [
+            r
+            for shape, seed, boots in RECIPES
+            for r in measure(make_log(work, shape, seed, boots, args.min_mb), shape, args.runs, work)
+        ]
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
     print(f"medians of {args.runs} runs; ratio = pmwatch throughput ÷ bare-expat throughput, measured in each run")
-    print(f"{'shape':6} {'pmwatch':12} {'MB':>6} {'ticks':>9} | {'expat s':>7} {'MB/s':>6} | {'pmwatch s':>9} {'MB/s':>6} {'ticks/s':>8} {'x real':>7} | {'ratio':>5} | {'peak RSS MB':>11}")
+    print(
+        f"{'shape':6} {'pmwatch':12} {'MB':>6} {'ticks':>9} | {'expat s':>7} {'MB/s':>6} | {'pmwatch s':>9} {'MB/s':>6} {'ticks/s':>8} {'x real':>7} | {'ratio':>5} | {'peak RSS MB':>11}"
+    )
     for r in results:
-        print(f"{r['shape']:6} {r['mode']:12} {r['mb']:6.0f} {r['ticks']:9d} | {r['expat_s']:7.2f} {r['expat_mb_s']:6.0f} | {r['pmwatch_s']:9.2f} "
-              f"{r['pmwatch_mb_s']:6.1f} {r['pmwatch_ticks_s']:8.0f} {r['realtime_x']:7.0f} | {r['ratio']:5.2f} | {r['peak_rss_mb']:11.0f}")
+        print(
+            f"{r['shape']:6} {r['mode']:12} {r['mb']:6.0f} {r['ticks']:9d} | {r['expat_s']:7.2f} {r['expat_mb_s']:6.0f} | {r['pmwatch_s']:9.2f} "
+            f"{r['pmwatch_mb_s']:6.1f} {r['pmwatch_ticks_s']:8.0f} {r['realtime_x']:7.0f} | {r['ratio']:5.2f} | {r['peak_rss_mb']:11.0f}"
+        )
     print(json.dumps({"benchmark": "ingest_throughput", **machine(), "results": results}))
 
 

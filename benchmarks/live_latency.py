@@ -68,13 +68,19 @@ def measure(devices: int, speed: float, seconds: float, work: Path) -> dict[str,
     logdir.mkdir()
     stop = threading.Event()
     written = {f"robot{k}": {} for k in range(devices)}
-    child = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logdir), "--jsonl", "--store", str(store)],
-                             stdout=subprocess.PIPE, text=True, bufsize=1)
+    child = subprocess.Popen(
+        [sys.executable, "-m", "pmwatch", str(logdir), "--jsonl", "--store", str(store)],
+        stdout=subprocess.PIPE,
+        text=True,
+        bufsize=1,
+    )
     arrivals: dict[tuple[str, int], float] = {}
     listening = threading.Thread(target=reader, args=(child.stdout, arrivals), daemon=True)
     listening.start()
-    threads = [threading.Thread(target=writer, args=(logdir / name, name, 11 + k, speed, stop, written[name]), daemon=True)
-               for k, name in enumerate(written)]
+    threads = [
+        threading.Thread(target=writer, args=(logdir / name, name, 11 + k, speed, stop, written[name]), daemon=True)
+        for k, name in enumerate(written)
+    ]
     for t in threads:
         t.start()
     time.sleep(seconds)
@@ -97,9 +103,16 @@ def measure(devices: int, speed: float, seconds: float, work: Path) -> dict[str,
                 latencies.append((got - wrote) * 1000)
     ms = np.array(latencies)
     judged = sum(1 for k in arrivals if k[0] in written)
-    return {"devices": devices, "speed": speed, "seconds": seconds, "pmis": int(len(ms)), "verdicts": judged,
-            "median_ms": float(np.median(ms)) if len(ms) else None, "p99_ms": float(np.percentile(ms, 99)) if len(ms) else None,
-            "max_ms": float(ms.max()) if len(ms) else None}
+    return {
+        "devices": devices,
+        "speed": speed,
+        "seconds": seconds,
+        "pmis": int(len(ms)),
+        "verdicts": judged,
+        "median_ms": float(np.median(ms)) if len(ms) else None,
+        "p99_ms": float(np.percentile(ms, 99)) if len(ms) else None,
+        "max_ms": float(ms.max()) if len(ms) else None,
+    }
 
 
 def main() -> None:

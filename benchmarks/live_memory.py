@@ -54,12 +54,20 @@ def follow(logdir: Path, store: Path, out: Path) -> None:
     p = next(iter(ingest.pipelines.values()))
     engine = p.engine
     assert engine is not None
-    logs = {"settled anomalies": engine.settled["anomalies"], "settled variance": engine.settled["variance"], "intervals": engine.intervals}
+    logs = {
+        "settled anomalies": engine.settled["anomalies"],
+        "settled variance": engine.settled["variance"],
+        "intervals": engine.intervals,
+    }
     held = {name: log.in_memory() for name, log in logs.items()}
     view = p.settled_view
-    result = {"pmis": p.indexer.counts().get("pmi_idx"), "settled_runs": len(engine.settled_runs),
-              "rows": {name: len(log) for name, log in logs.items()}, "held_rows": {name: t.num_rows for name, t in held.items()},
-              "held_mb": (sum(t.nbytes for t in held.values()) + (sum(t.nbytes for t in view._newest.values()) if view else 0)) / 1e6}
+    result = {
+        "pmis": p.indexer.counts().get("pmi_idx"),
+        "settled_runs": len(engine.settled_runs),
+        "rows": {name: len(log) for name, log in logs.items()},
+        "held_rows": {name: t.num_rows for name, t in held.items()},
+        "held_mb": (sum(t.nbytes for t in held.values()) + (sum(t.nbytes for t in view._newest.values()) if view else 0)) / 1e6,
+    }
     ingest.close()
     out.write_text(json.dumps(result))
 
@@ -93,10 +101,14 @@ def main() -> None:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
     first = results[0]["peak_mb"]
-    print(f"{'days':>4} {'PMIs':>7} {'settled runs':>12} {'settled rows':>13} {'rows held':>10} {'MB held':>8} {'peak MB':>8} {'vs first':>8} {'wall s':>7}")
+    print(
+        f"{'days':>4} {'PMIs':>7} {'settled runs':>12} {'settled rows':>13} {'rows held':>10} {'MB held':>8} {'peak MB':>8} {'vs first':>8} {'wall s':>7}"
+    )
     for r in results:
-        print(f"{r['days']:4d} {r['pmis']:7d} {r['settled_runs']:12d} {sum(r['rows'].values()):13d} {sum(r['held_rows'].values()):10d} "
-              f"{r['held_mb']:8.2f} {r['peak_mb']:8.0f} {r['peak_mb'] / first:7.2f}x {r['wall_s']:7.1f}")
+        print(
+            f"{r['days']:4d} {r['pmis']:7d} {r['settled_runs']:12d} {sum(r['rows'].values()):13d} {sum(r['held_rows'].values()):10d} "
+            f"{r['held_mb']:8.2f} {r['peak_mb']:8.0f} {r['peak_mb'] / first:7.2f}x {r['wall_s']:7.1f}"
+        )
     print(json.dumps({"benchmark": "live_memory", **machine(), "results": results}))
 
 

@@ -47,10 +47,22 @@ def main() -> None:
                 rss.append(peak)
             if not args.keep:
                 shutil.rmtree(logs)  # before the next, larger one is written
-            results.append({"factor": factor, "days": args.base_days * factor, "mb": size / 1e6, "ticks": n_ticks, "runs": args.runs,
-                            "wall_s": statistics.median(wall), "s_per_100mb": statistics.median(wall) / size * 1e8,
-                            "peak_rss_mb": statistics.median(rss), "peak_rss_max_mb": max(rss), "wall_runs_s": wall, "rss_runs_mb": rss,
-                            "sample_s": args.sample})
+            results.append(
+                {
+                    "factor": factor,
+                    "days": args.base_days * factor,
+                    "mb": size / 1e6,
+                    "ticks": n_ticks,
+                    "runs": args.runs,
+                    "wall_s": statistics.median(wall),
+                    "s_per_100mb": statistics.median(wall) / size * 1e8,
+                    "peak_rss_mb": statistics.median(rss),
+                    "peak_rss_max_mb": max(rss),
+                    "wall_runs_s": wall,
+                    "rss_runs_mb": rss,
+                    "sample_s": args.sample,
+                }
+            )
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
@@ -58,8 +70,10 @@ def main() -> None:
     print(f"frame-shape logs, medians of {args.runs} runs of pmwatch LOGDIR --once from an empty store")
     print(f"{'size':>5} {'days':>4} {'MB':>6} {'ticks':>9} | {'wall s':>7} {'s/100 MB':>8} | {'peak RSS MB':>11} {'vs 1x':>6}")
     for r in results:
-        print(f"{r['factor']:4d}x {r['days']:4d} {r['mb']:6.0f} {r['ticks']:9d} | {r['wall_s']:7.1f} {r['s_per_100mb']:8.2f} | "
-              f"{r['peak_rss_mb']:11.0f} {r['peak_rss_mb'] / base:6.2f}")
+        print(
+            f"{r['factor']:4d}x {r['days']:4d} {r['mb']:6.0f} {r['ticks']:9d} | {r['wall_s']:7.1f} {r['s_per_100mb']:8.2f} | "
+            f"{r['peak_rss_mb']:11.0f} {r['peak_rss_mb'] / base:6.2f}"
+        )
     print(json.dumps({"benchmark": "memory_growth", **machine(), "results": results}))
 
 

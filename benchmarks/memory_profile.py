@@ -42,7 +42,11 @@ def pss_by_kind(pid: int) -> dict[str, float]:
                 head, _, rest = line.partition(" ")
                 if "-" in head and not head.endswith(":"):
                     name = rest.split()[4] if len(rest.split()) > 4 else ""
-                    kind = "heap" if name == "[heap]" else ("files" if name.startswith("/") and "memfd:" not in name else "anonymous")
+                    kind = (
+                        "heap"
+                        if name == "[heap]"
+                        else ("files" if name.startswith("/") and "memfd:" not in name else "anonymous")
+                    )
                 elif head == "Pss:":
                     out[kind] += int(rest.split()[0]) / 1024
     except (FileNotFoundError, ProcessLookupError):
@@ -54,7 +58,9 @@ def profile(logdir: Path, store: Path, every: float) -> list[dict[str, Any]]:
     """``pmwatch LOGDIR --once`` from an empty store, sampled: per stretch between commits, the
     highest PSS of both processes together, of the main one and of the reading one, and the main
     one's lowest (MB), split by kind of mapping."""
-    child = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store)], stdout=subprocess.DEVNULL)
+    child = subprocess.Popen(
+        [sys.executable, "-m", "pmwatch", str(logdir), "--once", "--store", str(store)], stdout=subprocess.DEVNULL
+    )
     stretches: list[dict[str, Any]] = []
     while child.poll() is None:
         commits = max((int(p.stem) for p in store.glob("devices/*/checkpoints/*.json") if p.stem.isdigit()), default=0)
@@ -99,12 +105,19 @@ def main() -> None:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
     for r in results:
-        print(f"{r['factor']}x ({r['days']} days): per stretch between commits, PSS in MB (the last is the summary after the final commit)")
-        print(f"{'stretch':>7} | {'both, max':>9} | {'main, max':>9} {'main, min':>9} = {'files':>5} {'heap':>5} {'anon':>5} | {'reading, max':>12}")
+        print(
+            f"{r['factor']}x ({r['days']} days): per stretch between commits, PSS in MB (the last is the summary after the final commit)"
+        )
+        print(
+            f"{'stretch':>7} | {'both, max':>9} | {'main, max':>9} {'main, min':>9} = {'files':>5} {'heap':>5} {'anon':>5} | {'reading, max':>12}"
+        )
         for i, s in enumerate(r["stretches"]):
             kinds = s.get("main_min_by_kind") or {}
-            low = (f"{s['main_min']:9.0f} = " + " ".join(f"{kinds.get(k, 0):5.0f}" for k in ("files", "heap", "anonymous"))
-                   if i else f"{'(start)':>9}   {'':>17}")  # the first stretch starts with the process
+            low = (
+                f"{s['main_min']:9.0f} = " + " ".join(f"{kinds.get(k, 0):5.0f}" for k in ("files", "heap", "anonymous"))
+                if i
+                else f"{'(start)':>9}   {'':>17}"
+            )  # the first stretch starts with the process
             print(f"{i:7d} | {s['both_max']:9.0f} | {s['main_max']:9.0f} {low} | {s['reading_max']:12.0f}")
         print(f"{'peak':>7} | {max(s['both_max'] for s in r['stretches']):9.0f}")
     print(json.dumps({"benchmark": "memory_profile", **machine(), "sample_s": args.sample, "results": results}))

@@ -36,8 +36,12 @@ def _env() -> dict[str, str]:
 def frame_bytes(work: Path) -> float:
     """Average bytes of one sensing frame, from a small batch simulation."""
     probe = work / "probe"
-    subprocess.run([*PMWATCH, "simulate", str(probe), "--boots", "1-1", "--runs", "1-1", "--iterations", "1-1"],
-                   check=True, capture_output=True, env=_env())
+    subprocess.run(
+        [*PMWATCH, "simulate", str(probe), "--boots", "1-1", "--runs", "1-1", "--iterations", "1-1"],
+        check=True,
+        capture_output=True,
+        env=_env(),
+    )
     data = b"".join(p.read_bytes() for p in probe.glob("Sensing*.xml"))
     shutil.rmtree(probe)
     return len(data) / max(1, data.count(b"<Frame "))
@@ -85,7 +89,9 @@ def slope_per_hour(samples: list[dict], key: str) -> float:
 
 
 def once_counts(logs: Path, store: Path) -> dict:
-    out = subprocess.run([*PMWATCH, str(logs), "--once", "--json", "--all", "--store", str(store)], capture_output=True, text=True, env=_env())
+    out = subprocess.run(
+        [*PMWATCH, str(logs), "--once", "--json", "--all", "--store", str(store)], capture_output=True, text=True, env=_env()
+    )
     if out.returncode == 3:
         raise SystemExit(f"pmwatch --once failed: {out.stderr.strip()}")
     doc = json.loads(out.stdout)
@@ -96,7 +102,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--minutes", type=float, default=60.0, help="wall minutes to run (default 60)")
     parser.add_argument("--speed", type=float, default=60.0, help="robot time per wall time (default 60: an hour a minute)")
-    parser.add_argument("--rotate-every-s", type=float, default=3600.0, help="rotate after this much robot time of sensing (default 3600)")
+    parser.add_argument(
+        "--rotate-every-s", type=float, default=3600.0, help="rotate after this much robot time of sensing (default 3600)"
+    )
     parser.add_argument("--sample-s", type=float, default=10.0, help="seconds between samples (default 10)")
     parser.add_argument("--raw-days", type=int, default=30, help="retention.raw_days of the follower (default 30)")
     parser.add_argument("--seed", type=int, default=7)
@@ -111,13 +119,34 @@ def main() -> None:
     config.write_text(f"[retention]\nraw_days = {args.raw_days}\n")
     rotate = int(frame_bytes(work) * 100 * args.rotate_every_s)
     days = int(args.minutes * args.speed / 60) + 2  # a simulated day holds an hour or two of operation: never run out
-    writer = subprocess.Popen([*PMWATCH, "simulate", str(logs), "--live", "--speed", str(args.speed), "--days", str(days),
-                               "--rotate-size", str(rotate), "--seed", str(args.seed)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=_env())
+    writer = subprocess.Popen(
+        [
+            *PMWATCH,
+            "simulate",
+            str(logs),
+            "--live",
+            "--speed",
+            str(args.speed),
+            "--days",
+            str(days),
+            "--rotate-size",
+            str(rotate),
+            "--seed",
+            str(args.seed),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env=_env(),
+    )
     while not (logs / "SensingData.xml").exists():
         time.sleep(0.05)
-    follower = subprocess.Popen([*PMWATCH, str(logs), "--jsonl", "--store", str(store), "--config", str(config)],
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env())
+    follower = subprocess.Popen(
+        [*PMWATCH, str(logs), "--jsonl", "--store", str(store), "--config", str(config)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=_env(),
+    )
     lines = [0]
     threading.Thread(target=count_lines, args=(follower.stdout, lines), daemon=True).start()
     started = time.monotonic()
@@ -130,8 +159,10 @@ def main() -> None:
                 raise SystemExit(f"the follower stopped: {follower.stderr.read()}")
             s = sample(follower.pid, started, logs, store, lines)
             samples.append(s)
-            print(f"{s['t_s']:7.0f} {s['rss_mb']:7.1f} {s['fds']:4d} {s['store_mb']:9.2f} {s['logs_mb']:8.1f} {s['log_files']:5d} {s['jsonl_lines']:7d}",
-                  flush=True)
+            print(
+                f"{s['t_s']:7.0f} {s['rss_mb']:7.1f} {s['fds']:4d} {s['store_mb']:9.2f} {s['logs_mb']:8.1f} {s['log_files']:5d} {s['jsonl_lines']:7d}",
+                flush=True,
+            )
     finally:
         writer.send_signal(signal.SIGINT)
         writer.wait(timeout=60)
@@ -141,14 +172,25 @@ def main() -> None:
     clean = once_counts(logs, work / "clean-store")
     rss = [s["rss_mb"] for s in samples]
     summary = {
-        "minutes": args.minutes, "speed": args.speed, "robot_hours": round(args.minutes * args.speed / 60, 1),
-        "rotate_bytes": rotate, "rotations": samples[-1]["log_files"] - 2 if samples else 0, "raw_days": args.raw_days,
-        "rss_mb": {"first": rss[0] if rss else None, "max": max(rss, default=None), "last": rss[-1] if rss else None,
-                   "slope_mb_per_hour": round(slope_per_hour(samples, "rss_mb"), 2)},
+        "minutes": args.minutes,
+        "speed": args.speed,
+        "robot_hours": round(args.minutes * args.speed / 60, 1),
+        "rotate_bytes": rotate,
+        "rotations": samples[-1]["log_files"] - 2 if samples else 0,
+        "raw_days": args.raw_days,
+        "rss_mb": {
+            "first": rss[0] if rss else None,
+            "max": max(rss, default=None),
+            "last": rss[-1] if rss else None,
+            "slope_mb_per_hour": round(slope_per_hour(samples, "rss_mb"), 2),
+        },
         "fds": {"min": min((s["fds"] for s in samples), default=None), "max": max((s["fds"] for s in samples), default=None)},
         "store_mb_per_hour": round(slope_per_hour(samples, "store_mb"), 1),
-        "logs_mb": samples[-1]["logs_mb"] if samples else 0, "store_mb": samples[-1]["store_mb"] if samples else 0,
-        "counts_followed": followed, "counts_clean": clean, "same_index": followed == clean,
+        "logs_mb": samples[-1]["logs_mb"] if samples else 0,
+        "store_mb": samples[-1]["store_mb"] if samples else 0,
+        "counts_followed": followed,
+        "counts_clean": clean,
+        "same_index": followed == clean,
     }
     print(json.dumps(summary, indent=1))
     if args.json:

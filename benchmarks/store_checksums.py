@@ -58,8 +58,13 @@ def checkout(rev: str, where: Path) -> Path:
     """A worktree of ``rev`` at ``where``, with its C modules built in place."""
     if not (where / "pmwatch").is_dir():
         git("worktree", "add", "--detach", str(where), rev)
-        subprocess.run([sys.executable, "setup.py", "-q", "build_ext", "--inplace"], cwd=where, check=True,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        subprocess.run(
+            [sys.executable, "setup.py", "-q", "build_ext", "--inplace"],
+            cwd=where,
+            check=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
     return where
 
 
@@ -73,7 +78,9 @@ def pmwatch(code: Path, args: list[str], out: Path) -> tuple[float, float]:
         _, status, usage = os.wait4(child.pid, 0)
     elapsed = time.perf_counter() - started
     if os.waitstatus_to_exitcode(status) not in (0, 1, 2):
-        raise SystemExit(f"pmwatch {' '.join(args)} ({code}) failed with exit status {os.waitstatus_to_exitcode(status)}: see {out}")
+        raise SystemExit(
+            f"pmwatch {' '.join(args)} ({code}) failed with exit status {os.waitstatus_to_exitcode(status)}: see {out}"
+        )
     return elapsed, usage.ru_utime + usage.ru_stime
 
 
@@ -107,19 +114,26 @@ def checked(args: list[str]) -> dict[str, float]:
     seconds of the checks the checksums added, of those the baseline makes too, and the run's
     wall time in the child (after its imports)."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    done = subprocess.run([sys.executable, "-c", _PROBE, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", _PROBE, *args], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
     probe = json.loads(done.stderr.strip().splitlines()[-1])
     new = [v for k, v in probe["spent"].items() if k in NEW_CHECKS]
     old = [v for k, v in probe["spent"].items() if k not in NEW_CHECKS]
-    return {"added_mb": round(sum(b for b, _ in new) / 1e6, 1), "added_s": round(sum(t for _, t in new), 4),
-            "also_before_mb": round(sum(b for b, _ in old) / 1e6, 1), "also_before_s": round(sum(t for _, t in old), 4),
-            "run_s": round(probe["wall_s"], 3)}
+    return {
+        "added_mb": round(sum(b for b, _ in new) / 1e6, 1),
+        "added_s": round(sum(t for _, t in new), 4),
+        "also_before_mb": round(sum(b for b, _ in old) / 1e6, 1),
+        "also_before_s": round(sum(t for _, t in old), 4),
+        "run_s": round(probe["wall_s"], 3),
+    }
 
 
 def which_pmwatch(code: Path) -> str:
     env = {**os.environ, "PYTHONPATH": str(code)}
-    return subprocess.run([sys.executable, "-c", "import pmwatch; print(pmwatch.__file__)"], env=env, check=True,
-                          capture_output=True, text=True).stdout.strip()
+    return subprocess.run(
+        [sys.executable, "-c", "import pmwatch; print(pmwatch.__file__)"], env=env, check=True, capture_output=True, text=True
+    ).stdout.strip()
 
 
 def main() -> None:
@@ -139,37 +153,73 @@ def main() -> None:
     try:
         if not (logdir / "truth.json").exists():
             shutil.rmtree(logdir, ignore_errors=True)
-            subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(logdir), "--seed", "7", "--days", str(args.days),
-                            "--boots", "10-10", "--runs", "4-4", "--iterations", "12-12", "--revision-rate", "0"],
-                           check=True, stdout=subprocess.DEVNULL)
+            subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "pmwatch",
+                    "simulate",
+                    str(logdir),
+                    "--seed",
+                    "7",
+                    "--days",
+                    str(args.days),
+                    "--boots",
+                    "10-10",
+                    "--runs",
+                    "4-4",
+                    "--iterations",
+                    "12-12",
+                    "--revision-rate",
+                    "0",
+                ],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
         rev = args.baseline or default_baseline()
         codes = {"baseline": checkout(rev, baseline), "checksummed": ROOT}
         for name, code in codes.items():
             if not which_pmwatch(code).startswith(str(code)):
                 raise SystemExit(f"the {name} children do not import pmwatch from {code}")
-        times: dict[str, dict[str, list[tuple[float, float]]]] = {name: {"backlog": [], "restart": [], "export": []} for name in codes}
+        times: dict[str, dict[str, list[tuple[float, float]]]] = {
+            name: {"backlog": [], "restart": [], "export": []} for name in codes
+        }
         for _ in range(args.backlog_runs):
             for name, code in codes.items():
                 store = work / f"store-{name}"
                 shutil.rmtree(store, ignore_errors=True)
-                times[name]["backlog"].append(pmwatch(code, [str(logdir), "--once", "--json", "--store", str(store)], work / "out.json"))
+                times[name]["backlog"].append(
+                    pmwatch(code, [str(logdir), "--once", "--json", "--store", str(store)], work / "out.json")
+                )
         shared = work / "store-checksummed"
         os.sync()  # the backlogs' writes on disk first: the timed runs do not share the disk with them
-        pmwatch(codes["baseline"], [str(logdir), "--once", "--json", "--all", "--store", str(shared)], work / "out.json")  # compiles its bytecode
+        pmwatch(
+            codes["baseline"], [str(logdir), "--once", "--json", "--all", "--store", str(shared)], work / "out.json"
+        )  # compiles its bytecode
         for _ in range(args.runs):
             for name, code in codes.items():
-                times[name]["restart"].append(pmwatch(code, [str(logdir), "--once", "--json", "--all", "--store", str(shared)], work / "out.json"))
+                times[name]["restart"].append(
+                    pmwatch(code, [str(logdir), "--once", "--json", "--all", "--store", str(shared)], work / "out.json")
+                )
             for name, code in codes.items():
                 out = work / "export"
                 shutil.rmtree(out, ignore_errors=True)
-                times[name]["export"].append(pmwatch(code, ["export", str(logdir), str(out), "--store", str(shared)], work / "export.txt"))
-        probes = {"restart": checked([str(logdir), "--once", "--json", "--all", "--store", str(shared)]),
-                  "export": checked(["export", str(logdir), str(work / "export-probe"), "--store", str(shared)])}
+                times[name]["export"].append(
+                    pmwatch(code, ["export", str(logdir), str(out), "--store", str(shared)], work / "export.txt")
+                )
+        probes = {
+            "restart": checked([str(logdir), "--once", "--json", "--all", "--store", str(shared)]),
+            "export": checked(["export", str(logdir), str(work / "export-probe"), "--store", str(shared)]),
+        }
         store_bytes = sum(p.stat().st_size for p in shared.rglob("*") if p.is_file())
         raw_bytes = sum(p.stat().st_size for p in (shared / "devices").rglob("raw/**/*.arrow"))
         result = {
-            **machine(), "baseline": git("rev-parse", "--short", rev), "checksummed": git("rev-parse", "--short", "HEAD"),
-            "days": args.days, "log_mb": round(log_bytes(logdir) / 1e6), "store_mb": round(store_bytes / 1e6),
+            **machine(),
+            "baseline": git("rev-parse", "--short", rev),
+            "checksummed": git("rev-parse", "--short", "HEAD"),
+            "days": args.days,
+            "log_mb": round(log_bytes(logdir) / 1e6),
+            "store_mb": round(store_bytes / 1e6),
             "store_mb_without_raw": round((store_bytes - raw_bytes) / 1e6),
             "pmis": json.loads((work / "out.json").read_text())["devices"][0]["counts"]["pmi_idx"],
         }
@@ -177,8 +227,12 @@ def main() -> None:
             result[kind] = {}
             for at, clock in enumerate(("wall", "cpu")):
                 before, after = (statistics.median(t[at] for t in times[name][kind]) for name in codes)
-                result[kind][clock] = {"baseline_s": round(before, 3), "checksummed_s": round(after, 3), "ratio": round(after / before, 3),
-                                       "runs_s": {name: [round(t[at], 3) for t in times[name][kind]] for name in codes}}
+                result[kind][clock] = {
+                    "baseline_s": round(before, 3),
+                    "checksummed_s": round(after, 3),
+                    "ratio": round(after / before, 3),
+                    "runs_s": {name: [round(t[at], 3) for t in times[name][kind]] for name in codes},
+                }
             if kind in probes:
                 result[kind]["checks"] = probes[kind]
         print(json.dumps(result, indent=1))

@@ -81,8 +81,27 @@ def main() -> None:
     work = Path(tempfile.mkdtemp(prefix="pmwatch-ui-bench-"))
 
     live = work / "live"
-    writer = subprocess.Popen([sys.executable, "-m", "pmwatch", "simulate", str(live), "--seed", "5", "--boots", "1-1", "--runs", "6-6",
-                               "--iterations", "8-8", "--live", "--speed", str(args.speed)], stdout=subprocess.DEVNULL)
+    writer = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "pmwatch",
+            "simulate",
+            str(live),
+            "--seed",
+            "5",
+            "--boots",
+            "1-1",
+            "--runs",
+            "6-6",
+            "--iterations",
+            "8-8",
+            "--live",
+            "--speed",
+            str(args.speed),
+        ],
+        stdout=subprocess.DEVNULL,
+    )
     while not (live / "SensingData.xml").exists():
         time.sleep(0.05)
     try:
@@ -92,19 +111,32 @@ def main() -> None:
         writer.wait()
 
     backlog = work / "backlog"
-    subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(backlog), "--seed", "6", "--days", str(args.backlog_days)], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [sys.executable, "-m", "pmwatch", "simulate", str(backlog), "--seed", "6", "--days", str(args.backlog_days)],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     size = sum(p.stat().st_size for p in backlog.iterdir())
     paint, indexed = asyncio.run(first_paint(backlog, work / "store-backlog"))
 
     ms = sorted(1000 * x for x in latencies)
     result = {
-        "benchmark": "ui_latency", "machine": platform.platform(), "python": platform.python_version(),
-        "speed": args.speed, "presses": len(ms), "key_median_ms": statistics.median(ms),
-        "key_p95_ms": ms[int(0.95 * (len(ms) - 1))], "key_max_ms": ms[-1],
-        "backlog_mb": size / 1e6, "first_paint_s": paint, "backlog_indexed_s": indexed,
+        "benchmark": "ui_latency",
+        "machine": platform.platform(),
+        "python": platform.python_version(),
+        "speed": args.speed,
+        "presses": len(ms),
+        "key_median_ms": statistics.median(ms),
+        "key_p95_ms": ms[int(0.95 * (len(ms) - 1))],
+        "key_max_ms": ms[-1],
+        "backlog_mb": size / 1e6,
+        "first_paint_s": paint,
+        "backlog_indexed_s": indexed,
     }
-    print(f"key press → screen updated, simulator live at {args.speed:g}x: median {result['key_median_ms']:.1f} ms, "
-          f"p95 {result['key_p95_ms']:.1f} ms, max {result['key_max_ms']:.1f} ms over {len(ms)} presses")
+    print(
+        f"key press → screen updated, simulator live at {args.speed:g}x: median {result['key_median_ms']:.1f} ms, "
+        f"p95 {result['key_p95_ms']:.1f} ms, max {result['key_max_ms']:.1f} ms over {len(ms)} presses"
+    )
     print(f"backlog of {result['backlog_mb']:.0f} MB: first screen after {paint:.2f} s, indexed after {indexed:.1f} s")
     print(json.dumps(result))
 

@@ -14,8 +14,20 @@ POSE_JOINT = 0
 #: values of channels past it are dropped and counted (``too_many_channels``).
 MAX_CHANNELS = 1024
 #: Units of the parameters pmwatch knows; others are kept without a unit.
-UNITS = {"angle": "rad", "current": "A", "voltage": "V", "temperature": "degC", "torque": "N m",
-         "speed": "rad/s", "x": "m", "y": "m", "z": "m", "roll": "rad", "pitch": "rad", "yaw": "rad"}
+UNITS = {
+    "angle": "rad",
+    "current": "A",
+    "voltage": "V",
+    "temperature": "degC",
+    "torque": "N m",
+    "speed": "rad/s",
+    "x": "m",
+    "y": "m",
+    "z": "m",
+    "roll": "rad",
+    "pitch": "rad",
+    "yaw": "rad",
+}
 
 
 def channel_label(joint: int, parameter: str) -> str:

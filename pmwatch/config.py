@@ -187,8 +187,15 @@ def check_type(dotted: str, default: Any, value: Any, origin: str) -> None:
         ok = isinstance(value, type(default))
     if not ok:
         allowed = range_of(dotted)
-        kind = {"str": "a string", "bool": "true or false", "list": "a list", "tuple": "a list", "dict": "a table", "int": "a number",
-                "float": "a number"}.get(type(default).__name__, type(default).__name__)
+        kind = {
+            "str": "a string",
+            "bool": "true or false",
+            "list": "a list",
+            "tuple": "a list",
+            "dict": "a table",
+            "int": "a number",
+            "float": "a number",
+        }.get(type(default).__name__, type(default).__name__)
         raise PmwatchError(f"{origin}: {dotted} must be {kind}" + (f" ({allowed})" if allowed else "") + f", got {value!r}")
 
 
@@ -229,7 +236,11 @@ def validate(config: Config) -> None:
             key = f"styles.{style}.{action}"
             if action not in ACTIONS:
                 raise PmwatchError(f"{key}: unknown action (expected one of {', '.join(ACTIONS)})")
-            if not isinstance(rule, dict) or not isinstance(rule.get("pattern"), str) or not isinstance(rule.get("identifier", ""), str):
+            if (
+                not isinstance(rule, dict)
+                or not isinstance(rule.get("pattern"), str)
+                or not isinstance(rule.get("identifier", ""), str)
+            ):
                 raise PmwatchError(f"{key} must be a table with 'identifier' and 'pattern' (strings)")
             try:
                 re.compile(rule["pattern"])
@@ -291,7 +302,11 @@ def toml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return "'" + value + "'" if "'" not in value and "\n" not in value else '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+        return (
+            "'" + value + "'"
+            if "'" not in value and "\n" not in value
+            else '"' + value.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+        )
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(toml_value(v) for v in value) + "]"
     if isinstance(value, dict):
@@ -304,7 +319,9 @@ def effective(config: Config, environ: dict[str, str] | None = None) -> list[tup
     env = os.environ if environ is None else environ
     rows = [(key, value, config.sources.get(key, "default")) for key, value in sorted(config.flat().items())]
     if env.get("PMWATCH_LOGDIR"):
-        rows = [("logdir", env["PMWATCH_LOGDIR"], "environment PMWATCH_LOGDIR") if k == "logdir" else (k, v, s) for k, v, s in rows]
+        rows = [
+            ("logdir", env["PMWATCH_LOGDIR"], "environment PMWATCH_LOGDIR") if k == "logdir" else (k, v, s) for k, v, s in rows
+        ]
     return rows
 
 

@@ -18,7 +18,9 @@ from pmwatch import __version__
 from pmwatch.paths import state_home
 
 
-def write_report(error: BaseException | str, argv: Sequence[str] | None = None, context: str = "", appendix: str = "") -> Path | None:
+def write_report(
+    error: BaseException | str, argv: Sequence[str] | None = None, context: str = "", appendix: str = ""
+) -> Path | None:
     """Write a crash report for ``error`` (an exception, or what is known when there is none) and
     return its path; None when no directory would take it.
 
@@ -35,7 +37,9 @@ def write_report(error: BaseException | str, argv: Sequence[str] | None = None, 
         f"python {platform.python_version()} ({sys.executable}) on {platform.platform()}\n"
         f"argv: {' '.join(argv)}\n"
         + (f"while: {context}\n" if context else "")
-        + "\n" + details + ("" if details.endswith("\n") else "\n")
+        + "\n"
+        + details
+        + ("" if details.endswith("\n") else "\n")
     )
     for folder in (state_home() / "crash", Path(tempfile.gettempdir())):
         path = folder / f"pmwatch-crash-{stamp}-{os.getpid()}.txt"

@@ -39,8 +39,9 @@ def theil_sen(t: np.ndarray, y: np.ndarray) -> float | np.ndarray:
     return float(out[0]) if y.ndim == 1 else out
 
 
-def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int = 3, min_change: float = 0.05,
-               window: int = 50) -> list[dict[str, Any]]:
+def drift_rows(
+    engine: DetectionEngine, floors: dict[str, float], min_runs: int = 3, min_change: float = 0.05, window: int = 50
+) -> list[dict[str, Any]]:
     """Every (PM_id, channel) whose E_PMI changed by at least ``min_change`` of its level over
     its last ``window`` program runs (at least ``min_runs``), largest change first."""
     c = len(engine.channels)
@@ -71,12 +72,27 @@ def drift_rows(engine: DetectionEngine, floors: dict[str, float], min_runs: int 
             if not np.isfinite(change) or abs(change) < min_change:
                 continue
             joint, parameter = engine.channels[ch]
-            rows.append({
-                "device": engine.device, "pm_id": pm_id, "program_id": first["program_id"], "program": program,
-                "version": version, "motion_id": first["motion_id"], "motion": motion, "command": command,
-                "joint": joint, "parameter": parameter, "runs": len(runs), "first_run": runs[0], "last_run": runs[-1],
-                "from": iso_utc(int(times[0])), "to": iso_utc(int(times[-1])), "level": float(level[ch]),
-                "slope_per_day": slope * DAY_MS, "change": float(change),
-            })
+            rows.append(
+                {
+                    "device": engine.device,
+                    "pm_id": pm_id,
+                    "program_id": first["program_id"],
+                    "program": program,
+                    "version": version,
+                    "motion_id": first["motion_id"],
+                    "motion": motion,
+                    "command": command,
+                    "joint": joint,
+                    "parameter": parameter,
+                    "runs": len(runs),
+                    "first_run": runs[0],
+                    "last_run": runs[-1],
+                    "from": iso_utc(int(times[0])),
+                    "to": iso_utc(int(times[-1])),
+                    "level": float(level[ch]),
+                    "slope_per_day": slope * DAY_MS,
+                    "change": float(change),
+                }
+            )
     rows.sort(key=lambda r: -abs(r["change"]))
     return rows

@@ -68,7 +68,9 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
     pmis = _pmis(engine)
     faulty = {f["pmi_idx"] for f in truth["faults"]}
     fault_kind = {f["pmi_idx"]: f["fault"] for f in truth["faults"]}
-    faulty_spans = np.array([(parse_iso_ms(f["start"]), parse_iso_ms(f["end"])) for f in truth["faults"]], dtype=np.int64).reshape(-1, 2)
+    faulty_spans = np.array(
+        [(parse_iso_ms(f["start"]), parse_iso_ms(f["end"])) for f in truth["faults"]], dtype=np.int64
+    ).reshape(-1, 2)
     run_of = {p: row["program_idx"] for p, row in pmis.items()}
     truth_runs = {r["program_idx"]: r["faulty"] for r in truth["program_runs"]}
 
@@ -80,7 +82,9 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
     for detector, results in engine.results.items():
         for g, verdict in results.items():
             group = engine.group(g)
-            cells = np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
+            cells = (
+                np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
+            )
             for i, c in cells:
                 spans[detector][None if c is None else int(c)].append((int(group.start_ms[i]), int(group.end_ms[i])))
     pmi_spans = np.array([(r["start_ms"], r["end_ms"]) for r in pmis.values()], dtype=np.int64).reshape(-1, 2)
@@ -92,8 +96,14 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
         flagged[interval["detector"]].update(int(p) for p in pmi_ids[hit])
 
     detectors = [d.name for d in engine.detectors] + [d.name for d in engine.stream_detectors]
-    report: dict[str, Any] = {"device": engine.device, "pmis": len(pmis), "faulty_pmis": len(faulty & set(pmis)),
-                              "program_runs": len(truth_runs), "faulty_runs": sum(truth_runs.values()), "detectors": {}}
+    report: dict[str, Any] = {
+        "device": engine.device,
+        "pmis": len(pmis),
+        "faulty_pmis": len(faulty & set(pmis)),
+        "program_runs": len(truth_runs),
+        "faulty_runs": sum(truth_runs.values()),
+        "detectors": {},
+    }
     for name in detectors:
         hits = flagged.get(name, set())
         tp, fp, fn = len(hits & faulty), len(hits - faulty), len((faulty & set(pmis)) - hits)
@@ -108,19 +118,32 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
         for p, kind in fault_kind.items():
             by_kind[kind][1] += 1
             by_kind[kind][0] += p in hits
-        scored = [(pmi, score) for (det, pmi), (_, score) in engine.verdicts.items() if det == name and pmi in pmis and score is not None]
+        scored = [
+            (pmi, score)
+            for (det, pmi), (_, score) in engine.verdicts.items()
+            if det == name and pmi in pmis and score is not None
+        ]
         area = auroc(np.array([s for p, s in scored if p in faulty]), np.array([s for p, s in scored if p not in faulty]))
         report["detectors"][name] = {
-            "precision": precision, "recall": recall, "f1": f1, "tp": tp, "fp": fp, "fn": fn, "auroc": area,
+            "precision": precision,
+            "recall": recall,
+            "f1": f1,
+            "tp": tp,
+            "fp": fp,
+            "fn": fn,
+            "auroc": area,
             "judged": len(scored),
             "run_accuracy": correct / len(truth_runs) if truth_runs else 0.0,
-            "intervals": len(merged), "false_positive_intervals": false_intervals,
+            "intervals": len(merged),
+            "false_positive_intervals": false_intervals,
             "recall_by_fault": {k: {"caught": v[0], "faults": v[1], "recall": v[0] / v[1]} for k, v in sorted(by_kind.items())},
         }
     pm = report["detectors"].get("pm_method")
     static = report["detectors"].get("static_window")
     if pm and static:
-        report["static_window_fp_ratio"] = static["false_positive_intervals"] / pm["false_positive_intervals"] if pm["false_positive_intervals"] else None
+        report["static_window_fp_ratio"] = (
+            static["false_positive_intervals"] / pm["false_positive_intervals"] if pm["false_positive_intervals"] else None
+        )
     return report
 
 
@@ -137,6 +160,14 @@ def anomaly_table(engine: DetectionEngine, detector: str = "pm_method") -> list[
             totals[(program, joint, parameter)][0] += int((verdict.anomalous[:, c] & judged).sum())
             totals[(program, joint, parameter)][1] += int(judged.sum())
     for (program, joint, parameter), (anomalous, judged) in sorted(totals.items()):
-        rows.append({"program": program, "joint": joint, "parameter": parameter, "anomalous": anomalous, "pmis": judged,
-                     "rate": anomalous / judged if judged else 0.0})
+        rows.append(
+            {
+                "program": program,
+                "joint": joint,
+                "parameter": parameter,
+                "anomalous": anomalous,
+                "pmis": judged,
+                "rate": anomalous / judged if judged else 0.0,
+            }
+        )
     return rows

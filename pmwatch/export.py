@@ -37,9 +37,18 @@ STAGING = ".pmwatch-export.partial"  # inside OUT: the files being written
 FORMATS = ("parquet", "csv")
 # Each exported table and the column whose UTC date partitions it.
 TABLES: dict[str, str] = {
-    "boots": "start_time", "programs": "first_seen", "motions": "first_seen", "program_runs": "start_time",
-    "pmis": "start_time", "features": "start_time", "anomalies": "start_time", "pm_variance": "start_time",
-    "events": "time", "faults": "time", "fault_records": "time", "fault_samples": "time",
+    "boots": "start_time",
+    "programs": "first_seen",
+    "motions": "first_seen",
+    "program_runs": "start_time",
+    "pmis": "start_time",
+    "features": "start_time",
+    "anomalies": "start_time",
+    "pm_variance": "start_time",
+    "events": "time",
+    "faults": "time",
+    "fault_records": "time",
+    "fault_samples": "time",
 }
 _PARTITIONING = ds.partitioning(pa.schema([("device", pa.string()), ("date", pa.string())]), flavor="hive")
 
@@ -67,7 +76,9 @@ def device_tables(read: Any) -> dict[str, pa.Table]:
     names = {"name": "program", "version": "version"}
     motion = {"name": "motion", "command": "command"}
     for name in ("pmis", "anomalies"):
-        t[name] = _lookup(_lookup(t[name], "program_id", t["programs"], "program_id", names), "motion_id", t["motions"], "motion_id", motion)
+        t[name] = _lookup(
+            _lookup(t[name], "program_id", t["programs"], "program_id", names), "motion_id", t["motions"], "motion_id", motion
+        )
     t["program_runs"] = _lookup(t["program_runs"], "program_id", t["programs"], "program_id", names)
     t["features"] = _lookup(t["features"], "pmi_idx", t["pmis"], "pmi_idx", {"start_time": "start_time"})
     first = _lookup(t["pm_idx"], "first_pmi_idx", t["pmis"], "pmi_idx", {"start_time": "start_time"})
@@ -77,7 +88,9 @@ def device_tables(read: Any) -> dict[str, pa.Table]:
 
 
 def _with_date(table: pa.Table, column: str) -> pa.Table:
-    dates = pc.fill_null(pc.strftime(table.column(column), "%Y-%m-%d"), "unknown") if table.num_rows else pa.array([], pa.string())
+    dates = (
+        pc.fill_null(pc.strftime(table.column(column), "%Y-%m-%d"), "unknown") if table.num_rows else pa.array([], pa.string())
+    )
     return table.append_column("date", dates)
 
 
@@ -95,8 +108,14 @@ def export(ingest: Ingest, out: Path, fmt: str) -> dict[str, int]:
         rows = _write_tables(per_device, staging, fmt)
         files = sorted(p.relative_to(staging).as_posix() for p in staging.rglob("*") if p.is_file())
         _refuse_foreign_paths(out, files, owned)
-        info = {"manifest": MANIFEST_VERSION, "format": fmt, "pmwatch": __version__, "logdir": str(ingest.logdir.resolve()),
-                "store": str(ingest.store.path), "rows": rows}
+        info = {
+            "manifest": MANIFEST_VERSION,
+            "format": fmt,
+            "pmwatch": __version__,
+            "logdir": str(ingest.logdir.resolve()),
+            "store": str(ingest.store.path),
+            "rows": rows,
+        }
         _write_manifest(out, {**info, "complete": False, "files": sorted(owned | set(files))})
         _move_into_place(staging, out, files)
         _remove(out, owned - set(files))
@@ -119,26 +138,36 @@ def earlier_files(out: Path) -> set[str]:
         return set()
     manifest = out / MARKER
     if not manifest.is_file():
-        raise PmwatchError(f"{out} is not empty and is not an earlier pmwatch export (it has no {MARKER}); choose a new or empty directory")
+        raise PmwatchError(
+            f"{out} is not empty and is not an earlier pmwatch export (it has no {MARKER}); choose a new or empty directory"
+        )
     try:
         info = json.loads(manifest.read_text(encoding="utf-8"))
     except (OSError, ValueError):  # (UnicodeDecodeError is a ValueError)
         info = None
     version, files = (info.get("manifest"), info.get("files")) if isinstance(info, dict) else (None, None)
     if isinstance(version, int) and version > MANIFEST_VERSION:
-        raise PmwatchError(f"{manifest}: written by a newer pmwatch (manifest {version}, this one writes {MANIFEST_VERSION}); "
-                           "use that version or choose a new directory")
+        raise PmwatchError(
+            f"{manifest}: written by a newer pmwatch (manifest {version}, this one writes {MANIFEST_VERSION}); "
+            "use that version or choose a new directory"
+        )
     if version != MANIFEST_VERSION or not isinstance(files, list) or not all(isinstance(f, str) and _ours(f) for f in files):
-        raise PmwatchError(f"{manifest}: damaged, or not a manifest this pmwatch writes (no list of the files it wrote); "
-                           "choose a new directory, or remove the earlier export yourself")
+        raise PmwatchError(
+            f"{manifest}: damaged, or not a manifest this pmwatch writes (no list of the files it wrote); "
+            "choose a new directory, or remove the earlier export yourself"
+        )
     return set(files)
 
 
 def _ours(name: str) -> bool:
     """May a manifest name this file? A relative path inside OUT, not the manifest, not staging."""
     path = PurePosixPath(name)
-    return (not path.is_absolute() and all(part not in ("", ".", "..") for part in name.split("/"))
-            and name != MARKER and path.parts[0] != STAGING)
+    return (
+        not path.is_absolute()
+        and all(part not in ("", ".", "..") for part in name.split("/"))
+        and name != MARKER
+        and path.parts[0] != STAGING
+    )
 
 
 def _write_tables(per_device: list[dict[str, pa.Table]], into: Path, fmt: str) -> dict[str, int]:
@@ -151,8 +180,14 @@ def _write_tables(per_device: list[dict[str, pa.Table]], into: Path, fmt: str) -
         table = pa.concat_tables(parts, promote_options="permissive")
         if fmt == "csv":
             table = table.drop_columns([c for c in table.column_names if pa.types.is_list(table.schema.field(c).type)])
-        ds.write_dataset(table, into / name, format=fmt, partitioning=_PARTITIONING, basename_template=f"part-{{i}}.{fmt}",
-                         existing_data_behavior="overwrite_or_ignore")
+        ds.write_dataset(
+            table,
+            into / name,
+            format=fmt,
+            partitioning=_PARTITIONING,
+            basename_template=f"part-{{i}}.{fmt}",
+            existing_data_behavior="overwrite_or_ignore",
+        )
     return rows
 
 
@@ -164,8 +199,10 @@ def _refuse_foreign_paths(out: Path, files: list[str], owned: set[str]) -> None:
         foreign = name not in owned and (target.exists() or target.is_symlink())
         blocked = next((p for p in target.parents if p != out and out in p.parents and p.exists() and not p.is_dir()), None)
         if foreign or blocked is not None:
-            raise PmwatchError(f"{blocked or target} is in the way of the export and is not of an earlier one; "
-                               "move it away or choose a new directory")
+            raise PmwatchError(
+                f"{blocked or target} is in the way of the export and is not of an earlier one; "
+                "move it away or choose a new directory"
+            )
 
 
 def _move_into_place(staging: Path, out: Path, files: list[str]) -> None:

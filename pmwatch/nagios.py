@@ -41,12 +41,18 @@ def status_line(doc: dict[str, Any]) -> str:
     if doc["selection"]["mode"] != "new":
         text = text.replace("new anomalies", "anomalies reported", 1)
     if doc.get("refused_files"):
-        text += f"; input refused: {doc['refused_files'][0]}" + (f" and {len(doc['refused_files']) - 1} more" if len(doc["refused_files"]) > 1 else "")
+        text += f"; input refused: {doc['refused_files'][0]}" + (
+            f" and {len(doc['refused_files']) - 1} more" if len(doc["refused_files"]) > 1 else ""
+        )
     problems = sum(sum(d["problems"].values()) for d in devices) + sum(doc["problems"].values())
-    perf = [_perf("anomalies", totals["reported"], warn="0"), _perf("critical", totals["critical"], crit="0"),
-            _perf("current", totals["current"]), _perf("pmis", sum(d["counts"]["pmi_idx"] for d in devices), "c"),
-            _perf("problems", problems, "c"),
-            _perf("lag", max((d["lag_s"] for d in devices if d["lag_s"] is not None), default=None), "s")]
+    perf = [
+        _perf("anomalies", totals["reported"], warn="0"),
+        _perf("critical", totals["critical"], crit="0"),
+        _perf("current", totals["current"]),
+        _perf("pmis", sum(d["counts"]["pmi_idx"] for d in devices), "c"),
+        _perf("problems", problems, "c"),
+        _perf("lag", max((d["lag_s"] for d in devices if d["lag_s"] is not None), default=None), "s"),
+    ]
     if len(devices) > 1:
         for d in devices:
             perf.append(_perf(f"anomalies_{d['device']}", d["anomalies"]["reported"], warn="0"))

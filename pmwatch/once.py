@@ -40,8 +40,10 @@ def parse_since(text: str, now_ms: int) -> int:
     try:
         moment = datetime.fromisoformat(text.strip().replace("Z", "+00:00"))
     except ValueError:
-        raise PmwatchError(f"--since {text!r}: expected a date or time such as 2020-05-19 or 2020-05-19T14:00:00+02:00, "
-                           "or a duration such as 90m, 6h, 2d") from None
+        raise PmwatchError(
+            f"--since {text!r}: expected a date or time such as 2020-05-19 or 2020-05-19T14:00:00+02:00, "
+            "or a duration such as 90m, 6h, 2d"
+        ) from None
     if moment.tzinfo is None:
         moment = moment.replace(tzinfo=UTC)
     return int(moment.timestamp() * 1000)
@@ -68,7 +70,9 @@ class Outcome:
 
     def remember(self) -> None:
         """Save what this run reported (call after the output is written)."""
-        if self.reported is not None and (self.reported.add(self.doc.get("anomalies", []), self.finished_ms) or not self.reported.exists):
+        if self.reported is not None and (
+            self.reported.add(self.doc.get("anomalies", []), self.finished_ms) or not self.reported.exists
+        ):
             self.reported.save()
 
 
@@ -76,7 +80,9 @@ def now_ms() -> int:
     return int(time.time() * 1000)
 
 
-def outcome(doc: dict[str, Any], ingest: Ingest, config: Config, selection: Selection, argv: list[str], started_ms: int) -> Outcome:
+def outcome(
+    doc: dict[str, Any], ingest: Ingest, config: Config, selection: Selection, argv: list[str], started_ms: int
+) -> Outcome:
     """Choose the anomalies of ``doc`` (a :func:`pmwatch.report.summary`) to report, rate them and
     wrap the document in the envelope: schema, version, argv, start and finish, exit status."""
     current = doc.get("anomalies", [])
@@ -98,25 +104,47 @@ def outcome(doc: dict[str, Any], ingest: Ingest, config: Config, selection: Sele
     for d in doc["devices"]:
         mine = [a for a in chosen if a["device"] == d["device"]]
         last = ingest.pipelines[d["device"]].indexer.last_seen()
-        d["anomalies"] = {"reported": len(mine), "critical": sum(a["severity"] == "critical" for a in mine),
-                          "current": sum(a["device"] == d["device"] for a in current)}
+        d["anomalies"] = {
+            "reported": len(mine),
+            "critical": sum(a["severity"] == "critical" for a in mine),
+            "current": sum(a["device"] == d["device"] for a in current),
+        }
         d["last_record"] = iso_utc(last) if last > NEVER else None
         d["lag_s"] = round((finished - last) / 1000, 3) if last > NEVER else None
     if "anomalies" in doc:
         doc["anomalies"] = chosen
     envelope = {
-        "schema": SCHEMA, "version": __version__, "argv": argv,
-        "started": iso_utc(started_ms), "finished": iso_utc(finished),
-        "exit_status": status, "status": STATUS_NAMES[status],
-        "selection": {"mode": selection.mode, "since": iso_utc(selection.since_ms) if selection.since_ms is not None else None,
-                      "first_run": first_run, "from_end": selection.from_end and first_run},
-        "totals": {"reported": len(chosen), "critical": sum(a["severity"] == "critical" for a in chosen), "current": len(current)},
+        "schema": SCHEMA,
+        "version": __version__,
+        "argv": argv,
+        "started": iso_utc(started_ms),
+        "finished": iso_utc(finished),
+        "exit_status": status,
+        "status": STATUS_NAMES[status],
+        "selection": {
+            "mode": selection.mode,
+            "since": iso_utc(selection.since_ms) if selection.since_ms is not None else None,
+            "first_run": first_run,
+            "from_end": selection.from_end and first_run,
+        },
+        "totals": {
+            "reported": len(chosen),
+            "critical": sum(a["severity"] == "critical" for a in chosen),
+            "current": len(current),
+        },
     }
     return Outcome({**envelope, **doc}, status, current, memory, finished)
 
 
 def error_document(message: str, argv: list[str], started_ms: int, exit_status: int = 3) -> dict[str, Any]:
     """The envelope of a run that could not do its job (exit status 3) or was interrupted (130)."""
-    return {"schema": SCHEMA, "version": __version__, "argv": argv, "started": iso_utc(started_ms), "finished": iso_utc(now_ms()),
-            "exit_status": exit_status, "status": STATUS_NAMES[3], "error": message}
-
+    return {
+        "schema": SCHEMA,
+        "version": __version__,
+        "argv": argv,
+        "started": iso_utc(started_ms),
+        "finished": iso_utc(now_ms()),
+        "exit_status": exit_status,
+        "status": STATUS_NAMES[3],
+        "error": message,
+    }

@@ -28,8 +28,9 @@ def _guard() -> Iterator[None]:
     except BrokenPipeError:
         raise StdoutError("the reader closed the pipe") from None
     except UnicodeEncodeError as exc:
-        raise StdoutError(f"its encoding, {exc.encoding}, has no {exc.object[exc.start:exc.end]!r} "
-                          "(PYTHONIOENCODING=utf-8 gives it one)") from None
+        raise StdoutError(
+            f"its encoding, {exc.encoding}, has no {exc.object[exc.start : exc.end]!r} (PYTHONIOENCODING=utf-8 gives it one)"
+        ) from None
     except ValueError:  # the stream object was closed
         raise StdoutError("stdout is closed") from None
     except OSError as exc:

@@ -29,5 +29,7 @@ def read_text(name: str) -> str:
     try:
         return resource.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        raise PmwatchError(f"this pmwatch installation is incomplete: pmwatch/{name} ({FILES[name]}) cannot be read "
-                           f"({exc.strerror if isinstance(exc, OSError) and exc.strerror else exc}); reinstall pmwatch") from None
+        raise PmwatchError(
+            f"this pmwatch installation is incomplete: pmwatch/{name} ({FILES[name]}) cannot be read "
+            f"({exc.strerror if isinstance(exc, OSError) and exc.strerror else exc}); reinstall pmwatch"
+        ) from None

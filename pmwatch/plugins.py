@@ -94,7 +94,9 @@ def _defaults(returned: object, plugin: str) -> dict[str, dict[str, Any]]:
     if not returned:
         return {}
     if not (isinstance(returned, dict) and all(isinstance(k, str) and isinstance(v, dict) for k, v in returned.items())):
-        raise PmwatchError(f"plugin {plugin}: pmwatch_config_defaults returned {returned!r}, which is not {{section: {{key: value}}}}")
+        raise PmwatchError(
+            f"plugin {plugin}: pmwatch_config_defaults returned {returned!r}, which is not {{section: {{key: value}}}}"
+        )
     return returned
 
 

@@ -33,8 +33,15 @@ class ReadProgress:
         if self._bar is None:
             if time.monotonic() - self.started < self.after_s:
                 return
-            self._bar = Progress(TextColumn("reading logs"), BarColumn(), DownloadColumn(), TransferSpeedColumn(), TimeRemainingColumn(),
-                                 console=Console(file=self.stream), transient=True)
+            self._bar = Progress(
+                TextColumn("reading logs"),
+                BarColumn(),
+                DownloadColumn(),
+                TransferSpeedColumn(),
+                TimeRemainingColumn(),
+                console=Console(file=self.stream),
+                transient=True,
+            )
             self._bar.start()
             self._task = self._bar.add_task("read", total=None)
         assert self._task is not None

@@ -39,7 +39,9 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
     by_channel = Counter((a["device"], a["detector"], a.get("joint"), a.get("parameter")) for a in current)
     for (device, detector, joint, parameter), n in sorted(by_channel.items(), key=lambda kv: tuple(map(str, kv[0]))):
         anomalies.add(n, device=device, detector=detector, joint="" if joint is None else joint, parameter=parameter)
-    reported = _Family("pmwatch_reported_anomalies", "gauge", "Anomalies reported by the last run (new ones, by default), by severity.")
+    reported = _Family(
+        "pmwatch_reported_anomalies", "gauge", "Anomalies reported by the last run (new ones, by default), by severity."
+    )
     pmis = _Family("pmwatch_pmis_indexed_total", "counter", "Motion executions (PMI_idx) indexed.")
     problems = _Family("pmwatch_problems_total", "counter", "Input problems (skipped records, unreadable files, ...) by kind.")
     lag = _Family("pmwatch_lag_seconds", "gauge", "Seconds from the newest log record indexed to the end of the last run.")
@@ -56,7 +58,9 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
             last.add(_unix(d["last_record"]), device=d["device"])
     for kind, n in doc["problems"].items():
         problems.add(n, device="", kind=kind)
-    status = _Family("pmwatch_exit_status", "gauge", "Exit status of the last run: 0 nothing new, 1 warning, 2 critical, 3 unknown.")
+    status = _Family(
+        "pmwatch_exit_status", "gauge", "Exit status of the last run: 0 nothing new, 1 warning, 2 critical, 3 unknown."
+    )
     status.add(doc["exit_status"])
     finished = _Family("pmwatch_last_run_timestamp_seconds", "gauge", "When the last run finished (Unix seconds).")
     finished.add(_unix(doc["finished"]))

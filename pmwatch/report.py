@@ -35,23 +35,34 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         if p.engine is not None:
             anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
             variances.append(variance_table(p.engine))
-            stored = p.store.read("settled_variance", SCHEMAS["settled_variance"], columns=["program_idx", "pm_idx", "joint", "parameter", "json"])
+            stored = p.store.read(
+                "settled_variance", SCHEMAS["settled_variance"], columns=["program_idx", "pm_idx", "joint", "parameter", "json"]
+            )
             texts.extend(variance_texts(p.engine, stored, variances[-1]).chunks)
-            drift.extend(drift_rows(p.engine, ingest.config.data.get("floors", {}), int(ingest.config.get("drift.min_runs")),
-                                    float(ingest.config.get("drift.min_change")), int(ingest.config.get("drift.window"))))
+            drift.extend(
+                drift_rows(
+                    p.engine,
+                    ingest.config.data.get("floors", {}),
+                    int(ingest.config.get("drift.min_runs")),
+                    float(ingest.config.get("drift.min_change")),
+                    int(ingest.config.get("drift.window")),
+                )
+            )
             if scores:
                 all_scores.extend(score_records(p.engine))
-        devices.append({
-            "device": name,
-            "style": p.style,
-            "counts": p.indexer.counts(),
-            "files": (files := p.files(ingest.follower)),
-            "problems": dict(sorted(p.problems.counts.items())),
-            "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
-            "read_bytes": p.read_bytes,
-            "recovery": p.notes,
-            "coverage": coverage(files),
-        })
+        devices.append(
+            {
+                "device": name,
+                "style": p.style,
+                "counts": p.indexer.counts(),
+                "files": (files := p.files(ingest.follower)),
+                "problems": dict(sorted(p.problems.counts.items())),
+                "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
+                "read_bytes": p.read_bytes,
+                "recovery": p.notes,
+                "coverage": coverage(files),
+            }
+        )
     doc: dict[str, Any] = {
         "logdir": str(ingest.logdir),
         "store": str(ingest.store.path),
@@ -65,8 +76,10 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     if ingest.detectors is not None:
         doc["detectors"] = [{"name": d.name, "parameters": d.params()} for d in [*ingest.detectors.pm, *ingest.detectors.stream]]
         doc["anomalies"] = anomalies
-        doc["pm_variance"] = TableRows(pa.concat_tables(variances).cast(_VARIANCE) if variances else _VARIANCE.empty_table(),
-                                       pa.chunked_array(texts, pa.string()))
+        doc["pm_variance"] = TableRows(
+            pa.concat_tables(variances).cast(_VARIANCE) if variances else _VARIANCE.empty_table(),
+            pa.chunked_array(texts, pa.string()),
+        )
         doc["drift"] = drift
         if scores:
             doc["scores"] = all_scores
@@ -89,8 +102,10 @@ def coverage(files: list[dict[str, Any]]) -> list[str]:
     if kinds == {"operation"}:
         return ["no sensing log: every execution is indexed, but only its duration can be judged"]
     if kinds == {"sensing"}:
-        return ["no operation log: the sensing samples are read, but executions come from the operation log's boot, "
-                "program and motion records, so none is indexed and nothing is judged"]
+        return [
+            "no operation log: the sensing samples are read, but executions come from the operation log's boot, "
+            "program and motion records, so none is indexed and nothing is judged"
+        ]
     return []
 
 
@@ -142,17 +157,24 @@ def text(doc: dict[str, Any]) -> str:
         by_detector: dict[str, set] = {}
         for a in doc["anomalies"]:
             by_detector.setdefault(a["detector"], set()).add((a["device"], a.get("pmi_idx"), a.get("start")))
-        lines.append(f"{_selection_label(doc.get('selection'))}: " + (", ".join(f"{name} {len(v)}" for name, v in sorted(by_detector.items())) or "none"))
+        lines.append(
+            f"{_selection_label(doc.get('selection'))}: "
+            + (", ".join(f"{name} {len(v)}" for name, v in sorted(by_detector.items())) or "none")
+        )
         for a in [a for a in doc["anomalies"] if a.get("pmi_idx") is not None][:15]:
             mark = " [critical]" if a.get("severity") == "critical" else ""
-            lines.append(f"  PMI {a['pmi_idx']} ({a['program']} {a['version']}, run {a['program_idx']}, boot {a['boot_idx']}) "
-                         f"{a['motion']} {a['command']}  {a['start']}{mark}")
+            lines.append(
+                f"  PMI {a['pmi_idx']} ({a['program']} {a['version']}, run {a['program_idx']}, boot {a['boot_idx']}) "
+                f"{a['motion']} {a['command']}  {a['start']}{mark}"
+            )
             lines.append(f"    {finding(a)}")
     if doc.get("drift"):
         lines.append(f"drift over program runs: {len(doc['drift'])} motion channels")
         for r in doc["drift"][:10]:
-            lines.append(f"  {r['program']} {r['version']} {r['motion']} {r['command']} {channel_label(r['joint'], r['parameter'])}: "
-                         f"{100 * r['change']:+.1f} % over {r['runs']} runs ({r['from']} to {r['to']})")
+            lines.append(
+                f"  {r['program']} {r['version']} {r['motion']} {r['command']} {channel_label(r['joint'], r['parameter'])}: "
+                f"{100 * r['change']:+.1f} % over {r['runs']} runs ({r['from']} to {r['to']})"
+            )
     if doc["problems"]:
         lines.append("problems outside any device: " + ", ".join(f"{k} {v}" for k, v in doc["problems"].items()))
         lines.extend(f"  {m}" for m in doc["messages"][:10])
@@ -216,8 +238,15 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
         for c in changes:
             if wanted is not None and c.detector not in wanted and not all_detectors:
                 continue
-            line: dict[str, Any] = {"type": "verdict", "device": name, "detector": c.detector, "pmi_idx": c.pmi_idx, "pm_idx": c.pm_idx,
-                                    "anomalous": c.anomalous, "score": c.score}
+            line: dict[str, Any] = {
+                "type": "verdict",
+                "device": name,
+                "detector": c.detector,
+                "pmi_idx": c.pmi_idx,
+                "pm_idx": c.pm_idx,
+                "anomalous": c.anomalous,
+                "score": c.score,
+            }
             if c.anomalous:
                 if records is None:
                     records = {}
@@ -244,8 +273,13 @@ def trace_text(t: dict[str, Any]) -> str:
         ("time", f"{t['start']} .. {t['end']}  ({t['duration_ms']} ms, ticks {t['start_tick']}..{t['end_tick']})"),
         ("section", f"{t['n_warn']} WARN, {t['n_error']} ERROR" + (", truncated" if t["truncated"] else "")),
     ]
-    rows += [(f"verdict {name}", f"{'ANOMALOUS' if v['anomalous'] else 'normal'}  score {v['score']:.3g}" if v["score"] is not None else "not judged")
-             for name, v in t["verdicts"].items()]
+    rows += [
+        (
+            f"verdict {name}",
+            f"{'ANOMALOUS' if v['anomalous'] else 'normal'}  score {v['score']:.3g}" if v["score"] is not None else "not judged",
+        )
+        for name, v in t["verdicts"].items()
+    ]
     width = max(len(k) for k, _ in rows)
     lines = [f"{k:<{width}}  {v}" for k, v in rows]
     lines.append("")
@@ -254,12 +288,17 @@ def trace_text(t: dict[str, Any]) -> str:
         flags = " ".join(name for name, v in c.items() if isinstance(v, dict) and v.get("anomalous"))
         fmt = lambda x, spec: f"{x:{spec}}" if x is not None else "-"  # noqa: E731
         relative = f"{100 * c['relative_residual']:.1f}%" if c.get("relative_residual") is not None else "-"
-        lines.append(f"{channel_label(c['joint'], c['parameter']):<16} {fmt(c['e_pmi'], '12.5g')} {fmt(c.get('e_rep'), '12.5g')} "
-                     f"{fmt(c.get('rep_pmi_idx'), '8d')} {fmt(c.get('residual'), '12.4g')} {relative:>9}  {flags}")
+        lines.append(
+            f"{channel_label(c['joint'], c['parameter']):<16} {fmt(c['e_pmi'], '12.5g')} {fmt(c.get('e_rep'), '12.5g')} "
+            f"{fmt(c.get('rep_pmi_idx'), '8d')} {fmt(c.get('residual'), '12.4g')} {relative:>9}  {flags}"
+        )
     if t["events"]:
         lines.append("")
         lines.append("events:")
-        lines.extend(f"  {e['time']} {e['level']:<5} {e['identifier']} {e['message']}" + ("  (inside)" if e["inside"] else "") for e in t["events"])
+        lines.extend(
+            f"  {e['time']} {e['level']:<5} {e['identifier']} {e['message']}" + ("  (inside)" if e["inside"] else "")
+            for e in t["events"]
+        )
     return "\n".join(lines)
 
 
@@ -267,11 +306,17 @@ def evaluation_text(reports: list[dict[str, Any]], table: list[dict[str, Any]] |
     """The evaluation as tables: per device, one row per detector."""
     lines = []
     for r in reports:
-        lines.append(f"device {r['device']}: {r['pmis']} executions ({r['faulty_pmis']} faulty), {r['program_runs']} program runs ({r['faulty_runs']} faulty)")
-        lines.append(f"  {'detector':<17} {'precision':>9} {'recall':>7} {'F1':>6} {'AUROC':>6} {'run acc.':>8} {'FP intervals':>13}")
+        lines.append(
+            f"device {r['device']}: {r['pmis']} executions ({r['faulty_pmis']} faulty), {r['program_runs']} program runs ({r['faulty_runs']} faulty)"
+        )
+        lines.append(
+            f"  {'detector':<17} {'precision':>9} {'recall':>7} {'F1':>6} {'AUROC':>6} {'run acc.':>8} {'FP intervals':>13}"
+        )
         for name, d in r["detectors"].items():
             area = f"{d['auroc']:6.3f}" if d.get("auroc") is not None else f"{'-':>6}"
-            lines.append(f"  {name:<17} {d['precision']:9.3f} {d['recall']:7.3f} {d['f1']:6.3f} {area} {d['run_accuracy']:8.3f} {d['false_positive_intervals']:>6} of {d['intervals']:<5}")
+            lines.append(
+                f"  {name:<17} {d['precision']:9.3f} {d['recall']:7.3f} {d['f1']:6.3f} {area} {d['run_accuracy']:8.3f} {d['false_positive_intervals']:>6} of {d['intervals']:<5}"
+            )
         if r.get("static_window_fp_ratio") is not None:
             lines.append(f"  static window / PM method false-positive intervals: {r['static_window_fp_ratio']:.2f}x")
         kinds = sorted({k for d in r["detectors"].values() for k in d["recall_by_fault"]})
@@ -280,11 +325,15 @@ def evaluation_text(reports: list[dict[str, Any]], table: list[dict[str, Any]] |
             lines.append("    " + f"{'detector':<17} " + " ".join(f"{k[:12]:>12}" for k in kinds))
             for name, d in r["detectors"].items():
                 cells = [d["recall_by_fault"].get(k) for k in kinds]
-                lines.append("    " + f"{name:<17} " + " ".join(f"{c['caught']:>8}/{c['faults']:<3}" if c else f"{'-':>12}" for c in cells))
+                lines.append(
+                    "    " + f"{name:<17} " + " ".join(f"{c['caught']:>8}/{c['faults']:<3}" if c else f"{'-':>12}" for c in cells)
+                )
     if table is not None:
         lines.append("")
         lines.append("anomaly rate per joint x parameter x program (pm_method):")
         for row in table:
             if row["anomalous"]:
-                lines.append(f"  {row['device']:<6} {row['program']:<24} {channel_label(row['joint'], row['parameter']):<16} {100 * row['rate']:6.2f} %  ({row['anomalous']} of {row['pmis']})")
+                lines.append(
+                    f"  {row['device']:<6} {row['program']:<24} {channel_label(row['joint'], row['parameter']):<16} {100 * row['rate']:6.2f} %  ({row['anomalous']} of {row['pmis']})"
+                )
     return "\n".join(lines)

@@ -96,8 +96,6 @@ class Snapshot:
     taken: float = field(default_factory=time.time)
 
 
-
-
 def _now(p: DevicePipeline) -> tuple[int | None, str | None, str | None]:
     ix = p.indexer
     program = motion = None
@@ -130,19 +128,49 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                 candidate = tuple(bool(x) for x in v.anomalous[0])
             else:
                 sigma, candidate = (), ()
-            pm_rows.append(PMRow(g, row["pm_id"], program, version, row["program_idx"], motion, command, len(engine.groups[g]), sigma, candidate))
+            pm_rows.append(
+                PMRow(
+                    g,
+                    row["pm_id"],
+                    program,
+                    version,
+                    row["program_idx"],
+                    motion,
+                    command,
+                    len(engine.groups[g]),
+                    sigma,
+                    candidate,
+                )
+            )
         for main in headline(engine.detectors):
             found, flagged = _anomalies_of(p, main)
             anomalies.extend(found)
             anomalous_pmis += flagged
         for i in engine.intervals.rows(max(0, len(engine.intervals) - MAX_ANOMALY_ROWS)):
-            anomalies.append(AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None))
+            anomalies.append(
+                AnomalyRow(
+                    i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None
+                )
+            )
     anomalies.sort(key=lambda a: (a.t_ms, a.pmi_idx or 0), reverse=True)
     boot, current_program, current_motion = _now(p)
     backlog = sum(max(0, s.size - s.read_pos) for s in p.streams if s.readable and not s.compressed and s.attached)
-    return DeviceView(p.device, p.style, p.indexer.counts(), channels, boot, current_program, current_motion, tuple(pm_rows),
-                      tuple(anomalies[:MAX_ANOMALY_ROWS]), anomalous_pmis, dict(p.problems.counts),
-                      tuple(str(m) for m in p.problems.messages[-50:]), backlog, p.indexer.join.sense_wm)
+    return DeviceView(
+        p.device,
+        p.style,
+        p.indexer.counts(),
+        channels,
+        boot,
+        current_program,
+        current_motion,
+        tuple(pm_rows),
+        tuple(anomalies[:MAX_ANOMALY_ROWS]),
+        anomalous_pmis,
+        dict(p.problems.counts),
+        tuple(str(m) for m in p.problems.messages[-50:]),
+        backlog,
+        p.indexer.join.sense_wm,
+    )
 
 
 def _anomalies_of(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
@@ -160,17 +188,44 @@ def _anomalies_of(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
             relative = verdict.details.get("relative_residual")
             for i, c in np.argwhere(verdict.anomalous):
                 joint, parameter = engine.channels[c]
-                anomalies.append(AnomalyRow(main, int(group.start_ms[i]), int(group.pmi_idx[i]), joint, parameter,
-                                            float(relative[i, c]) if relative is not None else None, float(verdict.score[i, c]),
-                                            ctx.program, ctx.motion, ctx.command, ctx.boot_idx, ctx.program_idx))
+                anomalies.append(
+                    AnomalyRow(
+                        main,
+                        int(group.start_ms[i]),
+                        int(group.pmi_idx[i]),
+                        joint,
+                        parameter,
+                        float(relative[i, c]) if relative is not None else None,
+                        float(verdict.score[i, c]),
+                        ctx.program,
+                        ctx.motion,
+                        ctx.command,
+                        ctx.boot_idx,
+                        ctx.program_idx,
+                    )
+                )
             continue
         for i in np.flatnonzero(verdict.anomalous):
             pmi = int(group.pmi_idx[i])
             why = reasons(engine, g, pmi)
             top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
-            anomalies.append(AnomalyRow(main, int(group.start_ms[i]), pmi, top.get("joint"), top.get("parameter"),
-                                        top.get("relative_residual"), float(verdict.score[i]), ctx.program, ctx.motion, ctx.command,
-                                        ctx.boot_idx, ctx.program_idx, tuple(r["detector"] for r in why)))
+            anomalies.append(
+                AnomalyRow(
+                    main,
+                    int(group.start_ms[i]),
+                    pmi,
+                    top.get("joint"),
+                    top.get("parameter"),
+                    top.get("relative_residual"),
+                    float(verdict.score[i]),
+                    ctx.program,
+                    ctx.motion,
+                    ctx.command,
+                    ctx.boot_idx,
+                    ctx.program_idx,
+                    tuple(r["detector"] for r in why),
+                )
+            )
     return anomalies, anomalous_pmis
 
 
@@ -186,9 +241,23 @@ def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], 
         top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
-        rows.append(AnomalyRow(main, a["start_ms"], a["pmi_idx"], a["joint"] if a["joint"] is not None else top.get("joint"),
-                               a["parameter"] or top.get("parameter"), a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
-                               a["score"], program, motion, command, a["boot_idx"], a["program_idx"], tuple(r["detector"] for r in why or ())))
+        rows.append(
+            AnomalyRow(
+                main,
+                a["start_ms"],
+                a["pmi_idx"],
+                a["joint"] if a["joint"] is not None else top.get("joint"),
+                a["parameter"] or top.get("parameter"),
+                a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
+                a["score"],
+                program,
+                motion,
+                command,
+                a["boot_idx"],
+                a["program_idx"],
+                tuple(r["detector"] for r in why or ()),
+            )
+        )
     return rows, view.flagged.get(main, 0)
 
 
@@ -227,7 +296,20 @@ def _build_settled_pm_rows(engine: Any) -> list[PMRow]:
         for r in rows:
             c = column[(r["joint"], r["parameter"])]
             sigma[c], candidate[c] = r["sigma"], r["candidate"]
-        out.append(PMRow(g, row["pm_id"], program, version, row["program_idx"], motion, command, rows[0]["n_pmis"], tuple(sigma), tuple(candidate)))
+        out.append(
+            PMRow(
+                g,
+                row["pm_id"],
+                program,
+                version,
+                row["program_idx"],
+                motion,
+                command,
+                rows[0]["n_pmis"],
+                tuple(sigma),
+                tuple(candidate),
+            )
+        )
     return out
 
 
@@ -252,8 +334,18 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
     views = tuple(device_view(ingest.pipelines[name], ingest) for name in sorted(ingest.pipelines))
     rate = meter.update(sum(p.samples_read for p in ingest.pipelines.values()))
     every: list[Detector | StreamDetector] = [*ingest.detectors.pm, *ingest.detectors.stream] if ingest.detectors else []
-    return Snapshot(views, relative_threshold(every), tuple(d.name for d in every), tuple(headline(every)), tuple(of_role(every, "baseline")),
-                    {d.name: d.short_name() for d in every}, rate, sum(v.backlog_bytes for v in views), sum(p.read_bytes for p in ingest.pipelines.values()), paused)
+    return Snapshot(
+        views,
+        relative_threshold(every),
+        tuple(d.name for d in every),
+        tuple(headline(every)),
+        tuple(of_role(every, "baseline")),
+        {d.name: d.short_name() for d in every},
+        rate,
+        sum(v.backlog_bytes for v in views),
+        sum(p.read_bytes for p in ingest.pipelines.values()),
+        paused,
+    )
 
 
 @dataclass(frozen=True)

@@ -20,84 +20,235 @@ PARAMETER = pa.dictionary(pa.int16(), pa.string())
 SCHEMA_VERSION = 2
 
 SCHEMAS: dict[str, pa.Schema] = {
-    "boots": pa.schema([
-        ("device", DEVICE), ("boot_idx", pa.int32()), ("start_time", TS), ("end_time", TS),
-        ("truncated", pa.bool_()), ("implicit", pa.bool_()), ("file", pa.string()), ("offset", pa.int64()),
-    ]),
-    "programs": pa.schema([
-        ("device", DEVICE), ("program_id", pa.int32()), ("name", pa.string()), ("version", pa.string()),
-        ("first_program_idx", pa.int32()), ("first_seen", TS),
-    ]),
-    "program_runs": pa.schema([
-        ("device", DEVICE), ("program_idx", pa.int32()), ("program_id", pa.int32()), ("boot_idx", pa.int32()),
-        ("start_time", TS), ("end_time", TS), ("truncated", pa.bool_()), ("run_tag", pa.string()),
-        ("pm_idx_count", pa.int32()), ("file", pa.string()), ("offset", pa.int64()),
-    ]),
-    "motions": pa.schema([
-        ("device", DEVICE), ("motion_id", pa.int32()), ("pm_id", pa.int32()), ("program_id", pa.int32()),
-        ("name", pa.string()), ("command", pa.string()), ("first_seen", TS),
-    ]),
-    "pm_idx": pa.schema([
-        ("device", DEVICE), ("pm_idx", pa.int32()), ("program_idx", pa.int32()), ("motion_id", pa.int32()),
-        ("pm_id", pa.int32()), ("program_id", pa.int32()), ("boot_idx", pa.int32()), ("first_pmi_idx", pa.int32()),
-    ]),
-    "pmis": pa.schema([
-        ("device", DEVICE), ("pmi_idx", pa.int32()), ("motion_idx", pa.int32()), ("pm_idx", pa.int32()),
-        ("pm_id", pa.int32()), ("motion_id", pa.int32()), ("program_id", pa.int32()), ("program_idx", pa.int32()),
-        ("boot_idx", pa.int32()), ("iteration", pa.int32()), ("start_time", TS), ("end_time", TS),
-        ("duration_ms", pa.int64()), ("truncated", pa.bool_()), ("n_warn", pa.int32()), ("n_error", pa.int32()),
-        ("n_samples", pa.int64()), ("file", pa.string()), ("offset", pa.int64()), ("start_pos", pa.string()),
-        ("target_pos", pa.string()),
-    ]),
-    "features": pa.schema([
-        ("device", DEVICE), ("pmi_idx", pa.int32()), ("joint", pa.int8()), ("parameter", PARAMETER),
-        ("count", pa.int64()), ("sum", pa.float64()), ("sumsq", pa.float64()), ("min", pa.float64()),
-        ("max", pa.float64()), ("mean", pa.float64()), ("rough", pa.float64()), ("profile", pa.list_(pa.float32())),
-    ]),
-    "events": pa.schema([
-        ("device", DEVICE), ("event_idx", pa.int64()), ("time", TS), ("level", pa.int8()), ("level_name", pa.string()),
-        ("identifier", pa.string()), ("message", pa.string()), ("boot_idx", pa.int32()), ("program_idx", pa.int32()),
-        ("pmi_idx", pa.int32()), ("file", pa.string()), ("offset", pa.int64()),
-    ]),
-    "problems": pa.schema([
-        ("device", DEVICE), ("kind", pa.string()), ("file", pa.string()), ("offset", pa.int64()), ("message", pa.string()),
-    ]),
-    "anomalies": pa.schema([
-        ("device", DEVICE), ("detector", pa.string()), ("pmi_idx", pa.int32()), ("pm_idx", pa.int32()), ("pm_id", pa.int32()),
-        ("motion_id", pa.int32()), ("program_id", pa.int32()), ("program_idx", pa.int32()), ("boot_idx", pa.int32()),
-        ("joint", pa.int8()), ("parameter", pa.string()), ("score", pa.float64()), ("e_pmi", pa.float64()), ("e_rep", pa.float64()),
-        ("rep_pmi_idx", pa.int32()), ("residual", pa.float64()), ("relative_residual", pa.float64()),
-        ("start_time", TS), ("end_time", TS),
-    ]),
-    "intervals": pa.schema([
-        ("device", DEVICE), ("detector", pa.string()), ("joint", pa.int8()), ("parameter", pa.string()),
-        ("start_time", TS), ("end_time", TS), ("score", pa.float64()),
-    ]),
-    "pm_variance": pa.schema([
-        ("device", DEVICE), ("pm_idx", pa.int32()), ("pm_id", pa.int32()), ("program_idx", pa.int32()), ("joint", pa.int8()),
-        ("parameter", pa.string()), ("sigma", pa.float64()), ("candidate", pa.bool_()), ("n_pmis", pa.int32()),
-    ]),
+    "boots": pa.schema(
+        [
+            ("device", DEVICE),
+            ("boot_idx", pa.int32()),
+            ("start_time", TS),
+            ("end_time", TS),
+            ("truncated", pa.bool_()),
+            ("implicit", pa.bool_()),
+            ("file", pa.string()),
+            ("offset", pa.int64()),
+        ]
+    ),
+    "programs": pa.schema(
+        [
+            ("device", DEVICE),
+            ("program_id", pa.int32()),
+            ("name", pa.string()),
+            ("version", pa.string()),
+            ("first_program_idx", pa.int32()),
+            ("first_seen", TS),
+        ]
+    ),
+    "program_runs": pa.schema(
+        [
+            ("device", DEVICE),
+            ("program_idx", pa.int32()),
+            ("program_id", pa.int32()),
+            ("boot_idx", pa.int32()),
+            ("start_time", TS),
+            ("end_time", TS),
+            ("truncated", pa.bool_()),
+            ("run_tag", pa.string()),
+            ("pm_idx_count", pa.int32()),
+            ("file", pa.string()),
+            ("offset", pa.int64()),
+        ]
+    ),
+    "motions": pa.schema(
+        [
+            ("device", DEVICE),
+            ("motion_id", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("program_id", pa.int32()),
+            ("name", pa.string()),
+            ("command", pa.string()),
+            ("first_seen", TS),
+        ]
+    ),
+    "pm_idx": pa.schema(
+        [
+            ("device", DEVICE),
+            ("pm_idx", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("motion_id", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("program_id", pa.int32()),
+            ("boot_idx", pa.int32()),
+            ("first_pmi_idx", pa.int32()),
+        ]
+    ),
+    "pmis": pa.schema(
+        [
+            ("device", DEVICE),
+            ("pmi_idx", pa.int32()),
+            ("motion_idx", pa.int32()),
+            ("pm_idx", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("motion_id", pa.int32()),
+            ("program_id", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("boot_idx", pa.int32()),
+            ("iteration", pa.int32()),
+            ("start_time", TS),
+            ("end_time", TS),
+            ("duration_ms", pa.int64()),
+            ("truncated", pa.bool_()),
+            ("n_warn", pa.int32()),
+            ("n_error", pa.int32()),
+            ("n_samples", pa.int64()),
+            ("file", pa.string()),
+            ("offset", pa.int64()),
+            ("start_pos", pa.string()),
+            ("target_pos", pa.string()),
+        ]
+    ),
+    "features": pa.schema(
+        [
+            ("device", DEVICE),
+            ("pmi_idx", pa.int32()),
+            ("joint", pa.int8()),
+            ("parameter", PARAMETER),
+            ("count", pa.int64()),
+            ("sum", pa.float64()),
+            ("sumsq", pa.float64()),
+            ("min", pa.float64()),
+            ("max", pa.float64()),
+            ("mean", pa.float64()),
+            ("rough", pa.float64()),
+            ("profile", pa.list_(pa.float32())),
+        ]
+    ),
+    "events": pa.schema(
+        [
+            ("device", DEVICE),
+            ("event_idx", pa.int64()),
+            ("time", TS),
+            ("level", pa.int8()),
+            ("level_name", pa.string()),
+            ("identifier", pa.string()),
+            ("message", pa.string()),
+            ("boot_idx", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("pmi_idx", pa.int32()),
+            ("file", pa.string()),
+            ("offset", pa.int64()),
+        ]
+    ),
+    "problems": pa.schema(
+        [
+            ("device", DEVICE),
+            ("kind", pa.string()),
+            ("file", pa.string()),
+            ("offset", pa.int64()),
+            ("message", pa.string()),
+        ]
+    ),
+    "anomalies": pa.schema(
+        [
+            ("device", DEVICE),
+            ("detector", pa.string()),
+            ("pmi_idx", pa.int32()),
+            ("pm_idx", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("motion_id", pa.int32()),
+            ("program_id", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("boot_idx", pa.int32()),
+            ("joint", pa.int8()),
+            ("parameter", pa.string()),
+            ("score", pa.float64()),
+            ("e_pmi", pa.float64()),
+            ("e_rep", pa.float64()),
+            ("rep_pmi_idx", pa.int32()),
+            ("residual", pa.float64()),
+            ("relative_residual", pa.float64()),
+            ("start_time", TS),
+            ("end_time", TS),
+        ]
+    ),
+    "intervals": pa.schema(
+        [
+            ("device", DEVICE),
+            ("detector", pa.string()),
+            ("joint", pa.int8()),
+            ("parameter", pa.string()),
+            ("start_time", TS),
+            ("end_time", TS),
+            ("score", pa.float64()),
+        ]
+    ),
+    "pm_variance": pa.schema(
+        [
+            ("device", DEVICE),
+            ("pm_idx", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("joint", pa.int8()),
+            ("parameter", pa.string()),
+            ("sigma", pa.float64()),
+            ("candidate", pa.bool_()),
+            ("n_pmis", pa.int32()),
+        ]
+    ),
     # what settled PM_idx leave (docs/store.md): a detector's population measure ("measure:NAME",
     # ``values`` reshaped to rows of ``width``) and the run's E_PMI level per channel ("level")
-    "settled": pa.schema([
-        ("device", DEVICE), ("kind", pa.string()), ("pm_idx", pa.int32()), ("pm_id", pa.int32()), ("program_idx", pa.int32()),
-        ("time_ms", pa.int64()), ("width", pa.int32()), ("values", pa.list_(pa.float64())),
-    ]),
-    "faults": pa.schema([
-        ("device", DEVICE), ("fault_id", pa.int64()), ("time", TS), ("level", pa.int8()), ("identifier", pa.string()),
-        ("message", pa.string()), ("pmi_idx", pa.int32()), ("window_start", TS), ("window_end", TS),
-    ]),
-    "fault_records": pa.schema([
-        ("device", DEVICE), ("fault_id", pa.int64()), ("time", TS), ("level", pa.int8()), ("identifier", pa.string()),
-        ("message", pa.string()),
-    ]),
-    "fault_samples": pa.schema([
-        ("device", DEVICE), ("fault_id", pa.int64()), ("time", TS), ("joint", pa.int8()), ("parameter", PARAMETER),
-        ("value", pa.float64()),
-    ]),
-    "raw": pa.schema([
-        ("device", DEVICE), ("time", TS), ("joint", pa.int8()), ("parameter", PARAMETER), ("value", pa.float64()),
-    ]),
+    "settled": pa.schema(
+        [
+            ("device", DEVICE),
+            ("kind", pa.string()),
+            ("pm_idx", pa.int32()),
+            ("pm_id", pa.int32()),
+            ("program_idx", pa.int32()),
+            ("time_ms", pa.int64()),
+            ("width", pa.int32()),
+            ("values", pa.list_(pa.float64())),
+        ]
+    ),
+    "faults": pa.schema(
+        [
+            ("device", DEVICE),
+            ("fault_id", pa.int64()),
+            ("time", TS),
+            ("level", pa.int8()),
+            ("identifier", pa.string()),
+            ("message", pa.string()),
+            ("pmi_idx", pa.int32()),
+            ("window_start", TS),
+            ("window_end", TS),
+        ]
+    ),
+    "fault_records": pa.schema(
+        [
+            ("device", DEVICE),
+            ("fault_id", pa.int64()),
+            ("time", TS),
+            ("level", pa.int8()),
+            ("identifier", pa.string()),
+            ("message", pa.string()),
+        ]
+    ),
+    "fault_samples": pa.schema(
+        [
+            ("device", DEVICE),
+            ("fault_id", pa.int64()),
+            ("time", TS),
+            ("joint", pa.int8()),
+            ("parameter", PARAMETER),
+            ("value", pa.float64()),
+        ]
+    ),
+    "raw": pa.schema(
+        [
+            ("device", DEVICE),
+            ("time", TS),
+            ("joint", pa.int8()),
+            ("parameter", PARAMETER),
+            ("value", pa.float64()),
+        ]
+    ),
 }
 
 # the final anomalies (with a combined verdict's reasons, JSON) and variance rows of settled PM_idx
@@ -106,14 +257,28 @@ SCHEMAS["settled_anomalies"] = SCHEMAS["anomalies"].append(pa.field("reasons", p
 SCHEMAS["settled_variance"] = SCHEMAS["pm_variance"].append(pa.field("json", pa.string()))
 
 # the verdicts of the PM_idx in memory at a commit, one row per array (pmwatch/pipeline/judged.py)
-SCHEMAS["judged"] = pa.schema([
-    ("device", DEVICE), ("pm_idx", pa.int32()), ("detector", pa.string()), ("array", pa.string()), ("dtype", pa.string()),
-    ("shape", pa.list_(pa.int32())), ("values", pa.large_binary()), ("cut", pa.float64()),
-])
+SCHEMAS["judged"] = pa.schema(
+    [
+        ("device", DEVICE),
+        ("pm_idx", pa.int32()),
+        ("detector", pa.string()),
+        ("array", pa.string()),
+        ("dtype", pa.string()),
+        ("shape", pa.list_(pa.int32())),
+        ("values", pa.large_binary()),
+        ("cut", pa.float64()),
+    ]
+)
 
 # Columns that hold times in milliseconds in the indexer's rows (renamed on the way in).
-_TIME_COLUMNS = {"start_ms": "start_time", "end_ms": "end_time", "first_seen_ms": "first_seen", "t_ms": "time",
-                 "window_start": "window_start", "window_end": "window_end"}
+_TIME_COLUMNS = {
+    "start_ms": "start_time",
+    "end_ms": "end_time",
+    "first_seen_ms": "first_seen",
+    "t_ms": "time",
+    "window_start": "window_start",
+    "window_end": "window_end",
+}
 
 
 def rows_to_table(name: str, device: str, rows: list[dict]) -> pa.Table:
@@ -179,8 +344,14 @@ class RowLog:
     BATCH = 4096
     MAX_PARTS = 64  # then the parts are copied into one table (a table of many tiny chunks is slow to use)
 
-    def __init__(self, name: str, device: str, table: pa.Table | None = None, first: Callable[[], pa.Table] | None = None,
-                 first_rows: int | None = None) -> None:
+    def __init__(
+        self,
+        name: str,
+        device: str,
+        table: pa.Table | None = None,
+        first: Callable[[], pa.Table] | None = None,
+        first_rows: int | None = None,
+    ) -> None:
         """``table``: rows in memory; ``first``, which gives the rows before them (only the store
         holds those) when they are first needed, the first ``first_rows`` of what it reads if
         given (else all)."""

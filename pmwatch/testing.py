@@ -35,9 +35,15 @@ SHAPES = ("regular", "no channels", "no samples", "a channel all NaN")
 CHANNELS = [(1, "angle"), (2, "current"), (0, "z")]
 
 
-def make_group(means: Sequence[Sequence[float]] | np.ndarray, std: Sequence[Sequence[float]] | np.ndarray | None = None,
-               duration_ms: Sequence[int] | None = None, n_warn: Sequence[int] | None = None, truncated: Sequence[bool] | None = None,
-               channels: list[tuple[int, str]] | None = None, count: Sequence[Sequence[float]] | np.ndarray | None = None) -> PMGroup:
+def make_group(
+    means: Sequence[Sequence[float]] | np.ndarray,
+    std: Sequence[Sequence[float]] | np.ndarray | None = None,
+    duration_ms: Sequence[int] | None = None,
+    n_warn: Sequence[int] | None = None,
+    truncated: Sequence[bool] | None = None,
+    channels: list[tuple[int, str]] | None = None,
+    count: Sequence[Sequence[float]] | np.ndarray | None = None,
+) -> PMGroup:
     """A PM group of hand-made executions, in PMI_idx order: ``means`` (n × C, E_PMI per channel;
     NaN where a channel had no sample), and optionally their spreads (default 10 % of the mean's
     magnitude), durations (1000 ms), WARN counts, truncation and sample counts (40 where a mean is
@@ -53,10 +59,23 @@ def make_group(means: Sequence[Sequence[float]] | np.ndarray, std: Sequence[Sequ
     d = np.asarray(duration_ms if duration_ms is not None else [1000] * n, dtype=np.int64)
     start = np.arange(n, dtype=np.int64) * (int(d.max(initial=0)) + 1000)
     ctx = Context("1", 1, 1, 1, 1, 1, 1, "Program", "1.0", "Motion1", "movePose(1)")
-    return PMGroup(ctx, list(channels), np.arange(1, n + 1), np.arange(1, n + 1), start, start + d, d,
-                   np.asarray(n_warn if n_warn is not None else [0] * n, dtype=np.int64), np.zeros(n, np.int64),
-                   np.asarray(truncated if truncated is not None else [False] * n, dtype=bool), mean, spread, samples,
-                   mean - spread, mean + spread)
+    return PMGroup(
+        ctx,
+        list(channels),
+        np.arange(1, n + 1),
+        np.arange(1, n + 1),
+        start,
+        start + d,
+        d,
+        np.asarray(n_warn if n_warn is not None else [0] * n, dtype=np.int64),
+        np.zeros(n, np.int64),
+        np.asarray(truncated if truncated is not None else [False] * n, dtype=bool),
+        mean,
+        spread,
+        samples,
+        mean - spread,
+        mean + spread,
+    )
 
 
 def _random_group(rng: np.random.Generator, n: int, shape: str) -> PMGroup:
@@ -88,7 +107,9 @@ def check_detector(cls: DetectorClass, others: Sequence[DetectorClass] = (), par
     The verdicts and intervals are checked for each of ``params`` (parameters other than the
     defaults). Detectors ``cls`` requires are taken from ``others`` and pmwatch's own."""
     _check_parameters(cls)
-    classes = {c.name: c for c in [*detector_classes(plugin_manager(autoload=False)).values(), *others] if issubclass(c, Detector)}
+    classes = {
+        c.name: c for c in [*detector_classes(plugin_manager(autoload=False)).values(), *others] if issubclass(c, Detector)
+    }
     for changes in params:
         if issubclass(cls, StreamDetector):
             _check_stream(cls.name, partial(cls, **changes))
@@ -97,14 +118,18 @@ def check_detector(cls: DetectorClass, others: Sequence[DetectorClass] = (), par
 
 
 def _check_parameters(cls: DetectorClass) -> None:
-    assert isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector)), f"{cls!r} is not a Detector or StreamDetector class"
+    assert isinstance(cls, type) and issubclass(cls, (Detector, StreamDetector)), (
+        f"{cls!r} is not a Detector or StreamDetector class"
+    )
     assert cls.name and cls.name.isidentifier(), f"{cls.__name__}.name must be an identifier, got {cls.name!r}"
     assert cls.description or cls.__doc__, f"{cls.name}: give the class a description or a docstring"
     assert cls.role in ROLES, f"{cls.name}: role must be one of {', '.join(ROLES)}, got {cls.role!r}"
     d = cls()
     missing = [key for key in cls.param_names() if not hasattr(d, key)]
     assert not missing, f"{cls.name}: parameter {missing[0]} is not kept under its name (an attribute of that name)"
-    assert d.params() == {k: getattr(d, k) for k in cls.defaults()}, f"{cls.name}: params() must give the constructor's parameters"
+    assert d.params() == {k: getattr(d, k) for k in cls.defaults()}, (
+        f"{cls.name}: params() must give the constructor's parameters"
+    )
     assert d.clone() == d and d.clone() is not d, f"{cls.name}: clone() must give an equal, new detector"
     assert repr(d).startswith(cls.__name__ + "("), f"{cls.name}: repr() must show the class and its parameters"
     json.dumps({k: v for k, v in cls.defaults().items() if v is not None}, default=list)  # the configuration holds them
@@ -156,14 +181,20 @@ def _check_pm(name: str, made: Callable[[], Detector], classes: Mapping[str, Cal
             for v, w, g, (mean, std, duration) in zip(first, again, groups, before):
                 assert isinstance(v, Verdicts), f"{case}: judge() must return Verdicts, got {type(v).__name__}"
                 assert v.score.shape in ((n,), (n, c)), f"{case}: score shape {v.score.shape}, expected ({n},) or ({n}, {c})"
-                assert v.anomalous.shape == v.score.shape and v.anomalous.dtype == bool, f"{case}: anomalous must be booleans shaped as the score"
+                assert v.anomalous.shape == v.score.shape and v.anomalous.dtype == bool, (
+                    f"{case}: anomalous must be booleans shaped as the score"
+                )
                 assert population or not np.isinf(v.score).any(), f"{case}: an infinite score"
                 assert all(np.shape(a)[:1] == (n,) for a in v.details.values()), f"{case}: every detail needs a row per execution"
                 assert v.pmi_score().shape == (n,) and v.pmi_anomalous().shape == (n,)
                 if shape in ("no channels", "no samples"):
                     assert not v.pmi_anomalous().any(), f"{case}: anomalous with nothing measured"
-                assert np.array_equal(v.score, w.score, equal_nan=True) and np.array_equal(v.anomalous, w.anomalous), f"{case}: not the same verdicts twice"
-                untouched = all(np.array_equal(a, b, equal_nan=True) for a, b in ((g.mean, mean), (g.std, std), (g.duration_ms, duration)))
+                assert np.array_equal(v.score, w.score, equal_nan=True) and np.array_equal(v.anomalous, w.anomalous), (
+                    f"{case}: not the same verdicts twice"
+                )
+                untouched = all(
+                    np.array_equal(a, b, equal_nan=True) for a, b in ((g.mean, mean), (g.std, std), (g.duration_ms, duration))
+                )
                 assert untouched, f"{case}: judge() changed its input"
 
 

@@ -30,9 +30,9 @@ def sane_ms(ms: int) -> bool:
 def latest_tick(tick_ms: int) -> int:
     """The largest tick of ``tick_ms`` milliseconds that is a time pmwatch accepts."""
     return (LATEST_MS - 1) // tick_ms
-_DATETIME = re.compile(
-    r"\s*(\d{4})-(\d{2})-(\d{2})[ T](\d{2}):(\d{2}):(\d{2})(?:[.,](\d{1,9}))?\s*\Z"
-)
+
+
+_DATETIME = re.compile(r"\s*(\d{4})-(\d{2})-(\d{2})[ T](\d{2}):(\d{2}):(\d{2})(?:[.,](\d{1,9}))?\s*\Z")
 _TICK_UNITS = {"1ms": 1, "10ms": 10, "100ms": 100, "1s": 1000}
 
 

@@ -47,12 +47,24 @@ def pytest_collection_modifyitems(config, items):
 
 def pytest_addoption(parser):
     group = parser.getgroup("pmwatch installed", "the suite of an installed pmwatch (tests/installed/, run by .ci/run)")
-    group.addoption("--installed", metavar="PMWATCH", type=Path,
-                    help="the console script of a pmwatch installed in a virtual environment of its own: run tests/installed/test_installed.py against it")
-    group.addoption("--installed-c", choices=("built", "absent"), default="built",
-                    help="whether that install must have the C modules (built) or the numpy fallback only (absent)")
-    group.addoption("--readme-clone", metavar="DIR", type=Path,
-                    help="a fresh clone: run the README's first command there, verbatim, in a real terminal (tests/installed/test_readme.py)")
+    group.addoption(
+        "--installed",
+        metavar="PMWATCH",
+        type=Path,
+        help="the console script of a pmwatch installed in a virtual environment of its own: run tests/installed/test_installed.py against it",
+    )
+    group.addoption(
+        "--installed-c",
+        choices=("built", "absent"),
+        default="built",
+        help="whether that install must have the C modules (built) or the numpy fallback only (absent)",
+    )
+    group.addoption(
+        "--readme-clone",
+        metavar="DIR",
+        type=Path,
+        help="a fresh clone: run the README's first command there, verbatim, in a real terminal (tests/installed/test_readme.py)",
+    )
 
 
 INSTALLED_SUITE = {"test_installed.py": "--installed", "test_readme.py": "--readme-clone"}

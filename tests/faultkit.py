@@ -18,11 +18,20 @@ from pmwatch.tables import SCHEMAS
 
 #: Tables and the columns that order their rows; together they are everything pmwatch learned.
 KEYS = {
-    "boots": ["boot_idx"], "programs": ["program_id"], "program_runs": ["program_idx"], "motions": ["motion_id"],
-    "pm_idx": ["pm_idx"], "pmis": ["pmi_idx"], "features": ["pmi_idx", "joint", "parameter"], "events": ["event_idx"],
-    "raw": ["time", "joint", "parameter", "value"], "anomalies": ["detector", "pmi_idx", "joint", "parameter"],
-    "pm_variance": ["pm_idx", "joint", "parameter"], "intervals": ["detector", "start_time", "joint", "parameter"],
-    "faults": ["fault_id"], "fault_records": ["fault_id", "time", "message"],
+    "boots": ["boot_idx"],
+    "programs": ["program_id"],
+    "program_runs": ["program_idx"],
+    "motions": ["motion_id"],
+    "pm_idx": ["pm_idx"],
+    "pmis": ["pmi_idx"],
+    "features": ["pmi_idx", "joint", "parameter"],
+    "events": ["event_idx"],
+    "raw": ["time", "joint", "parameter", "value"],
+    "anomalies": ["detector", "pmi_idx", "joint", "parameter"],
+    "pm_variance": ["pm_idx", "joint", "parameter"],
+    "intervals": ["detector", "start_time", "joint", "parameter"],
+    "faults": ["fault_id"],
+    "fault_records": ["fault_id", "time", "message"],
     "fault_samples": ["fault_id", "time", "joint", "parameter"],
 }
 
@@ -40,7 +49,9 @@ def store_content(store: Path, device: str = "1", without: tuple[str, ...] = ())
     for name, keys in KEYS.items():
         t = ds.read(name, SCHEMAS[name])
         t = t.drop_columns([c for c in without if c in t.column_names])
-        t = t.cast(pa.schema([pa.field(f.name, f.type.value_type if pa.types.is_dictionary(f.type) else f.type) for f in t.schema]))
+        t = t.cast(
+            pa.schema([pa.field(f.name, f.type.value_type if pa.types.is_dictionary(f.type) else f.type) for f in t.schema])
+        )
         rest = [f.name for f in t.schema if f.name not in keys and not pa.types.is_list(f.type)]
         t = t.sort_by([(k, "ascending") for k in keys + rest]).combine_chunks()
         sink = pa.BufferOutputStream()
@@ -66,9 +77,12 @@ def child_env() -> dict[str, str]:
     return {**os.environ, "XDG_CONFIG_HOME": "/nonexistent", "PYTHONDONTWRITEBYTECODE": "1"}
 
 
-def run_pmwatch(logdir: Path, store: Path, *args: str, config: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
-    return subprocess.run(pmwatch_command(logdir, store, *args, config=config), capture_output=True, text=True,
-                          env=child_env(), timeout=timeout)
+def run_pmwatch(
+    logdir: Path, store: Path, *args: str, config: Path | None = None, timeout: float = 120
+) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        pmwatch_command(logdir, store, *args, config=config), capture_output=True, text=True, env=child_env(), timeout=timeout
+    )
 
 
 def anomaly_keys(doc: dict[str, Any]) -> list[tuple]:

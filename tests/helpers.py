@@ -25,13 +25,17 @@ def op_record(t_ms: int, identifier: str, message: str, level: str = "INFO", tag
     if tag_case == "lower":
         tags = [t.lower() for t in tags]
     d, dt, lv, idf, msg = tags
-    return (f"  <{d}>\n    <{dt}>{format_datetime_ms(t_ms)}</{dt}>\n    <{lv}>{level}</{lv}>\n"
-            f"    <{idf}>{identifier}</{idf}>\n    <{msg}>{message}</{msg}>\n  </{d}>\n")
+    return (
+        f"  <{d}>\n    <{dt}>{format_datetime_ms(t_ms)}</{dt}>\n    <{lv}>{level}</{lv}>\n"
+        f"    <{idf}>{identifier}</{idf}>\n    <{msg}>{message}</{msg}>\n  </{d}>\n"
+    )
 
 
 def op_log(records: list[str], device: str = "1", closed: bool = True) -> str:
     body = "".join(records)
-    return f'<?xml version="1.0" encoding="UTF-8"?>\n<OperationData device="{device}">\n{body}' + ("</OperationData>\n" if closed else "")
+    return f'<?xml version="1.0" encoding="UTF-8"?>\n<OperationData device="{device}">\n{body}' + (
+        "</OperationData>\n" if closed else ""
+    )
 
 
 def frames(ticks: list[int], values: dict[tuple[int, str], list[float]], device: str = "1", closed: bool = True) -> str:
@@ -70,7 +74,11 @@ def fig8_records(style: str, t0: int = T0) -> list[str]:
             for m in range(1, motions + 1):
                 if style == "A":
                     rec("#MOTION", f"Motion{m}:START")
-                    rec("#MOTION", f"Motion{m}:INFO, motion=movePose({m}0,0,0,-30,50,0), startPos=(0,0,0,0,0,0), targetPos=({m}0,0,0,-30,50,0)", dt=1)
+                    rec(
+                        "#MOTION",
+                        f"Motion{m}:INFO, motion=movePose({m}0,0,0,-30,50,0), startPos=(0,0,0,0,0,0), targetPos=({m}0,0,0,-30,50,0)",
+                        dt=1,
+                    )
                     rec("#MOTION", f"Motion{m}:END", dt=400)
                 else:
                     rec("#MOTION", f"START: move_pose(0.{m},0,0.1,0,0,0)")
@@ -125,10 +133,11 @@ def follow_a_live_writer(logs: Path, store: Path, options: SimOptions, **live: A
         with open(logs / name, "ab") as fh:  # the controller stops: its documents are complete
             fh.write(root)
     deadline = time.monotonic() + 30
-    while time.monotonic() < deadline and not (ingest.backlog_bytes() == 0 and all(p.sensing_ended() for p in ingest.pipelines.values())):
+    while time.monotonic() < deadline and not (
+        ingest.backlog_bytes() == 0 and all(p.sensing_ended() for p in ingest.pipelines.values())
+    ):
         time.sleep(0.05)
     time.sleep(0.5)  # the last commit
     stop.set()
     follower.join()
     return ingest
-

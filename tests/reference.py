@@ -45,7 +45,9 @@ def operation_records(paths: list[Path]) -> list[Op]:
     out = []
     for path in paths:
         for rec in open_xml(path):
-            out.append(Op(_ms(_text(rec, "DateTime")), _text(rec, "Level"), _text(rec, "Identifier").upper(), _text(rec, "Message")))
+            out.append(
+                Op(_ms(_text(rec, "DateTime")), _text(rec, "Level"), _text(rec, "Identifier").upper(), _text(rec, "Message"))
+            )
     return out
 
 

@@ -22,13 +22,16 @@ class Terminal:
     """``command`` run by bash in a detached tmux session on a tmux server of its own (so that it
     gets this process's environment and ``env``, not an older server's), ``width`` × ``height``."""
 
-    def __init__(self, command: str, cwd: Path, status_file: Path, env: Mapping[str, str] | None = None,
-                 width: int = 120, height: int = 36) -> None:
+    def __init__(
+        self, command: str, cwd: Path, status_file: Path, env: Mapping[str, str] | None = None, width: int = 120, height: int = 36
+    ) -> None:
         self.socket = f"pmwatch-test-{time.time_ns()}"
         self.status_file = status_file
         # the terminal's own size, not one inherited from the test runner's environment
         assignments = " ".join(shlex.quote(f"{k}={v}") for k, v in (env or {}).items())
-        script = f"env -u COLUMNS -u LINES {assignments} bash -c {shlex.quote(command)}; echo $? > {shlex.quote(str(status_file))}"
+        script = (
+            f"env -u COLUMNS -u LINES {assignments} bash -c {shlex.quote(command)}; echo $? > {shlex.quote(str(status_file))}"
+        )
         self._tmux("-f", "/dev/null", "new-session", "-d", "-s", "t", "-x", str(width), "-y", str(height), "-c", str(cwd), script)
         self._tmux("set-option", "-t", "t", "remain-on-exit", "on")
 
@@ -78,8 +81,11 @@ def walk_the_ui(term: Terminal, start_timeout: float = 90.0) -> None:
     """The live UI on a log with anomalies, as a user first meets it: the main screen with PM_idx
     variances and anomaly rows, ``?`` help, Enter on an anomaly opens its traceback, ``q`` quits
     with status 0."""
-    term.wait_for(lambda s: "PM_idx variances" in s and "anomalies" in s and ANOMALY_ROW.search(s) is not None,
-                  start_timeout, "the main screen with anomaly rows")
+    term.wait_for(
+        lambda s: "PM_idx variances" in s and "anomalies" in s and ANOMALY_ROW.search(s) is not None,
+        start_timeout,
+        "the main screen with anomaly rows",
+    )
     term.keys("?")
     term.wait_for(lambda s: "pmwatch keys" in s and "first / last row" in s, what="the help screen")
     term.keys("Escape")

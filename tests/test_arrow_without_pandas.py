@@ -36,9 +36,15 @@ def test_pandas_is_imported_for_a_plugin_but_not_for_pmwatch(tmp_path):
 def test_the_console_script_does_not_import_pandas(tmp_path):
     logs = tmp_path / "logs"
     logs.mkdir()
-    script = ("import sys, atexit; atexit.register(lambda: print('pandas' in sys.modules)); "
-              "from pmwatch.cli import main; main(sys.argv[1:])")
+    script = (
+        "import sys, atexit; atexit.register(lambda: print('pandas' in sys.modules)); "
+        "from pmwatch.cli import main; main(sys.argv[1:])"
+    )
     sample = __import__("pathlib").Path(__file__).parents[1] / "sample_logs"
-    result = subprocess.run([sys.executable, "-c", script, str(sample), "--once", "--store", str(tmp_path / "store")],
-                            capture_output=True, text=True, timeout=120)
+    result = subprocess.run(
+        [sys.executable, "-c", script, str(sample), "--once", "--store", str(tmp_path / "store")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert result.stdout.strip().splitlines()[-1] == "False", result.stdout + result.stderr

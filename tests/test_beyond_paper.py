@@ -32,20 +32,51 @@ def make_group(n: int = 6, durations=None, warn=None, history: History | None = 
     rng = np.random.default_rng(seed)
     c = len(CHANNELS)
     ramp = np.linspace(0, 1, BINS)  # e.g. a joint moving from one angle to the next
-    profile = np.stack([np.stack([1.0 + 0.5 * ramp + rng.normal(0, 0.002, BINS), 0.3 * ramp + rng.normal(0, 0.002, BINS)]) for _ in range(n)])
+    profile = np.stack(
+        [np.stack([1.0 + 0.5 * ramp + rng.normal(0, 0.002, BINS), 0.3 * ramp + rng.normal(0, 0.002, BINS)]) for _ in range(n)]
+    )
     mean = np.nanmean(profile, axis=2)
     rough = np.full((n, c), 0.01) + rng.normal(0, 0.0005, (n, c))
     d = np.array(durations if durations is not None else [1000] * n)
     z = np.zeros(n, np.int64)
     ctx = Context("1", 1, 1, 1, 1, 2, 1, "P", "1.0", "Motion1", "movePose(1)")
-    return PMGroup(ctx, CHANNELS, np.arange(1, n + 1), np.arange(1, n + 1), z, d, d, np.array(warn or [0] * n), z, np.zeros(n, bool),
-                   mean, mean * 0.01, np.full((n, c), 100.0), mean - 1, mean + 1, rough, profile, history=history)
+    return PMGroup(
+        ctx,
+        CHANNELS,
+        np.arange(1, n + 1),
+        np.arange(1, n + 1),
+        z,
+        d,
+        d,
+        np.array(warn or [0] * n),
+        z,
+        np.zeros(n, bool),
+        mean,
+        mean * 0.01,
+        np.full((n, c), 100.0),
+        mean - 1,
+        mean + 1,
+        rough,
+        profile,
+        history=history,
+    )
 
 
 def history_of(group: PMGroup, scale: float = 1.0) -> History:
     spread = np.nanmedian(np.log(group.std), axis=0)
-    return History(20, 3, np.nanmedian(group.mean, axis=0) * scale, np.full(2, 0.001), spread, np.full(2, 0.01), np.nanmedian(group.rough, axis=0),
-                   np.nanmedian(group.profile, axis=0), np.full((2, BINS), 0.001), float(np.median(group.duration_ms)), 2.0)
+    return History(
+        20,
+        3,
+        np.nanmedian(group.mean, axis=0) * scale,
+        np.full(2, 0.001),
+        spread,
+        np.full(2, 0.01),
+        np.nanmedian(group.rough, axis=0),
+        np.nanmedian(group.profile, axis=0),
+        np.full((2, BINS), 0.001),
+        float(np.median(group.duration_ms)),
+        2.0,
+    )
 
 
 def test_duration_catches_rushed_and_stretched_but_not_the_sampling_resolution():
@@ -60,7 +91,9 @@ def test_duration_prefers_the_history_of_earlier_runs():
     crowded = make_group(durations=[1300, 1300, 1300, 1300, 1000, 1000], history=history_of(first_run))  # a run full of stops
     v = DurationResidual().judge(crowded, None)
     assert list(v.anomalous) == [True] * 4 + [False] * 2
-    assert DurationResidual().judge(make_group(durations=[1300, 1300, 1300, 1300, 1000, 1000]), None).anomalous[4:].all()  # without history the stops look normal
+    assert (
+        DurationResidual().judge(make_group(durations=[1300, 1300, 1300, 1300, 1000, 1000]), None).anomalous[4:].all()
+    )  # without history the stops look normal
 
 
 def test_history_judges_the_first_execution_of_a_run():
@@ -143,16 +176,49 @@ def _executions(seed: int = 3):
                     duration = 1400
                 if pmi % 13 == 0:
                     rough = rough * 5
-                row = {"pmi_idx": pmi, "pm_idx": (run - 1) * 2 + pm, "pm_id": pm, "motion_id": pm, "program_id": 1, "program_idx": run,
-                       "boot_idx": 1, "iteration": it, "start_ms": pmi * 2000, "end_ms": pmi * 2000 + duration, "duration_ms": duration,
-                       "n_warn": 0, "n_error": 0, "truncated": False}
-                out.append(Execution(row, np.array([0, 1], np.int32), np.array([100.0, 100.0]), mean, mean * 0.01, mean - 1, mean + 1, rough, profile))
+                row = {
+                    "pmi_idx": pmi,
+                    "pm_idx": (run - 1) * 2 + pm,
+                    "pm_id": pm,
+                    "motion_id": pm,
+                    "program_id": 1,
+                    "program_idx": run,
+                    "boot_idx": 1,
+                    "iteration": it,
+                    "start_ms": pmi * 2000,
+                    "end_ms": pmi * 2000 + duration,
+                    "duration_ms": duration,
+                    "n_warn": 0,
+                    "n_error": 0,
+                    "truncated": False,
+                }
+                out.append(
+                    Execution(
+                        row,
+                        np.array([0, 1], np.int32),
+                        np.array([100.0, 100.0]),
+                        mean,
+                        mean * 0.01,
+                        mean - 1,
+                        mean + 1,
+                        rough,
+                        profile,
+                    )
+                )
     return out
 
 
 def _engine():
-    detectors = [MedianResidual(), VarianceFilter(min_groups=2), PMMethod(), HistoryResidual(), DurationResidual(), ShapeResidual(),
-                 SpreadResidual(), Verdict()]
+    detectors = [
+        MedianResidual(),
+        VarianceFilter(min_groups=2),
+        PMMethod(),
+        HistoryResidual(),
+        DurationResidual(),
+        ShapeResidual(),
+        SpreadResidual(),
+        Verdict(),
+    ]
     engine = DetectionEngine("1", detectors)
     engine.set_channels(CHANNELS)
     return engine
@@ -189,9 +255,27 @@ def test_live_a_fault_in_the_first_iterations_is_flagged_when_its_end_arrives(tm
     """Seed 1 (one boot, three runs): a stop-and-go in the first iteration of a program's third
     run. With the PM_id's history its first verdict is already anomalous."""
     logs = tmp_path / "logs"
-    args = ["--seed", "1", "--boots", "1-1", "--runs", "3-3", "--iterations", "5-5", "--programs", "2", "--revision-rate", "0",
-            "--power-loss-rate", "0", "--fault-rate", "0.03"]
-    writer = subprocess.Popen([sys.executable, "-m", "pmwatch", "simulate", str(logs), *args, "--live", "--speed", "30"], stdout=subprocess.DEVNULL)
+    args = [
+        "--seed",
+        "1",
+        "--boots",
+        "1-1",
+        "--runs",
+        "3-3",
+        "--iterations",
+        "5-5",
+        "--programs",
+        "2",
+        "--revision-rate",
+        "0",
+        "--power-loss-rate",
+        "0",
+        "--fault-rate",
+        "0.03",
+    ]
+    writer = subprocess.Popen(
+        [sys.executable, "-m", "pmwatch", "simulate", str(logs), *args, "--live", "--speed", "30"], stdout=subprocess.DEVNULL
+    )
     while not (logs / "truth.json").exists():
         time.sleep(0.01)
     truth = json.loads((logs / "truth.json").read_text())["devices"][0]
@@ -200,14 +284,20 @@ def test_live_a_fault_in_the_first_iterations_is_flagged_when_its_end_arrives(tm
     for run in truth["program_runs"]:
         runs_seen[run["program"]] = runs_seen.get(run["program"], 0) + 1
         if runs_seen[run["program"]] >= 2:  # the program ran before: it has a history
-            target = next((f for f in truth["faults"] if f["program_idx"] == run["program_idx"] and f["iteration"] == 1 and not f["cause"]), None)
+            target = next(
+                (f for f in truth["faults"] if f["program_idx"] == run["program_idx"] and f["iteration"] == 1 and not f["cause"]),
+                None,
+            )
             if target:
                 break
     assert target is not None and target["fault"] == "stop_and_go"
     out = tmp_path / "live.jsonl"
     with open(out, "w") as sink:
-        follower = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logs), "--jsonl", "--store", str(tmp_path / "s")], stdout=sink,
-                                    env=dict(os.environ, PYTHONUNBUFFERED="1"))
+        follower = subprocess.Popen(
+            [sys.executable, "-m", "pmwatch", str(logs), "--jsonl", "--store", str(tmp_path / "s")],
+            stdout=sink,
+            env=dict(os.environ, PYTHONUNBUFFERED="1"),
+        )
         try:
             first = None
             deadline = time.monotonic() + 240
@@ -220,7 +310,11 @@ def test_live_a_fault_in_the_first_iterations_is_flagged_when_its_end_arrives(tm
                         break
             assert first is not None, "never judged"
             assert first["anomalous"] and first["detector"] == "verdict"
-            assert {r["detector"] for a in first["anomalies"] for r in a["reasons"]} & {"duration_residual", "shape_residual", "history_residual"}
+            assert {r["detector"] for a in first["anomalies"] for r in a["reasons"]} & {
+                "duration_residual",
+                "shape_residual",
+                "history_residual",
+            }
         finally:
             follower.send_signal(signal.SIGINT)
             follower.wait(timeout=30)

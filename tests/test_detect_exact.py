@@ -18,7 +18,9 @@ SPECIAL = [0.0, -0.0, np.nan, np.inf, -np.inf, 1.5, -2.25, 1e-300, np.finfo(floa
 
 def arrays(draw: st.DrawFn, width: int) -> np.ndarray:
     shape = (draw(st.integers(1, 3)), draw(st.integers(1, 3)), width)
-    values = draw(st.lists(st.sampled_from(SPECIAL) | st.floats(-10, 10), min_size=int(np.prod(shape)), max_size=int(np.prod(shape))))
+    values = draw(
+        st.lists(st.sampled_from(SPECIAL) | st.floats(-10, 10), min_size=int(np.prod(shape)), max_size=int(np.prod(shape)))
+    )
     return np.array(values, dtype=float).reshape(shape)
 
 
@@ -34,7 +36,10 @@ def test_halve_and_the_bin_mean_are_numpys_nanmean(data, bins):
 
 
 @settings(max_examples=80, deadline=None, derandomize=True)
-@given(st.lists(st.sampled_from(SPECIAL) | st.floats(0, 10), min_size=1, max_size=12), st.sampled_from([1e-9, 1.0, 3.0, np.finfo(float).max, np.inf]))
+@given(
+    st.lists(st.sampled_from(SPECIAL) | st.floats(0, 10), min_size=1, max_size=12),
+    st.sampled_from([1e-9, 1.0, 3.0, np.finfo(float).max, np.inf]),
+)
 def test_above_is_nan_to_num_over_a_positive_cut(values, cut):
     score = np.array(values)
     assert np.array_equal(above(score, cut), np.nan_to_num(score) > cut)

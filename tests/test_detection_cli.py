@@ -26,7 +26,10 @@ def _pmwatch(*args: str, check: bool = True) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def labelled(tmp_path_factory):
     out = tmp_path_factory.mktemp("labelled")
-    truth = simulate(out, SimOptions(seed=44, fault_rate=0.05, boots_per_day=(2, 2), runs_per_boot=(2, 2), iterations=(5, 6), power_loss_rate=0.0))
+    truth = simulate(
+        out,
+        SimOptions(seed=44, fault_rate=0.05, boots_per_day=(2, 2), runs_per_boot=(2, 2), iterations=(5, 6), power_loss_rate=0.0),
+    )
     store = tmp_path_factory.mktemp("store") / "s"
     doc = json.loads(_pmwatch(str(out), "--once", "--json", "--scores", "--all-detectors", "--store", str(store)).stdout)
     return out, truth["devices"][0], store, doc
@@ -59,9 +62,31 @@ def test_anomalies_carry_the_whole_traceback(labelled):
     assert pm, "no anomaly found"
     runs = {r["program_idx"]: r for r in truth["program_runs"]}
     for a in pm:
-        for key in ("pmi_idx", "pm_idx", "pm_id", "motion_id", "command", "program_id", "program", "version", "program_idx",
-                    "boot_idx", "joint", "parameter", "e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual", "score",
-                    "start", "end", "start_tick", "end_tick", "events"):
+        for key in (
+            "pmi_idx",
+            "pm_idx",
+            "pm_id",
+            "motion_id",
+            "command",
+            "program_id",
+            "program",
+            "version",
+            "program_idx",
+            "boot_idx",
+            "joint",
+            "parameter",
+            "e_pmi",
+            "e_rep",
+            "rep_pmi_idx",
+            "residual",
+            "relative_residual",
+            "score",
+            "start",
+            "end",
+            "start_tick",
+            "end_tick",
+            "events",
+        ):
             assert a[key] is not None or key == "events", key
         assert a["relative_residual"] > 0.15 and a["e_pmi"] - a["e_rep"] == pytest.approx(a["residual"])
         assert a["program"] == runs[a["program_idx"]]["program"] and a["boot_idx"] == runs[a["program_idx"]]["boot_idx"]
@@ -92,7 +117,11 @@ def test_threshold_is_the_operators_knob_and_reproducible(labelled, tmp_path):
     out, _, store, doc = labelled
 
     def count(threshold: str) -> int:
-        d = json.loads(_pmwatch(str(out), "--once", "--json", "--all", "--all-detectors", "--threshold", threshold, "--store", str(store)).stdout)
+        d = json.loads(
+            _pmwatch(
+                str(out), "--once", "--json", "--all", "--all-detectors", "--threshold", threshold, "--store", str(store)
+            ).stdout
+        )
         return len({a["pmi_idx"] for a in d["anomalies"] if a["detector"] == "pm_method"})
 
     strict, default, loose = count("0.05"), count("0.15"), count("0.40")
@@ -114,7 +143,13 @@ def test_trace_prints_the_chain_of_one_execution(labelled):
     out, truth, store, doc = labelled
     a = next(a for a in doc["anomalies"] if a["detector"] == "pm_method")
     t = json.loads(_pmwatch("trace", str(out), str(a["pmi_idx"]), "--json", "--store", str(store)).stdout)
-    assert (t["pmi_idx"], t["pm_idx"], t["program"], t["command"], t["boot_idx"]) == (a["pmi_idx"], a["pm_idx"], a["program"], a["command"], a["boot_idx"])
+    assert (t["pmi_idx"], t["pm_idx"], t["program"], t["command"], t["boot_idx"]) == (
+        a["pmi_idx"],
+        a["pm_idx"],
+        a["program"],
+        a["command"],
+        a["boot_idx"],
+    )
     assert t["verdicts"]["pm_method"]["anomalous"]
     text = _pmwatch("trace", str(out), str(a["pmi_idx"]), "--store", str(store)).stdout
     assert a["command"] in text and "ANOMALOUS" in text and f"J{a['joint']} {a['parameter']}" in text
@@ -156,15 +191,40 @@ def test_fault_records_keep_the_window_around_every_warning(labelled):
 
 def test_live_jsonl_verdicts_end_where_once_does(tmp_path):
     logs = tmp_path / "logs"
-    writer = subprocess.Popen([sys.executable, "-m", "pmwatch", "simulate", str(logs), "--seed", "12", "--boots", "1-1", "--runs", "2-2",
-                               "--iterations", "4-4", "--fault-rate", "0.08", "--power-loss-rate", "0", "--live", "--speed", "40"])
+    writer = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "pmwatch",
+            "simulate",
+            str(logs),
+            "--seed",
+            "12",
+            "--boots",
+            "1-1",
+            "--runs",
+            "2-2",
+            "--iterations",
+            "4-4",
+            "--fault-rate",
+            "0.08",
+            "--power-loss-rate",
+            "0",
+            "--live",
+            "--speed",
+            "40",
+        ]
+    )
     while not logs.exists():
         time.sleep(0.01)
     live_out = tmp_path / "live.jsonl"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     with open(live_out, "w") as sink:
-        follower = subprocess.Popen([sys.executable, "-m", "pmwatch", str(logs), "--jsonl", "--all-detectors", "--store", str(tmp_path / "s1")],
-                                    stdout=sink, env=env)
+        follower = subprocess.Popen(
+            [sys.executable, "-m", "pmwatch", str(logs), "--jsonl", "--all-detectors", "--store", str(tmp_path / "s1")],
+            stdout=sink,
+            env=env,
+        )
         assert writer.wait(timeout=300) == 0
         last, stable = -1, 0
         while stable < 3:  # wait until the follower has said everything
@@ -180,11 +240,17 @@ def test_live_jsonl_verdicts_end_where_once_does(tmp_path):
     for line in lines:
         if line["type"] == "verdict":
             live[(line["detector"], line["pmi_idx"])] = (line["anomalous"], line["score"])
-    batch = json.loads(_pmwatch(str(logs), "--once", "--json", "--scores", "--all-detectors", "--store", str(tmp_path / "s2")).stdout)
+    batch = json.loads(
+        _pmwatch(str(logs), "--once", "--json", "--scores", "--all-detectors", "--store", str(tmp_path / "s2")).stdout
+    )
     once = {(s["detector"], s["pmi_idx"]): (s["anomalous"], s["score"]) for s in batch["scores"]}
     assert live == once
-    live_intervals = sorted((line["joint"], line["parameter"], line["start_ms"], line["end_ms"]) for line in lines if line["type"] == "interval")
-    once_intervals = sorted((a["joint"], a["parameter"], a["start_ms"], a["end_ms"]) for a in batch["anomalies"] if a["detector"] == "static_window")
+    live_intervals = sorted(
+        (line["joint"], line["parameter"], line["start_ms"], line["end_ms"]) for line in lines if line["type"] == "interval"
+    )
+    once_intervals = sorted(
+        (a["joint"], a["parameter"], a["start_ms"], a["end_ms"]) for a in batch["anomalies"] if a["detector"] == "static_window"
+    )
     assert live_intervals == once_intervals
     flagged = [line for line in lines if line["type"] == "verdict" and line["anomalous"] and line["detector"] == "pm_method"]
     assert all(line["anomalies"] and line["anomalies"][0]["command"] for line in flagged)
@@ -192,15 +258,30 @@ def test_live_jsonl_verdicts_end_where_once_does(tmp_path):
 
 def test_plugins_listing(tmp_path):
     text = _pmwatch("plugins").stdout
-    for name in ("median_residual", "variance_filter", "pm_method", "static_window", "history_residual", "duration_residual",
-                 "shape_residual", "spread_residual", "verdict"):
+    for name in (
+        "median_residual",
+        "variance_filter",
+        "pm_method",
+        "static_window",
+        "history_residual",
+        "duration_residual",
+        "shape_residual",
+        "spread_residual",
+        "verdict",
+    ):
         assert name in text
     doc = json.loads(_pmwatch("plugins", "--json").stdout)
     by_name = {d["name"]: d for p in doc["plugins"] for d in p["detectors"]}
     assert by_name["static_window"]["parameters"]["window_ticks"] == 40
     assert by_name["variance_filter"]["parameters"] == {"variance_top": 0.1, "min_groups": 10}
     assert by_name["pm_method"]["requires"] == ["median_residual", "variance_filter"]
-    assert by_name["verdict"]["requires"] == ["pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual"]
+    assert by_name["verdict"]["requires"] == [
+        "pm_method",
+        "history_residual",
+        "duration_residual",
+        "shape_residual",
+        "spread_residual",
+    ]
 
 
 def test_paths_are_reported_relative_to_logdir(labelled):

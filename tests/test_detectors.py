@@ -25,8 +25,23 @@ def group(means: list[list[float]], warn: list[int] | None = None, first_pmi: in
     n = len(e)
     ctx = Context("1", pm_idx, 1, 1, 1, 1, 1, "P", "1.0", "Motion1", "movePose(1)")
     z = np.zeros(n, np.int64)
-    return PMGroup(ctx, CHANNELS[: e.shape[1]], np.arange(first_pmi, first_pmi + n), np.arange(1, n + 1), z, z + 100, z + 100,
-                   np.array(warn or [0] * n), z, np.zeros(n, bool), e, e * 0, e * 0 + 10, e, e)
+    return PMGroup(
+        ctx,
+        CHANNELS[: e.shape[1]],
+        np.arange(first_pmi, first_pmi + n),
+        np.arange(1, n + 1),
+        z,
+        z + 100,
+        z + 100,
+        np.array(warn or [0] * n),
+        z,
+        np.zeros(n, bool),
+        e,
+        e * 0,
+        e * 0 + 10,
+        e,
+        e,
+    )
 
 
 def test_paper_fig18_19_representative_and_residuals():
@@ -73,7 +88,9 @@ def test_relative_residual_uses_the_floor_near_zero():
 
 def test_variance_filter_top_fraction_per_channel():
     spreads = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 5.0, 6.0, 0.0]
-    groups = [group([[10.0, 1.0], [10.0 + s, 1.0 + (s if i == 0 else 0)], [10.0 - s, 1.0]], pm_idx=i + 1) for i, s in enumerate(spreads)]
+    groups = [
+        group([[10.0, 1.0], [10.0 + s, 1.0 + (s if i == 0 else 0)], [10.0 - s, 1.0]], pm_idx=i + 1) for i, s in enumerate(spreads)
+    ]
     mr, vf = MedianResidual(), VarianceFilter(variance_top=0.10)
     for g in groups:
         g.results["median_residual"] = mr.judge(g, None)
@@ -156,11 +173,35 @@ def _engine_executions(n_groups=12, per_group=6, seed=0):
             mean = base * (1 + rng.normal(0, 0.03, 2))
             if rng.random() < 0.1:
                 mean = mean * 1.4
-            row = {"pmi_idx": pmi, "pm_idx": g, "pm_id": g, "motion_id": g, "program_id": 1, "program_idx": (g - 1) // 3 + 1,
-                   "boot_idx": 1, "iteration": k + 1, "start_ms": pmi * 1000, "end_ms": pmi * 1000 + 500, "duration_ms": 500,
-                   "n_warn": int(rng.random() < 0.1), "n_error": 0, "truncated": False}
-            out.append(Execution(row, np.array([0, 1], np.int32), np.array([50.0, 50.0]), mean, mean * 0.01, mean, mean, mean * 0.001,
-                                 np.repeat(mean[:, None], 4, axis=1)))
+            row = {
+                "pmi_idx": pmi,
+                "pm_idx": g,
+                "pm_id": g,
+                "motion_id": g,
+                "program_id": 1,
+                "program_idx": (g - 1) // 3 + 1,
+                "boot_idx": 1,
+                "iteration": k + 1,
+                "start_ms": pmi * 1000,
+                "end_ms": pmi * 1000 + 500,
+                "duration_ms": 500,
+                "n_warn": int(rng.random() < 0.1),
+                "n_error": 0,
+                "truncated": False,
+            }
+            out.append(
+                Execution(
+                    row,
+                    np.array([0, 1], np.int32),
+                    np.array([50.0, 50.0]),
+                    mean,
+                    mean * 0.01,
+                    mean,
+                    mean,
+                    mean * 0.001,
+                    np.repeat(mean[:, None], 4, axis=1),
+                )
+            )
     return out
 
 
@@ -190,7 +231,9 @@ def test_engine_reports_each_verdict_change_once():
     executions = _engine_executions(n_groups=4)
     engine.add_executions(executions[:10])
     first = engine.run()
-    assert {(c.detector, c.pmi_idx) for c in first} == {(d, e.row["pmi_idx"]) for d in ("median_residual", "variance_filter", "pm_method") for e in executions[:10]}
+    assert {(c.detector, c.pmi_idx) for c in first} == {
+        (d, e.row["pmi_idx"]) for d in ("median_residual", "variance_filter", "pm_method") for e in executions[:10]
+    }
     assert engine.run() == []  # nothing new
     engine.add_executions(executions[10:])
     later = engine.run()

@@ -26,8 +26,15 @@ def test_theil_sen_ignores_a_few_odd_points():
 def _engine(slope_per_run: float, runs: int = 8, warn_last: bool = False) -> DetectionEngine:
     engine = DetectionEngine("1", [])
     engine.set_channels(CHANNELS)
-    pm_idx = [{"pm_idx": run, "pm_id": 1, "motion_id": 1, "program_id": 1, "program_idx": run, "boot_idx": 1} for run in range(1, runs + 1)]
-    engine.add_identities([{"program_id": 1, "name": "P", "version": "1.0"}], [{"motion_id": 1, "name": "Motion1", "command": "movePose(1)"}], pm_idx)
+    pm_idx = [
+        {"pm_idx": run, "pm_id": 1, "motion_id": 1, "program_id": 1, "program_idx": run, "boot_idx": 1}
+        for run in range(1, runs + 1)
+    ]
+    engine.add_identities(
+        [{"program_id": 1, "name": "P", "version": "1.0"}],
+        [{"motion_id": 1, "name": "Motion1", "command": "movePose(1)"}],
+        pm_idx,
+    )
     rng = np.random.default_rng(0)
     pmi = 0
     for run in range(1, runs + 1):
@@ -35,11 +42,26 @@ def _engine(slope_per_run: float, runs: int = 8, warn_last: bool = False) -> Det
             pmi += 1
             level = np.array([1.0 * (1 + slope_per_run * (run - 1)), 0.5]) + rng.normal(0, 0.002, 2)
             warn = int(warn_last and run == runs)
-            row = {"pmi_idx": pmi, "pm_idx": run, "pm_id": 1, "motion_id": 1, "program_id": 1, "program_idx": run, "boot_idx": 1,
-                   "iteration": it + 1, "start_ms": run * DAY_MS + it * 1000, "end_ms": run * DAY_MS + it * 1000 + 900, "duration_ms": 900,
-                   "n_warn": warn, "n_error": 0, "truncated": False}
+            row = {
+                "pmi_idx": pmi,
+                "pm_idx": run,
+                "pm_id": 1,
+                "motion_id": 1,
+                "program_id": 1,
+                "program_idx": run,
+                "boot_idx": 1,
+                "iteration": it + 1,
+                "start_ms": run * DAY_MS + it * 1000,
+                "end_ms": run * DAY_MS + it * 1000 + 900,
+                "duration_ms": 900,
+                "n_warn": warn,
+                "n_error": 0,
+                "truncated": False,
+            }
             z = np.zeros(2)
-            engine.add_executions([Execution(row, np.array([0, 1], np.int32), z + 100, level, z + 0.01, level, level, z, np.zeros((2, 0)))])
+            engine.add_executions(
+                [Execution(row, np.array([0, 1], np.int32), z + 100, level, z + 0.01, level, level, z, np.zeros((2, 0)))]
+            )
     return engine
 
 
@@ -65,14 +87,45 @@ def test_executions_with_warnings_do_not_shape_the_trend():
 
 def test_simulated_wear_shows_as_drift_of_the_worn_joint(tmp_path):
     logs = tmp_path / "logs"
-    subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(logs), "--seed", "5", "--days", "6", "--boots", "2-2",
-                    "--programs", "2", "--fault-rate", "0", "--power-loss-rate", "0", "--revision-rate", "0",
-                    "--wear-per-day", "0.08", "--wear-joint", "3"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pmwatch",
+            "simulate",
+            str(logs),
+            "--seed",
+            "5",
+            "--days",
+            "6",
+            "--boots",
+            "2-2",
+            "--programs",
+            "2",
+            "--fault-rate",
+            "0",
+            "--power-loss-rate",
+            "0",
+            "--revision-rate",
+            "0",
+            "--wear-per-day",
+            "0.08",
+            "--wear-joint",
+            "3",
+        ],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
     assert json.loads((logs / "truth.json").read_text())["devices"][0]["wear"] == {"joint": 3, "friction_per_day": 0.08}
-    out = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--store", str(tmp_path / "s")],
-                         capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--store", str(tmp_path / "s")],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode in (0, 1, 2), out.stderr  # 1 or 2: it found anomalies
     drift = json.loads(out.stdout)["drift"]
     assert drift, "no drift found"
     assert {(r["joint"], r["parameter"]) for r in drift[:5]} == {(3, "current")}
-    assert {(r["joint"], r["parameter"]) for r in drift if r["parameter"] != "temperature"} == {(3, "current")}  # nothing else wears
+    assert {(r["joint"], r["parameter"]) for r in drift if r["parameter"] != "temperature"} == {
+        (3, "current")
+    }  # nothing else wears

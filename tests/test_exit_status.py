@@ -42,7 +42,8 @@ def _hook(folder: Path, module: str, name: str) -> Path:
     (folder / "sitecustomize.py").write_text(
         f"import importlib\nm = importlib.import_module({module!r})\n"
         f"def broken(*args, **kwargs):\n    raise RuntimeError('made to fail in {name}')\n"
-        f"setattr({target}, {attr!r}, broken)\n")
+        f"setattr({target}, {attr!r}, broken)\n"
+    )
     return folder
 
 
@@ -56,7 +57,9 @@ def test_a_bug_exits_3_with_one_line_and_a_crash_report(mode, tmp_path):
     assert run.returncode == 3, (run.returncode, run.stderr)
     lines = run.stderr.splitlines()
     assert len(lines) == 1 and "Traceback" not in run.stderr, run.stderr
-    assert lines[0].startswith(f"pmwatch: internal error, please report it: RuntimeError: made to fail in {name} (the traceback is in ")
+    assert lines[0].startswith(
+        f"pmwatch: internal error, please report it: RuntimeError: made to fail in {name} (the traceback is in "
+    )
     report = Path(lines[0].rsplit("the traceback is in ", 1)[1].rstrip(")"))
     assert report.parent == tmp_path / "state" / "pmwatch" / "crash"
     text = report.read_text()
@@ -115,7 +118,9 @@ def _env(tmp: Path) -> dict[str, str]:
 def _with_failing_stdout(how: str, argv: list[str], tmp: Path) -> subprocess.CompletedProcess:
     """Run pmwatch with its stdout ``how`` (a key of FAILING)."""
     if how == "closed":  # file descriptor 1 closed before pmwatch starts
-        return subprocess.run(["sh", "-c", 'exec "$0" "$@" >&-', PMWATCH, *argv], stderr=subprocess.PIPE, text=True, env=_env(tmp), timeout=300)
+        return subprocess.run(
+            ["sh", "-c", 'exec "$0" "$@" >&-', PMWATCH, *argv], stderr=subprocess.PIPE, text=True, env=_env(tmp), timeout=300
+        )
     if how == "full":
         with open("/dev/full", "w") as full:
             return subprocess.run([PMWATCH, *argv], stdout=full, stderr=subprocess.PIPE, text=True, env=_env(tmp), timeout=300)
@@ -128,7 +133,13 @@ def _with_failing_stdout(how: str, argv: list[str], tmp: Path) -> subprocess.Com
 
 
 def _once_json(tmp: Path) -> dict:
-    run = subprocess.run([PMWATCH, SAMPLE, "--once", "--json", "--store", tmp / "store"], capture_output=True, text=True, env=_env(tmp), timeout=300)
+    run = subprocess.run(
+        [PMWATCH, SAMPLE, "--once", "--json", "--store", tmp / "store"],
+        capture_output=True,
+        text=True,
+        env=_env(tmp),
+        timeout=300,
+    )
     doc = json.loads(run.stdout)
     VALIDATOR.validate(doc)
     assert doc["exit_status"] == run.returncode
@@ -154,8 +165,12 @@ def test_output_that_cannot_be_written_exits_3_in_one_line_and_is_reported_again
 
 def test_a_reader_that_stops_after_10_bytes_is_an_output_failure(tmp_path):
     # `pmwatch LOGDIR --once --json | head -c 10`: the report (280 kB) is larger than the pipe holds
-    with subprocess.Popen([PMWATCH, SAMPLE, "--once", "--json", "--store", tmp_path / "store"], stdout=subprocess.PIPE,
-                          stderr=subprocess.PIPE, env=_env(tmp_path)) as run:
+    with subprocess.Popen(
+        [PMWATCH, SAMPLE, "--once", "--json", "--store", tmp_path / "store"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=_env(tmp_path),
+    ) as run:
         head = run.stdout.read(10)
         run.stdout.close()
         stderr = run.stderr.read().decode()
@@ -179,8 +194,14 @@ def large_log(tmp_path_factory):
 def test_ctrl_c_on_once_exits_130_in_one_line_and_the_next_run_reports_everything(form, large_log, tmp_path):
     store = tmp_path / "store"
     extra = [] if form == "text" else [form]
-    with subprocess.Popen([PMWATCH, large_log, "--once", *extra, "--store", store], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                          text=True, env=_env(tmp_path), start_new_session=True) as run:
+    with subprocess.Popen(
+        [PMWATCH, large_log, "--once", *extra, "--store", store],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=_env(tmp_path),
+        start_new_session=True,
+    ) as run:
         deadline = time.monotonic() + 60
         while not (store / "pmwatch-store.json").exists() and run.poll() is None and time.monotonic() < deadline:
             time.sleep(0.01)
@@ -194,14 +215,30 @@ def test_ctrl_c_on_once_exits_130_in_one_line_and_the_next_run_reports_everythin
         assert (doc["exit_status"], doc["status"], doc["error"]) == (130, "UNKNOWN", "interrupted")
     else:
         assert stdout == ("PMWATCH UNKNOWN - interrupted\n" if form == "--nagios" else "")
-    again = subprocess.run([PMWATCH, large_log, "--once", "--json", "--store", store], capture_output=True, text=True, env=_env(tmp_path), timeout=300)
+    again = subprocess.run(
+        [PMWATCH, large_log, "--once", "--json", "--store", store],
+        capture_output=True,
+        text=True,
+        env=_env(tmp_path),
+        timeout=300,
+    )
     doc = json.loads(again.stdout)
-    assert doc["selection"]["first_run"] and doc["totals"]["reported"] == doc["totals"]["current"] > 0 and again.returncode == doc["exit_status"]
+    assert (
+        doc["selection"]["first_run"]
+        and doc["totals"]["reported"] == doc["totals"]["current"] > 0
+        and again.returncode == doc["exit_status"]
+    )
 
 
 def test_a_stdout_whose_encoding_lacks_a_character_of_the_report_is_an_output_failure(tmp_path):
-    run = subprocess.run([PMWATCH, SAMPLE, "--once", "--store", tmp_path / "store"], capture_output=True, text=True,
-                         env={**_env(tmp_path), "PYTHONIOENCODING": "ascii"}, timeout=300)
+    run = subprocess.run(
+        [PMWATCH, SAMPLE, "--once", "--store", tmp_path / "store"],
+        capture_output=True,
+        text=True,
+        env={**_env(tmp_path), "PYTHONIOENCODING": "ascii"},
+        timeout=300,
+    )
     assert run.returncode == 3 and run.stderr.splitlines() == [
-        "pmwatch: cannot write the report to stdout: its encoding, ascii, has no '\\u03c3' (PYTHONIOENCODING=utf-8 gives it one)"], run.stderr
+        "pmwatch: cannot write the report to stdout: its encoding, ascii, has no '\\u03c3' (PYTHONIOENCODING=utf-8 gives it one)"
+    ], run.stderr
     _reported_again(tmp_path)

@@ -57,7 +57,17 @@ def test_export_is_partitioned_by_device_and_date(exported):
     assert marker["format"] == "parquet" and marker["rows"]["pmis"] == sum(d["counts"]["pmi_idx"] for d in doc["devices"])
     folders = {p.relative_to(out / "pmis").parts[:2] for p in (out / "pmis").glob("*/*/*.parquet")}
     assert folders == {("device=r1", "date=2020-05-19"), ("device=r2", "date=2020-05-19"), ("device=r2", "date=2020-05-20")}
-    for name in ("pmis", "features", "anomalies", "pm_variance", "events", "faults", "fault_records", "fault_samples", "program_runs"):
+    for name in (
+        "pmis",
+        "features",
+        "anomalies",
+        "pm_variance",
+        "events",
+        "faults",
+        "fault_records",
+        "fault_samples",
+        "program_runs",
+    ):
         assert list((out / name).glob("device=*/date=*/part-0.parquet")), name
     # the same files in the tools users have
     pmis = pl.read_parquet(out / "pmis" / "**" / "*.parquet", hive_partitioning=True)
@@ -67,8 +77,10 @@ def test_export_is_partitioned_by_device_and_date(exported):
     table = ds.dataset(out / "features", format="parquet", partitioning="hive").to_table()
     assert table.num_rows == marker["rows"]["features"] and "profile" in table.column_names
     verdicts = {(a["device"], a["pmi_idx"]) for a in doc["anomalies"] if a["detector"] == "verdict"}
-    stored = duckdb.sql(f"select distinct device, pmi_idx from read_parquet('{out}/anomalies/*/*/*.parquet', hive_partitioning = true) "
-                        "where detector = 'verdict'").fetchall()
+    stored = duckdb.sql(
+        f"select distinct device, pmi_idx from read_parquet('{out}/anomalies/*/*/*.parquet', hive_partitioning = true) "
+        "where detector = 'verdict'"
+    ).fetchall()
     assert set(stored) == verdicts
 
 
@@ -79,7 +91,9 @@ def test_csv_export_replaces_the_earlier_one_and_reads_back(exported):
         run = _pmwatch("export", logs, out, "--format", "csv", "--store", store)
         assert run.returncode == 0, run.stderr
     assert not (out / ".pmwatch-export.partial").exists() and not list(work.glob(".export-csv*"))
-    pmis = duckdb.sql(f"select device, count(*) from read_csv('{out}/pmis/*/*/*.csv', hive_partitioning = true) group by 1 order by 1").fetchall()
+    pmis = duckdb.sql(
+        f"select device, count(*) from read_csv('{out}/pmis/*/*/*.csv', hive_partitioning = true) group by 1 order by 1"
+    ).fetchall()
     assert pmis == [(d["device"], d["counts"]["pmi_idx"]) for d in doc["devices"]]
     features = pl.read_csv(next((out / "features").glob("*/*/*.csv")))
     assert "profile" not in features.columns and "mean" in features.columns
@@ -109,7 +123,12 @@ def test_querying_docs_anomalies_per_day_and_events_inside(exported, monkeypatch
     verdicts = [a for a in doc["anomalies"] if a["detector"] == "verdict"]
     assert sum(r["anomalous"] for r in per_day) == len(verdicts)
     inside = _sql(work, QUERIES[2], monkeypatch)
-    expected = {(a["device"], a["pmi_idx"], e["message"]) for a in verdicts for e in a["events"] if e["inside"] and e["level"] in ("WARN", "ERROR")}
+    expected = {
+        (a["device"], a["pmi_idx"], e["message"])
+        for a in verdicts
+        for e in a["events"]
+        if e["inside"] and e["level"] in ("WARN", "ERROR")
+    }
     assert expected and {(r["device"], r["pmi_idx"], r["message"]) for r in inside} == expected
 
 
@@ -213,12 +232,17 @@ def test_a_failed_export_leaves_no_half_file_and_the_next_one_cleans_up(exported
     assert not (out / ".pmwatch-export.partial").exists()
     # every file is the earlier export's as it was, or a new one whole; the manifest names them all
     assert {n: d for n, d in now.items() if n not in moved and n != "pmwatch-export.json"} == {
-        n: d for n, d in earlier.items() if n != "pmwatch-export.json"}
+        n: d for n, d in earlier.items() if n != "pmwatch-export.json"
+    }
     for name in moved:
         assert pd.read_csv(out / name).shape[0] > 0
     manifest = _manifest(out)
     assert not manifest["complete"] and _exported_files(out, {"notes.txt"}) <= set(manifest["files"])
     run = _pmwatch("export", logs, out, "--store", store)
     assert run.returncode == 0, run.stderr
-    assert _exported_files(out, {"notes.txt"}) == set(_manifest(out)["files"]) == set(json.loads(earlier["pmwatch-export.json"])["files"])
+    assert (
+        _exported_files(out, {"notes.txt"})
+        == set(_manifest(out)["files"])
+        == set(json.loads(earlier["pmwatch-export.json"])["files"])
+    )
     assert (out / "notes.txt").read_text() == "mine"

@@ -14,8 +14,8 @@ from types import SimpleNamespace
 
 import pytest
 from helpers import make_ingest
-from pmwatch.pipeline import Ingest
 
+from pmwatch.pipeline import Ingest
 from pmwatch.tail import follower as follower_module
 from pmwatch.tail import watch as watch_module
 from pmwatch.tail.follower import Follower
@@ -111,7 +111,9 @@ def test_writes_to_the_files_being_read_need_no_rescan(tmp_path, monkeypatch, si
                     fh.write(content[len(content) * (step - 1) // 4 : len(content) * step // 4])
             time.sleep(0.3)
         deadline = time.monotonic() + 20
-        while time.monotonic() < deadline and sum(s.read_pos for s in ingest.follower.streams.values()) < sum(map(len, data.values())):
+        while time.monotonic() < deadline and sum(s.read_pos for s in ingest.follower.streams.values()) < sum(
+            map(len, data.values())
+        ):
             time.sleep(0.05)
         assert sum(s.read_pos for s in ingest.follower.streams.values()) == sum(map(len, data.values()))
         assert len(scans) == quiet

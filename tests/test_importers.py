@@ -33,7 +33,9 @@ LOADED_JOINTS = (2, 3, 4)  # RAD columns _1.._3: shoulder, elbow, wrist 1 carry 
 
 def _pmwatch(*args: str) -> dict:
     result = subprocess.run([sys.executable, "-m", "pmwatch", *map(str, args)], capture_output=True, text=True)
-    assert result.returncode in ((0, 1, 2) if "--once" in args else (0,)), result.stderr  # --once: 1 or 2 when it reports anomalies
+    assert result.returncode in ((0, 1, 2) if "--once" in args else (0,)), (
+        result.stderr
+    )  # --once: 1 or 2 when it reports anomalies
     return json.loads(result.stdout)
 
 
@@ -76,8 +78,16 @@ def weights(tmp_path_factory):
 def test_ur3_logs_are_read_without_problems_and_counts_match_the_truth(ur3):
     result, doc = ur3
     _assert_read_cleanly(doc, result.truth)
-    assert result.truth["devices"][0]["counts"] == {"boot_idx": 2, "program_id": 1, "program_idx": 2, "motion_id": 1,
-                                                    "motion_idx": 250, "pm_id": 1, "pm_idx": 2, "pmi_idx": 250}
+    assert result.truth["devices"][0]["counts"] == {
+        "boot_idx": 2,
+        "program_id": 1,
+        "program_idx": 2,
+        "motion_id": 1,
+        "motion_idx": 250,
+        "pm_id": 1,
+        "pm_idx": 2,
+        "pmi_idx": 250,
+    }
     assert result.truth["schema"] == "pmwatch-truth/1" and result.truth["generator"]["dataset"]["doi"] == "10.24432/C5J891"
 
 
@@ -110,16 +120,22 @@ def test_ur3_executions_and_labels_follow_the_csv(ur3):
         assert (pmi in faults) == (stop or grip)
         if pmi in faults:
             assert faults[pmi]["fault"] == ("protective_stop" if stop else "grip_lost")
-            assert set(faults[pmi]["params"]["labelled_rows"]) == {k for k, on in (("protective_stop", stop), ("grip_lost", grip)) if on}
+            assert set(faults[pmi]["params"]["labelled_rows"]) == {
+                k for k, on in (("protective_stop", stop), ("grip_lost", grip)) if on
+            }
     # the data set's README counts cycle values: 78 with a protective stop, 51 with a lost grip, 107 either
-    by_cycle = {kind: {f["params"]["segment"] for f in device["faults"] if kind in f["params"]["labelled_rows"]}
-                for kind in ("protective_stop", "grip_lost")}
+    by_cycle = {
+        kind: {f["params"]["segment"] for f in device["faults"] if kind in f["params"]["labelled_rows"]}
+        for kind in ("protective_stop", "grip_lost")
+    }
     assert (len(by_cycle["protective_stop"]), len(by_cycle["grip_lost"])) == (78, 51)
     assert len(by_cycle["protective_stop"] | by_cycle["grip_lost"]) == 107
     # the five-hour pause: boot 2 and run 2 start inside cycle 105, which is two executions
     first, second = result.boots
     assert first[-1].segment == second[0].segment == "105" and second[0].start_ms - first[-1].end_ms > 5 * 3_600_000
-    assert [r["pmis"] for r in device["program_runs"]] == [len(first), len(second)] and all(r["faulty"] for r in device["program_runs"])
+    assert [r["pmis"] for r in device["program_runs"]] == [len(first), len(second)] and all(
+        r["faulty"] for r in device["program_runs"]
+    )
 
 
 def test_ur3_executions_tile_the_samples_and_keep_gaps(ur3):
@@ -186,7 +202,7 @@ def test_rad_weights_heavier_payloads_stand_out(weights):
     # more current on the loaded joints, in the imported samples ...
     rec = result.recording
     executions = [e for boot in result.boots for e in boot]
-    mean_abs = {p: np.nanmean(np.abs(rec.values[e.first:e.stop]), axis=0) for p, e in enumerate(executions, start=1)}
+    mean_abs = {p: np.nanmean(np.abs(rec.values[e.first : e.stop]), axis=0) for p, e in enumerate(executions, start=1)}
     for j in LOADED_JOINTS:
         k = rec.channels.index((j, "current"))
         assert mean_abs[1][k] < mean_abs[4][k] < mean_abs[5][k]
@@ -221,14 +237,16 @@ def test_rad_iterations_and_velocity(tmp_path):
     # the nominal copies replay the nominal samples, spaced by the chosen period
     rec = velocity.recording
     copies = [e for e in velocity.boots[0] if e.segment.startswith("V100")]
-    assert all(np.array_equal(rec.values[c.first:c.stop], rec.values[copies[0].first:copies[0].stop]) for c in copies)
-    assert set(np.diff(rec.t_ms[copies[0].first:copies[0].stop]).tolist()) == {8}
+    assert all(np.array_equal(rec.values[c.first : c.stop], rec.values[copies[0].first : copies[0].stop]) for c in copies)
+    assert set(np.diff(rec.t_ms[copies[0].first : copies[0].stop]).tolist()) == {8}
 
 
 def test_rad_bad_rows(tmp_path):
     path = tmp_path / "w.csv"
-    path.write_text("TimeStamp,W01,W1_0,W1_1,W2_0,W2_1\n1,0.1,0.1,1.0,0.2,1.1\n2,0.1,0.1,oops,0.2,1.1\n3,0.1,0.1,,0.2,1.2\n"
-                    "3,0.1,0.1,1.0,0.2,1.1\nx,0.1,0.1,1.0,0.2,1.1\n,0.1,0.1,1.0,,\n")
+    path.write_text(
+        "TimeStamp,W01,W1_0,W1_1,W2_0,W2_1\n1,0.1,0.1,1.0,0.2,1.1\n2,0.1,0.1,oops,0.2,1.1\n3,0.1,0.1,,0.2,1.2\n"
+        "3,0.1,0.1,1.0,0.2,1.1\nx,0.1,0.1,1.0,0.2,1.1\n,0.1,0.1,1.0,,\n"
+    )
     result = import_rad("weights", path, tmp_path / "logs", nominal_copies=1)
     assert result.report.counts == {"bad_value": 1, "time_not_increasing": 1, "bad_time": 1, "no_sample_number": 1}
     assert result.report.notes[0] == "columns ignored: W01"
@@ -245,18 +263,33 @@ def test_rad_bad_rows(tmp_path):
 def test_a_new_csv_source_is_a_small_addition(tmp_path):
     """A UR RTDE recording (seconds, actual_q/actual_current per joint, a cycle register)."""
     rtde = CsvSource(
-        time_column="timestamp", time=seconds_ms, segment_column="output_int_register_0",
-        columns=tuple(Column(f"actual_{name}_{j}", j + 1, parameter) for j in range(6)
-                      for name, parameter in (("q", "angle"), ("current", "current"))),
+        time_column="timestamp",
+        time=seconds_ms,
+        segment_column="output_int_register_0",
+        columns=tuple(
+            Column(f"actual_{name}_{j}", j + 1, parameter)
+            for j in range(6)
+            for name, parameter in (("q", "angle"), ("current", "current"))
+        ),
     )
     path = tmp_path / "rtde.csv"
     header = ["timestamp", *(c.name for c in rtde.columns), "output_int_register_0"]
-    rows = [[f"{1_700_000_000 + i * 0.008:.3f}", *(f"{0.1 * j + 0.01 * (i % 7)}" for j in range(12)), str(1 + i // 50)] for i in range(200)]
+    rows = [
+        [f"{1_700_000_000 + i * 0.008:.3f}", *(f"{0.1 * j + 0.01 * (i % 7)}" for j in range(12)), str(1 + i // 50)]
+        for i in range(200)
+    ]
     path.write_text("\n".join(",".join(r) for r in [header, *rows]) + "\n")
     report = ImportReport(str(path))
     recording = read_csv(path, rtde, report)
-    result = convert(recording, report, tmp_path / "logs", Layout(program="Palletize", command="moveJ()"), gap_ms=60_000,
-                     period_ms=recording.sample_period_ms(), generator={"name": "rtde example"})
+    result = convert(
+        recording,
+        report,
+        tmp_path / "logs",
+        Layout(program="Palletize", command="moveJ()"),
+        gap_ms=60_000,
+        period_ms=recording.sample_period_ms(),
+        generator={"name": "rtde example"},
+    )
     assert result.truth["devices"][0]["counts"]["pmi_idx"] == 4 and recording.sample_period_ms() == 8
     _assert_read_cleanly(_once(result.outdir, tmp_path / "store"), result.truth)
 
@@ -283,19 +316,32 @@ def _parser() -> argparse.ArgumentParser:
 
 def test_cli_imports_and_refuses_user_errors(tmp_path, capsys):
     parser = _parser()
-    args = parser.parse_args(["import", "rad", "WEIGHTS", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "w"), "--nominal-copies", "1",
-                              "--device", 'cell<1>&"a"'])
+    args = parser.parse_args(
+        [
+            "import",
+            "rad",
+            "WEIGHTS",
+            str(RAD / "WEIGHTS-PLOT.csv"),
+            str(tmp_path / "w"),
+            "--nominal-copies",
+            "1",
+            "--device",
+            'cell<1>&"a"',
+        ]
+    )
     assert args.run(args) == 0
     assert "wrote" in capsys.readouterr().out
     for log in ("OperationData.xml", "SensingData.xml"):  # escaped, so that it reads back as written
         assert ElementTree.parse(tmp_path / "w" / log).getroot().get("device") == 'cell<1>&"a"'
     truth = json.loads((tmp_path / "w" / "truth.json").read_text())
     assert truth["devices"][0]["device"] == 'cell<1>&"a"' and truth["generator"]["options"]["nominal_copies"] == 1
-    for argv in (["import", "rad", "weights", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "w")],  # OUTDIR not empty
-                 ["import", "ur3-cobotops", str(tmp_path / "missing.csv"), str(tmp_path / "u")],
-                 ["import", "ur3-cobotops", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "u")],  # not the expected CSV
-                 ["import", "rad", "velocity", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "v")],
-                 ["import", "rad", "weights", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "v"), "--nominal", "W9"]):
+    for argv in (
+        ["import", "rad", "weights", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "w")],  # OUTDIR not empty
+        ["import", "ur3-cobotops", str(tmp_path / "missing.csv"), str(tmp_path / "u")],
+        ["import", "ur3-cobotops", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "u")],  # not the expected CSV
+        ["import", "rad", "velocity", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "v")],
+        ["import", "rad", "weights", str(RAD / "WEIGHTS-PLOT.csv"), str(tmp_path / "v"), "--nominal", "W9"],
+    ):
         args = parser.parse_args(argv)
         with pytest.raises(PmwatchError):
             args.run(args)

@@ -17,7 +17,16 @@ from pmwatch.index import join
 from pmwatch.index.join import NEVER, PROFILE_BINS, features
 from pmwatch.parse.sensing import Samples
 
-FIG8 = {"boot_idx": 1, "program_id": 4, "program_idx": 5, "motion_id": 10, "motion_idx": 48, "pm_id": 10, "pm_idx": 13, "pmi_idx": 48}
+FIG8 = {
+    "boot_idx": 1,
+    "program_id": 4,
+    "program_idx": 5,
+    "motion_id": 10,
+    "motion_idx": 48,
+    "pm_id": 10,
+    "pm_idx": 13,
+    "pmi_idx": 48,
+}
 
 
 @pytest.mark.parametrize("style", ["A", "B"])
@@ -56,7 +65,9 @@ def test_info_before_start_case_and_numeric_levels(tmp_path):
         op_record(t + 10, "#program", "GlueA:ON(1/255)"),
         op_record(t + 11, "#PROGRAM", "GlueA:INFO, programName=GlueA,\n   programVersion=2.0.1"),
         # the INFO comes first in the file and carries an earlier time than its START (Fig. 14)
-        op_record(t + 15, "#MOTION", "Motion1:INFO, motion=movePose(1,2,3,0,0,0), startPos=(0,0,0,0,0,0), targetPos=(1,2,3,0,0,0)"),
+        op_record(
+            t + 15, "#MOTION", "Motion1:INFO, motion=movePose(1,2,3,0,0,0), startPos=(0,0,0,0,0,0), targetPos=(1,2,3,0,0,0)"
+        ),
         op_record(t + 20, "#MOTION", "MOTION1:start", level="1"),
         op_record(t + 520, "#MOTION", "Motion1:END", level="2"),
         op_record(t + 530, "#MOTION", "Motion2:START"),
@@ -102,7 +113,13 @@ def test_power_loss_truncates_open_sections_and_orphans_are_counted(tmp_path):
     d = _run_records(tmp_path, recs)
     assert d["counts"]["boot_idx"] == 2 and d["counts"]["program_idx"] == 2 and d["counts"]["pmi_idx"] == 2
     assert d["counts"]["program_id"] == 1 and d["counts"]["motion_id"] == 1 and d["counts"]["pm_idx"] == 2
-    assert d["problems"] == {"orphan_end": 2, "truncated_boot": 1, "truncated_program": 1, "truncated_motion": 1, "motion_outside_program": 1}
+    assert d["problems"] == {
+        "orphan_end": 2,
+        "truncated_boot": 1,
+        "truncated_program": 1,
+        "truncated_motion": 1,
+        "motion_outside_program": 1,
+    }
     pmis = table(tmp_path / "store", "pmis").to_pylist()
     assert pmis[0]["truncated"] and not pmis[1]["truncated"]
     assert pmis[0]["n_error"] == 1
@@ -125,8 +142,12 @@ def test_bad_records_are_skipped_with_file_and_offset(tmp_path):
         op_record(t + 14, "#MOTION", "Motion1:WIGGLE"),
         "  <DataFrame><DateTime>2020-05-19 06:20:00.015</DateTime><Level>INFO</Level><Identifier>#EVENT</Identifier><Message>\udcff</Message></DataFrame>\n",
     ]
-    tail = [op_record(t + 20, "#MOTION", "Motion1:START"), op_record(t + 500, "#MOTION", "Motion1:END"),
-            op_record(t + 600, "#PROGRAM", "P:OFF"), op_record(t + 700, "#BOOT", "Boot:OFF")]
+    tail = [
+        op_record(t + 20, "#MOTION", "Motion1:START"),
+        op_record(t + 500, "#MOTION", "Motion1:END"),
+        op_record(t + 600, "#PROGRAM", "P:OFF"),
+        op_record(t + 700, "#BOOT", "Boot:OFF"),
+    ]
     logs = tmp_path / "logs"
     logs.mkdir()
     text = op_log(good + bad + tail)
@@ -146,10 +167,20 @@ def test_motion_features_are_exact_on_a_hand_made_log(tmp_path):
     logs.mkdir()
     start_tick = T0 // 10
     ticks = list(range(start_tick, start_tick + 200))
-    values = {(1, "angle"): [0.001 * i for i in range(200)], (1, "current"): [1.0 + (i % 7) for i in range(200)], (0, "x"): [0.2] * 200}
+    values = {
+        (1, "angle"): [0.001 * i for i in range(200)],
+        (1, "current"): [1.0 + (i % 7) for i in range(200)],
+        (0, "x"): [0.2] * 200,
+    }
     (logs / "SensingData.xml").write_text(frames(ticks, values))
-    recs = [op_record(T0, "#BOOT", "Boot:ON"), op_record(T0 + 1, "#PROGRAM", "P:ON"), op_record(T0 + 100, "#MOTION", "Motion1:START"),
-            op_record(T0 + 600, "#MOTION", "Motion1:END"), op_record(T0 + 1990, "#PROGRAM", "P:OFF"), op_record(T0 + 1995, "#BOOT", "Boot:OFF")]
+    recs = [
+        op_record(T0, "#BOOT", "Boot:ON"),
+        op_record(T0 + 1, "#PROGRAM", "P:ON"),
+        op_record(T0 + 100, "#MOTION", "Motion1:START"),
+        op_record(T0 + 600, "#MOTION", "Motion1:END"),
+        op_record(T0 + 1990, "#PROGRAM", "P:OFF"),
+        op_record(T0 + 1995, "#BOOT", "Boot:OFF"),
+    ]
     (logs / "OperationData.xml").write_text(op_log(recs))
     run_once(logs, tmp_path / "store")
     f = table(tmp_path / "store", "features").to_pandas().set_index(["joint", "parameter"])
@@ -161,6 +192,7 @@ def test_motion_features_are_exact_on_a_hand_made_log(tmp_path):
 
 
 # --- simulated logs ------------------------------------------------------------------------------
+
 
 def _sorted_logs(directory: Path, kind: str) -> list[Path]:
     def age(p: Path):
@@ -220,8 +252,14 @@ def test_a_robot_cell_with_several_devices(simulated, tmp_path):
 
 
 @settings(max_examples=40, deadline=None, derandomize=True)
-@given(st.lists(st.tuples(st.sampled_from([0, 1, 2, 3, 40, 300]), st.integers(0, 2000), st.sampled_from([1, 6, 31])), min_size=1, max_size=8),
-       st.integers(0, 2**32 - 1))
+@given(
+    st.lists(
+        st.tuples(st.sampled_from([0, 1, 2, 3, 40, 300]), st.integers(0, 2000), st.sampled_from([1, 6, 31])),
+        min_size=1,
+        max_size=8,
+    ),
+    st.integers(0, 2**32 - 1),
+)
 @pytest.mark.parametrize("compiled", [True, False], ids=["C module", "numpy"])
 def test_features_of_several_executions_at_once_equal_each_computed_alone(compiled, shapes, seed):
     if compiled and join._features is None:
@@ -259,9 +297,20 @@ def _one_execution(samples: Samples, start: int, end: int) -> dict[str, np.ndarr
         rough = sum(second[1:], second[0]) / len(second) if second else np.nan
         bins = np.minimum(((t - start) * PROFILE_BINS) // span, PROFILE_BINS - 1)
         with np.errstate(invalid="ignore"):
-            profile = [sum(v[bins == b].tolist()) / np.count_nonzero(bins == b) if (bins == b).any() else np.nan for b in range(PROFILE_BINS)]
-        for name, value in (("channels", c), ("count", len(v)), ("sum", total), ("sumsq", squares), ("min", np.min(v)), ("max", np.max(v)),
-                            ("rough", rough), ("profile", profile)):
+            profile = [
+                sum(v[bins == b].tolist()) / np.count_nonzero(bins == b) if (bins == b).any() else np.nan
+                for b in range(PROFILE_BINS)
+            ]
+        for name, value in (
+            ("channels", c),
+            ("count", len(v)),
+            ("sum", total),
+            ("sumsq", squares),
+            ("min", np.min(v)),
+            ("max", np.max(v)),
+            ("rough", rough),
+            ("profile", profile),
+        ):
             out[name].append(value)
     arrays = {k: np.array(v, dtype=float) if k not in ("channels", "count") else np.array(v, dtype=int) for k, v in out.items()}
     arrays["profile"] = arrays["profile"].reshape(-1, PROFILE_BINS).astype(np.float32)  # as stored
@@ -285,14 +334,37 @@ def test_compiled_features_refuse_what_would_write_outside_their_outputs():
     def call(ch, offsets, size=2, bins=1, keys=2):
         n = len(offsets) - 1
         zeros = [np.zeros(n * size * (bins if i >= 6 else 1), np.int64 if i in (0, 6) else np.float64) for i in range(8)]
-        join._features.accumulate(np.array(ch, np.int32), np.zeros(len(ch), np.int64), np.zeros(len(ch)), np.array(offsets, np.int64),
-                                  np.zeros(n * (bins - 1), np.int64), size, bins, *zeros)
+        join._features.accumulate(
+            np.array(ch, np.int32),
+            np.zeros(len(ch), np.int64),
+            np.zeros(len(ch)),
+            np.array(offsets, np.int64),
+            np.zeros(n * (bins - 1), np.int64),
+            size,
+            bins,
+            *zeros,
+        )
 
     call([0, 1], [0, 2])  # well formed
-    for ch, offsets, message in (([0, 2], [0, 2], "channel id 2"), ([0, -1], [0, 2], "channel id -1"), ([0, 1], [0, 3], "offsets"),
-                                 ([0, 1], [0, 2, 1], "offsets")):
+    for ch, offsets, message in (
+        ([0, 2], [0, 2], "channel id 2"),
+        ([0, -1], [0, 2], "channel id -1"),
+        ([0, 1], [0, 3], "offsets"),
+        ([0, 1], [0, 2, 1], "offsets"),
+    ):
         with pytest.raises(ValueError, match=message):
             call(ch, offsets)
     with pytest.raises(ValueError, match="count"):
-        join._features.accumulate(np.zeros(1, np.int32), np.zeros(1, np.int64), np.zeros(1), np.array([0, 1], np.int64), np.zeros(0, np.int64),
-                                  2, 1, np.zeros(1, np.int64), *[np.zeros(2)] * 5, np.zeros(2, np.int64), np.zeros(2))
+        join._features.accumulate(
+            np.zeros(1, np.int32),
+            np.zeros(1, np.int64),
+            np.zeros(1),
+            np.array([0, 1], np.int64),
+            np.zeros(0, np.int64),
+            2,
+            1,
+            np.zeros(1, np.int64),
+            *[np.zeros(2)] * 5,
+            np.zeros(2, np.int64),
+            np.zeros(2),
+        )

@@ -36,8 +36,14 @@ from pmwatch.sim import SimOptions, simulate
 
 TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "features", "events", "raw")
 KEYS = {
-    "boots": ["boot_idx"], "programs": ["program_id"], "program_runs": ["program_idx"], "motions": ["motion_id"],
-    "pm_idx": ["pm_idx"], "pmis": ["pmi_idx"], "features": ["pmi_idx", "joint", "parameter"], "events": ["event_idx"],
+    "boots": ["boot_idx"],
+    "programs": ["program_id"],
+    "program_runs": ["program_idx"],
+    "motions": ["motion_id"],
+    "pm_idx": ["pm_idx"],
+    "pmis": ["pmi_idx"],
+    "features": ["pmi_idx", "joint", "parameter"],
+    "events": ["event_idx"],
     "raw": ["time", "joint", "parameter", "value"],
 }
 
@@ -48,7 +54,9 @@ def content(store: Path, device: str = "1") -> dict[str, str]:
     out = {}
     for name in TABLES:
         t = table(store, name, device)
-        t = t.cast(pa.schema([pa.field(f.name, f.type.value_type if pa.types.is_dictionary(f.type) else f.type) for f in t.schema]))
+        t = t.cast(
+            pa.schema([pa.field(f.name, f.type.value_type if pa.types.is_dictionary(f.type) else f.type) for f in t.schema])
+        )
         out[name] = json.dumps(t.sort_by([(k, "ascending") for k in KEYS[name]]).to_pylist(), default=str, sort_keys=True)
     return out
 
@@ -56,7 +64,10 @@ def content(store: Path, device: str = "1") -> dict[str, str]:
 @pytest.fixture(scope="module")
 def small_log(tmp_path_factory):
     out = tmp_path_factory.mktemp("small")
-    simulate(out, SimOptions(seed=17, boots_per_day=(2, 2), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=1.0, fault_rate=0.1))
+    simulate(
+        out,
+        SimOptions(seed=17, boots_per_day=(2, 2), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=1.0, fault_rate=0.1),
+    )
     return out
 
 
@@ -68,7 +79,13 @@ def one_pass(small_log, tmp_path_factory):
 
 
 @settings(max_examples=12, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.integers(4096, 300_000), st.integers(1, 2_000_000), st.sampled_from(["go", "commit", "restart", "crash"])), min_size=1, max_size=12))
+@given(
+    st.lists(
+        st.tuples(st.integers(4096, 300_000), st.integers(1, 2_000_000), st.sampled_from(["go", "commit", "restart", "crash"])),
+        min_size=1,
+        max_size=12,
+    )
+)
 def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tmp_path_factory, steps):
     store = tmp_path_factory.mktemp("chunked") / "store"
     ingest = make_ingest(small_log, store)
@@ -100,7 +117,9 @@ def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_
 
     staged: list[tuple[str, int]] = []
     stage = DeviceStore.stage
-    monkeypatch.setattr(DeviceStore, "stage", lambda self, table, *a, **k: (staged.append((table, self.seq)), stage(self, table, *a, **k))[1])
+    monkeypatch.setattr(
+        DeviceStore, "stage", lambda self, table, *a, **k: (staged.append((table, self.seq)), stage(self, table, *a, **k))[1]
+    )
     config = load_config(Path("/dev/null"))
     ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None))
     ingest.chunk, ingest.commit_bytes = 65536, 100_000  # below what the configuration allows: many commits
@@ -110,7 +129,9 @@ def test_a_backlog_writes_its_detection_snapshots_at_its_last_commit_only(small_
         ingest.close()
     commits = {seq for name, seq in staged if name == "pmis"}
     assert len(commits) > 3
-    assert [name for name, _ in staged if name in ("anomalies", "pm_variance", "judged")] == ["anomalies"] * 2 + ["pm_variance"] * 2 + ["judged"]
+    assert [name for name, _ in staged if name in ("anomalies", "pm_variance", "judged")] == ["anomalies"] * 2 + [
+        "pm_variance"
+    ] * 2 + ["judged"]
     assert {seq for name, seq in staged if name == "anomalies"} == {max(seq for _, seq in staged)}
 
 
@@ -131,7 +152,9 @@ def test_store_tables_open_in_pyarrow_pandas_polars_and_duckdb(small_log, tmp_pa
     raw = ds.dataset(store / "devices" / "1" / "raw", format="ipc", partitioning="hive").to_table()
     assert {"time", "joint", "parameter", "value", "date"} <= set(raw.column_names)
     features = ds.dataset(store / "devices" / "1" / "features", format="ipc").to_table()  # noqa: F841 (used by DuckDB below)
-    per_joint = duckdb.sql("select joint, count(*) as n from features where parameter = 'current' group by joint order by joint").fetchall()
+    per_joint = duckdb.sql(
+        "select joint, count(*) as n from features where parameter = 'current' group by joint order by joint"
+    ).fetchall()
     assert [j for j, _ in per_joint] == [1, 2, 3, 4, 5, 6]
 
 
@@ -160,7 +183,9 @@ def test_a_second_run_reads_only_what_the_logs_gained(tmp_path):
 
 def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     full = tmp_path / "full"
-    simulate(full, SimOptions(seed=5, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(1, 1), power_loss_rate=0.0, quirks=False))
+    simulate(
+        full, SimOptions(seed=5, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(1, 1), power_loss_rate=0.0, quirks=False)
+    )
     logs = tmp_path / "logs"
     logs.mkdir()
     op = (full / "OperationData-2020-05-19.xml").read_bytes()
@@ -179,8 +204,9 @@ def test_a_half_written_record_is_indexed_once_when_complete(tmp_path):
     assert not any(p["truncated"] for p in pmis)
 
 
-def _grown_after_its_end_reads_on_as_after_a_restart(tmp_path: Path, grown: Path, tail: str, kept: Callable[[Ingest], bool],
-                                                     **options: Any) -> None:
+def _grown_after_its_end_reads_on_as_after_a_restart(
+    tmp_path: Path, grown: Path, tail: str, kept: Callable[[Ingest], bool], **options: Any
+) -> None:
     """Read the logs in ``tmp_path / "logs"`` into two stores; the one read on must keep no reader
     of a complete file (``kept``); then append ``tail`` to ``grown`` and read on, into the other
     after a restart: both stores and their problems must be the same."""
@@ -217,7 +243,9 @@ def test_a_complete_operation_file_lets_its_parser_go_and_if_it_grows_after_all_
 
 @pytest.mark.parametrize("process", [False, True])
 @pytest.mark.parametrize("tail", ["\n", '  <Frame tick="1">junk</Frame>\n'])
-def test_a_complete_sensing_file_lets_its_reader_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(tmp_path, tail, process):
+def test_a_complete_sensing_file_lets_its_reader_go_and_if_it_grows_after_all_reads_on_as_after_a_restart(
+    tmp_path, tail, process
+):
     """A finished sensing document keeps no reader, here or in the reading process (it kept
     every day's file's until it ended); bytes written after its end are read as after a restart."""
     simulate(tmp_path / "logs", SimOptions(seed=5, days=2, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(2, 2)))
@@ -226,7 +254,9 @@ def test_a_complete_sensing_file_lets_its_reader_go_and_if_it_grows_after_all_re
     def kept(ingest: Ingest) -> bool:
         return any(ingest.sensing.is_open(s.key) for s in ingest.pipelines["1"].streams if s.kind == "sensing")
 
-    _grown_after_its_end_reads_on_as_after_a_restart(tmp_path, first, tail, kept, ingest__reader_process_bytes=1 if process else 0)
+    _grown_after_its_end_reads_on_as_after_a_restart(
+        tmp_path, first, tail, kept, ingest__reader_process_bytes=1 if process else 0
+    )
 
 
 def test_a_round_reads_what_the_files_held_when_it_began(tmp_path):
@@ -272,7 +302,9 @@ def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path
     for name, n in (("a", 50), ("b", 50), ("c", 10)):  # c's sensing stops before its first END
         (logs / name).mkdir(parents=True)
         (logs / name / "OperationData.xml").write_text(op_log(fig8_records("A")[:8], closed=False))
-        (logs / name / "SensingData.xml").write_text(frames(list(range(T0 // 10, T0 // 10 + n)), {(1, "current"): [1.0] * n}, closed=False))
+        (logs / name / "SensingData.xml").write_text(
+            frames(list(range(T0 // 10, T0 // 10 + n)), {(1, "current"): [1.0] * n}, closed=False)
+        )
     ingest = make_ingest(logs, tmp_path / "store")
     try:
         ingest.scan()
@@ -290,7 +322,6 @@ def test_following_commits_one_device_a_round_the_longest_waiting_first(tmp_path
         assert not ingest._commit_oldest(last_commit, 10.0)  # c was committed 0 s ago
     finally:
         ingest.close()
-
 
 
 @pytest.mark.parametrize("rotation", ["rename", "copytruncate"])
@@ -383,7 +414,11 @@ def test_a_file_whose_first_record_comes_after_its_creation_is_followed(tmp_path
 
 
 def test_cli_reports_a_missing_logdir_in_one_line(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "pmwatch", str(tmp_path / "nope"), "--once", "--store", str(tmp_path / "s")], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(tmp_path / "nope"), "--once", "--store", str(tmp_path / "s")],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode == 3
     assert result.stderr.strip().count("\n") == 0 and "no such log directory" in result.stderr
     assert "Traceback" not in result.stderr
@@ -392,7 +427,9 @@ def test_cli_reports_a_missing_logdir_in_one_line(tmp_path):
 def test_cli_refuses_a_store_inside_the_logdir(tmp_path, small_log):
     logs = tmp_path / "logs"
     shutil.copytree(small_log, logs)
-    result = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--store", str(logs / "store")], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(logs), "--once", "--store", str(logs / "store")], capture_output=True, text=True
+    )
     assert result.returncode == 3 and "never writes there" in result.stderr
     assert not (logs / "store").exists()
 
@@ -400,12 +437,29 @@ def test_cli_refuses_a_store_inside_the_logdir(tmp_path, small_log):
 def test_cli_once_json(tmp_path, small_log):
     import json
 
-    result = subprocess.run([sys.executable, "-m", "pmwatch", str(small_log), "--once", "--json", "--store", str(tmp_path / "s")], capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(small_log), "--once", "--json", "--store", str(tmp_path / "s")],
+        capture_output=True,
+        text=True,
+    )
     doc = json.loads(result.stdout)
     assert result.returncode == doc["exit_status"] in (0, 1, 2)
     assert doc["schema"] == "pmwatch/2" and doc["devices"][0]["device"] == "1"
-    assert set(doc["devices"][0]["counts"]) == {"boot_idx", "program_id", "program_idx", "motion_id", "motion_idx", "pm_id", "pm_idx", "pmi_idx"}
-    readable = subprocess.run([sys.executable, "-m", "pmwatch", str(small_log), "--once", "--store", str(tmp_path / "s")], capture_output=True, text=True)
+    assert set(doc["devices"][0]["counts"]) == {
+        "boot_idx",
+        "program_id",
+        "program_idx",
+        "motion_id",
+        "motion_idx",
+        "pm_id",
+        "pm_idx",
+        "pmi_idx",
+    }
+    readable = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(small_log), "--once", "--store", str(tmp_path / "s")],
+        capture_output=True,
+        text=True,
+    )
     assert readable.returncode == 0 and "motion executions" in readable.stdout  # 0: nothing new since the first run
 
 
@@ -425,7 +479,11 @@ def test_a_backlog_keeps_no_verdict_changes_between_its_reads(small_log, tmp_pat
     ingest.chunk = 65536  # many reads, one commit at the end
     kept: list[int] = []
     step = ingest.step
-    monkeypatch.setattr(ingest, "step", lambda budget: (n := step(budget), kept.append(sum(len(p.changes) for p in ingest.pipelines.values())), n)[0])
+    monkeypatch.setattr(
+        ingest,
+        "step",
+        lambda budget: (n := step(budget), kept.append(sum(len(p.changes) for p in ingest.pipelines.values())), n)[0],
+    )
     try:
         ingest.run_once()
     finally:
@@ -466,8 +524,13 @@ def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(s
 
     config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1})
     for attempt in ("first", "restart"):  # the restart takes over the verdicts the first run saved
-        ingest = Ingest(small_log, Store(tmp_path / "store", small_log), config, build_detectors(config, None, None),
-                        verdict_changes=live_output)
+        ingest = Ingest(
+            small_log,
+            Store(tmp_path / "store", small_log),
+            config,
+            build_detectors(config, None, None),
+            verdict_changes=live_output,
+        )
         kept: list[int] = []
         _follow_to_the_end(ingest, lambda ing, kept=kept: kept.append(sum(len(p.changes) for p in ing.pipelines.values())))
         try:
@@ -496,7 +559,10 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
     from pmwatch.store.device import DeviceStore
 
     logs = tmp_path / "logs"  # runs of 6 iterations and some faults: settled runs with verdicts
-    simulate(logs, SimOptions(seed=23, boots_per_day=(3, 3), runs_per_boot=(2, 2), iterations=(6, 6), fault_rate=0.15, power_loss_rate=0.0))
+    simulate(
+        logs,
+        SimOptions(seed=23, boots_per_day=(3, 3), runs_per_boot=(2, 2), iterations=(6, 6), fault_rate=0.15, power_loss_rate=0.0),
+    )
     for name, rows in (("LIVE_ANOMALIES", 3), ("LIVE_VARIANCE_ROWS", 40), ("LIVE_INTERVALS", 5)):
         monkeypatch.setattr(restoring, name, rows)
     config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1, "ingest.commit_interval_s": 0.05})
@@ -541,9 +607,15 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
             p = ingest.pipelines["1"]
             settled = p.engine.settled
             if attempt == "restart":
-                for stored, log in (("settled_anomalies", settled["anomalies"]), ("settled_variance", settled["variance"]), ("intervals", p.engine.intervals)):
+                for stored, log in (
+                    ("settled_anomalies", settled["anomalies"]),
+                    ("settled_variance", settled["variance"]),
+                    ("intervals", p.engine.intervals),
+                ):
                     mine = [rows for name, rows in reads if name == stored]
-                    assert sum(mine) == len(log) and len(mine) == len(p.store.segments(stored)) > 1 and max(mine) < len(log), stored
+                    assert sum(mine) == len(log) and len(mine) == len(p.store.segments(stored)) > 1 and max(mine) < len(log), (
+                        stored
+                    )
             assert len(settled["anomalies"]) > 3 and settled["anomalies"].in_memory().num_rows == 0, attempt
             assert settled["variance"].in_memory().num_rows <= 40 < len(settled["variance"])
             assert p.engine.intervals.in_memory().num_rows <= 5
@@ -553,7 +625,9 @@ def test_a_live_run_keeps_only_the_newest_settled_rows_and_writes_the_snapshots_
             assert stores_snapshots(tmp_path / "live") == want, attempt
             assert summary(ingest)["anomalies"] == want_doc["anomalies"]
             entries = p.store.segments("anomalies")
-            assert [e.get("current", False) for e in entries].count(True) == 1 and len({e["seq"] for e in entries if not e.get("current")}) > 1  # appended at two commits
+            assert [e.get("current", False) for e in entries].count(True) == 1 and len(
+                {e["seq"] for e in entries if not e.get("current")}
+            ) > 1  # appended at two commits
             for log in (settled["variance"], p.engine.intervals):  # the newest rows, as they are in the store
                 newest = log.in_memory()
                 assert newest.num_rows and newest.equals(log.table().slice(len(log) - newest.num_rows))

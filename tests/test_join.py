@@ -22,7 +22,12 @@ REORDER_MS = 30
 
 
 @settings(max_examples=120, deadline=None, derandomize=True)
-@given(st.integers(1, 30_000), st.lists(st.integers(1, 30_000), min_size=1, max_size=12), st.integers(0, 25), st.integers(0, 2**32 - 1))
+@given(
+    st.integers(1, 30_000),
+    st.lists(st.integers(1, 30_000), min_size=1, max_size=12),
+    st.integers(0, 25),
+    st.integers(0, 2**32 - 1),
+)
 def test_released_parts_are_the_samples_in_time_order_and_windows_take_what_they_cover(n, cuts, jitter, seed):
     rng = np.random.default_rng(seed)
     t = np.arange(n, dtype=np.int64) * 3 + rng.integers(0, jitter + 1, n)  # a frame now and then out of order
@@ -70,7 +75,10 @@ def _stamped_values(draw) -> tuple[np.ndarray, list[int]]:
     n = draw(st.integers(2, 400))
     t = 1_600_000_000_000 + np.arange(n, dtype=np.int64) * 10
     for _ in range(draw(st.integers(0, 4))):
-        at, kind = draw(st.integers(0, n - 1)), draw(st.sampled_from(["glitch ahead", "glitch behind", "moved ahead", "moved back", "repeat"]))
+        at, kind = (
+            draw(st.integers(0, n - 1)),
+            draw(st.sampled_from(["glitch ahead", "glitch behind", "moved ahead", "moved back", "repeat"])),
+        )
         hours = draw(st.integers(2, 90_000)) * 3_600_000
         if kind == "glitch ahead":
             t[at] += hours

@@ -27,7 +27,9 @@ VALIDATOR = jsonschema.Draft202012Validator(SCHEMA, format_checker=jsonschema.Fo
 
 
 def _pmwatch(*args: object, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "pmwatch", *map(str, args)], capture_output=True, text=True, env=env, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "pmwatch", *map(str, args)], capture_output=True, text=True, env=env, timeout=300
+    )
 
 
 def _once(logs: Path, store: Path, *extra: object) -> tuple[int, dict]:
@@ -55,7 +57,7 @@ def _cut(source: Path, dest: Path) -> list[tuple[Path, bytes]]:
     op_src, sense_src = next(source.glob("Operation*.xml")), next(source.glob("Sensing*.xml"))
     op = op_src.read_bytes()
     starts = [m.start() for m in re.finditer(rb"  <DataFrame>", op)]
-    cut_op = next(s for s in starts[len(starts) // 2:] if b"#MOTION" in op[s:s + 200] and b"START" in op[s:s + 300])
+    cut_op = next(s for s in starts[len(starts) // 2 :] if b"#MOTION" in op[s : s + 200] and b"START" in op[s : s + 300])
     stamp = re.search(rb"<DateTime>([^<]+)</DateTime>", op[cut_op:])[1].decode()
     from pmwatch.timebase import parse_datetime_ms, zone
 
@@ -75,7 +77,10 @@ def growing(tmp_path_factory):
     """A log read once when half written and once when complete, by a default and a --from-end store."""
     work = tmp_path_factory.mktemp("growing")
     full = work / "full"
-    simulate(full, SimOptions(seed=21, fault_rate=0.08, boots_per_day=(2, 2), runs_per_boot=(2, 2), iterations=(4, 5), power_loss_rate=0.0))
+    simulate(
+        full,
+        SimOptions(seed=21, fault_rate=0.08, boots_per_day=(2, 2), runs_per_boot=(2, 2), iterations=(4, 5), power_loss_rate=0.0),
+    )
     logs = work / "logs"
     rest = _cut(full, logs)
     first = _once(logs, work / "s")
@@ -157,7 +162,9 @@ def test_could_not_run_is_status_3_in_every_output_form(growing, tmp_path):
             assert run.stdout.startswith("PMWATCH UNKNOWN - ") and run.stdout.count("\n") == 1
     for bad in (["--since", "yesterday-ish"], ["--nagios", "--json"], ["--threshold", "x"], ["--prom", logs / "m.prom"]):
         run = _pmwatch(logs, "--once", "--store", tmp_path / "s2", *bad)
-        assert run.returncode == 3 and run.stderr.startswith(("pmwatch: ", "usage:")) and "Traceback" not in run.stderr, run.stderr
+        assert run.returncode == 3 and run.stderr.startswith(("pmwatch: ", "usage:")) and "Traceback" not in run.stderr, (
+            run.stderr
+        )
     assert not (logs / "m.prom").exists()
     broken = tmp_path / "broken"
     shutil.copytree(growing["work"] / "s", broken)
@@ -177,7 +184,10 @@ def test_nagios_line_and_prometheus_file(growing, tmp_path):
     text, perf = line.strip().split(" | ")
     values = dict(re.match(r"^'?([^'=]+)'?=([^;]+);", p).groups() for p in perf.split(" "))
     _, everything = growing["all"]
-    assert values["anomalies"] == str(everything["totals"]["reported"]) and values["pmis"] == f"{everything['devices'][0]['counts']['pmi_idx']}c"
+    assert (
+        values["anomalies"] == str(everything["totals"]["reported"])
+        and values["pmis"] == f"{everything['devices'][0]['counts']['pmi_idx']}c"
+    )
     assert values["critical"] == str(sum(a["severity"] == "critical" for a in everything["anomalies"]))
     assert not list(prom.parent.glob(".*tmp"))  # sealed: no temporary left behind
     families = {f.name: f for f in text_string_to_metric_families(prom.read_text())}
@@ -195,7 +205,9 @@ def test_nagios_line_and_prometheus_file(growing, tmp_path):
 
 def test_config_show_names_the_origin_of_every_value(tmp_path):
     config = tmp_path / "c.toml"
-    config.write_text('logdir = "/srv/cell"\n[faults]\nbefore_ms = 2000\n[detectors.pm_method]\nthreshold = 0.3\n[devices."r3"]\ntimezone = "Asia/Seoul"\n')
+    config.write_text(
+        'logdir = "/srv/cell"\n[faults]\nbefore_ms = 2000\n[detectors.pm_method]\nthreshold = 0.3\n[devices."r3"]\ntimezone = "Asia/Seoul"\n'
+    )
     env = {k: v for k, v in os.environ.items() if k != "PMWATCH_LOGDIR"}
     shown = _pmwatch("config", "--show", "--config", config, env=env)
     assert shown.returncode == 0, shown.stderr
@@ -204,7 +216,7 @@ def test_config_show_names_the_origin_of_every_value(tmp_path):
     assert lines["faults.after_ms"].endswith("# default")
     assert lines["detectors.pm_method.threshold"].endswith(f"# {config}")
     assert lines["detectors.median_residual.threshold"].endswith("# plugin pmwatch.detectors.median_residual")
-    assert lines['devices.r3.timezone'].endswith(f"# {config}")
+    assert lines["devices.r3.timezone"].endswith(f"# {config}")
     doc = json.loads(_pmwatch("config", "--json", "--config", config, env={**env, "PMWATCH_LOGDIR": "/elsewhere"}).stdout)
     assert doc["settings"]["logdir"] == {"value": "/elsewhere", "source": "environment PMWATCH_LOGDIR"}
     # the user's config directory is the default place, then /etc/pmwatch.toml
@@ -213,10 +225,12 @@ def test_config_show_names_the_origin_of_every_value(tmp_path):
     shutil.copy(config, home / "pmwatch" / "config.toml")
     found = json.loads(_pmwatch("config", "--json", env={**env, "XDG_CONFIG_HOME": str(home)}).stdout)
     assert found["file"] == str(home / "pmwatch" / "config.toml") and found["settings"]["faults.before_ms"]["value"] == 2000
-    for text, words in (("[faults]\nafter_ms = -1\n", ("faults.after_ms", "0 to 3600000")),
-                        ("[detectors.variance_filter]\nvariance_top = 2.0\n", ("detectors.variance_filter.variance_top", "at most 1")),
-                        ("[alerts]\ncritical_relative_residual = 'big'\n", ("alerts.critical_relative_residual", "at least 0")),
-                        ("[ingest]\nreorder_window = 5\n", ("unknown setting", "ingest.reorder_window"))):
+    for text, words in (
+        ("[faults]\nafter_ms = -1\n", ("faults.after_ms", "0 to 3600000")),
+        ("[detectors.variance_filter]\nvariance_top = 2.0\n", ("detectors.variance_filter.variance_top", "at most 1")),
+        ("[alerts]\ncritical_relative_residual = 'big'\n", ("alerts.critical_relative_residual", "at least 0")),
+        ("[ingest]\nreorder_window = 5\n", ("unknown setting", "ingest.reorder_window")),
+    ):
         config.write_text(text)
         bad = _pmwatch("config", "--show", "--config", config)
         assert bad.returncode == 3 and all(w in bad.stderr for w in words) and "Traceback" not in bad.stderr, bad.stderr
@@ -250,8 +264,12 @@ def test_a_configuration_file_that_is_no_text_file_is_refused_in_bounded_time_an
     binary.write_bytes(bytes(range(256)) * 4)
     fifo = tmp_path / "fifo.toml"
     os.mkfifo(fifo)
-    for path, words in ((binary, "not UTF-8 text"), (fifo, "not a regular file"), (Path("/dev/zero"), "larger than 1024 KiB"),
-                        (tmp_path, "not a regular file")):
+    for path, words in (
+        (binary, "not UTF-8 text"),
+        (fifo, "not a regular file"),
+        (Path("/dev/zero"), "larger than 1024 KiB"),
+        (tmp_path, "not a regular file"),
+    ):
         bad = _pmwatch("config", "--show", "--config", path)  # a FIFO would block a plain open; /dev/zero never ends
         assert bad.returncode == 3 and words in bad.stderr and len(bad.stderr.splitlines()) == 1, bad.stderr
 
@@ -325,9 +343,13 @@ def test_progress_bar_only_on_a_terminal(simulated, tmp_path):
     logs, _ = simulated(seed=4)
     config = tmp_path / "c.toml"
     config.write_text("[progress]\nafter_s = 0\n")
-    status, out, shown = _run_in_terminal([sys.executable, "-m", "pmwatch", str(logs), "--once", "--store", str(tmp_path / "a"), "--config", str(config)])
+    status, out, shown = _run_in_terminal(
+        [sys.executable, "-m", "pmwatch", str(logs), "--once", "--store", str(tmp_path / "a"), "--config", str(config)]
+    )
     assert status in (0, 1, 2) and "motion executions" in out
-    assert "reading logs" in shown and re.search(r"[\d.]+/[\d.]+ [kMG]?B", shown)  # bytes read of the total, then speed and time left
+    assert "reading logs" in shown and re.search(
+        r"[\d.]+/[\d.]+ [kMG]?B", shown
+    )  # bytes read of the total, then speed and time left
     piped = _pmwatch(logs, "--once", "--store", tmp_path / "b", "--config", config)
     assert piped.returncode in (0, 1, 2) and piped.stderr == ""
 
@@ -360,7 +382,11 @@ def test_one_pmwatch_at_a_time_per_store(growing, tmp_path):
     held.acquire(0)
     try:
         run = _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config)
-        assert run.returncode == 3 and run.stdout.startswith("PMWATCH UNKNOWN - ") and f"in use by another pmwatch (pid {os.getpid()})" in run.stdout
+        assert (
+            run.returncode == 3
+            and run.stdout.startswith("PMWATCH UNKNOWN - ")
+            and f"in use by another pmwatch (pid {os.getpid()})" in run.stdout
+        )
     finally:
         held.release()
     assert _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config).returncode == 0
@@ -391,12 +417,23 @@ def test_a_log_directory_named_like_a_subcommand_is_read_as_one(name, tmp_path):
     not make the subcommand, so they are the log directory; ``./export`` is the same run, and the
     subcommand, given its own words, is still the subcommand."""
     shutil.copytree(SAMPLE, tmp_path / name)
-    runs = [subprocess.run([sys.executable, "-m", "pmwatch", logs, "--once", "--json", "--store", str(tmp_path / f"store{i}")],
-                           capture_output=True, text=True, cwd=tmp_path) for i, logs in enumerate([name, f"./{name}"])]
+    runs = [
+        subprocess.run(
+            [sys.executable, "-m", "pmwatch", logs, "--once", "--json", "--store", str(tmp_path / f"store{i}")],
+            capture_output=True,
+            text=True,
+            cwd=tmp_path,
+        )
+        for i, logs in enumerate([name, f"./{name}"])
+    ]
     for run in runs:
         assert run.returncode in (1, 2), run.stderr
         assert json.loads(run.stdout)["devices"][0]["counts"]["pmi_idx"] > 0
-    assert [a["pmi_idx"] for a in json.loads(runs[0].stdout)["anomalies"]] == [a["pmi_idx"] for a in json.loads(runs[1].stdout)["anomalies"]]
+    assert [a["pmi_idx"] for a in json.loads(runs[0].stdout)["anomalies"]] == [
+        a["pmi_idx"] for a in json.loads(runs[1].stdout)["anomalies"]
+    ]
     if name == "config":
-        shown = subprocess.run([sys.executable, "-m", "pmwatch", "config", "--show"], capture_output=True, text=True, cwd=tmp_path)
+        shown = subprocess.run(
+            [sys.executable, "-m", "pmwatch", "config", "--show"], capture_output=True, text=True, cwd=tmp_path
+        )
         assert shown.returncode == 0 and "detectors.pm_method.threshold" in shown.stdout, shown.stderr

@@ -29,14 +29,18 @@ OWN_PATH_USERS = {"parse/second_process.py"}
 
 def _package_tree() -> set[str]:
     """Every file of the source package, relative to it, but Python sources and build products."""
-    return {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*")
-            if p.is_file() and "__pycache__" not in p.parts and p.suffix not in {".py", ".so", ".pyd"}}
+    return {
+        p.relative_to(PACKAGE).as_posix()
+        for p in PACKAGE.rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts and p.suffix not in {".py", ".so", ".pyd"}
+    }
 
 
 def test_every_non_python_file_of_the_package_is_declared():
     assert package_files.FILES, "nothing declared"
-    assert _package_tree() == set(package_files.FILES) | C_SOURCES | TYPE_FILES, \
+    assert _package_tree() == set(package_files.FILES) | C_SOURCES | TYPE_FILES, (
         "a file in pmwatch/ is not in package_files.FILES (or a declared one is gone): declare it, and it ships"
+    )
 
 
 def test_every_compiled_module_has_its_stub():
@@ -55,8 +59,11 @@ def test_package_files_are_read_only_through_package_files():
             continue
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and node.module in {"importlib", "importlib.resources"} and \
-                    (node.module == "importlib.resources" or any(a.name == "resources" for a in node.names)):
+            if (
+                isinstance(node, ast.ImportFrom)
+                and node.module in {"importlib", "importlib.resources"}
+                and (node.module == "importlib.resources" or any(a.name == "resources" for a in node.names))
+            ):
                 offenders.append(f"{rel}:{node.lineno} imports importlib.resources")
             elif isinstance(node, ast.Import) and any(a.name.startswith("importlib.resources") for a in node.names):
                 offenders.append(f"{rel}:{node.lineno} imports importlib.resources")
@@ -85,8 +92,13 @@ def _clone_files() -> list[str]:
     """The files a fresh clone of this checkout has (tracked, or new and not ignored): build
     products left in the checkout (``*.egg-info/SOURCES.txt`` above all) would hide a file that
     the package data does not name."""
-    run = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
-                         cwd=ROOT, capture_output=True, timeout=60, check=True)
+    run = subprocess.run(
+        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT,
+        capture_output=True,
+        timeout=60,
+        check=True,
+    )
     return [name for name in run.stdout.decode().split("\0") if name and (ROOT / name).is_file()]
 
 
@@ -99,8 +111,12 @@ def built(tmp_path_factory) -> tuple[Path, Path]:
         if name.startswith(("pmwatch/", "setup.py", "pyproject.toml", "README.md")):
             (clone / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(ROOT / name, clone / name)
-    subprocess.run([sys.executable, "-m", "build", "--no-isolation", "--outdir", str(out), str(clone)],
-                   check=True, capture_output=True, timeout=600)
+    subprocess.run(
+        [sys.executable, "-m", "build", "--no-isolation", "--outdir", str(out), str(clone)],
+        check=True,
+        capture_output=True,
+        timeout=600,
+    )
     (sdist,), (wheel,) = out.glob("*.tar.gz"), out.glob("*.whl")
     return sdist, wheel
 
@@ -112,10 +128,17 @@ def test_the_wheel_holds_every_run_time_file(built, tmp_path):
     assert not missing, f"not in the wheel: {sorted(missing)}"
     # and each is read through importlib.resources from the wheel's own layout, not this checkout
     zipfile.ZipFile(wheel).extractall(tmp_path)
-    probe = ("import pmwatch, pmwatch.package_files as f; print(pmwatch.__file__); "
-             "print(sum(len(f.read_text(n)) > 0 for n in f.FILES))")
-    run = subprocess.run([sys.executable, "-I", "-c", f"import sys; sys.path.insert(0, {str(tmp_path)!r}); {probe}"],
-                         capture_output=True, text=True, cwd=tmp_path, timeout=60)
+    probe = (
+        "import pmwatch, pmwatch.package_files as f; print(pmwatch.__file__); "
+        "print(sum(len(f.read_text(n)) > 0 for n in f.FILES))"
+    )
+    run = subprocess.run(
+        [sys.executable, "-I", "-c", f"import sys; sys.path.insert(0, {str(tmp_path)!r}); {probe}"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=60,
+    )
     assert run.returncode == 0, run.stderr
     where, count = run.stdout.split()
     assert Path(where).is_relative_to(tmp_path) and int(count) == len(package_files.FILES)
@@ -125,7 +148,11 @@ def test_the_sdist_holds_every_run_time_file_and_the_c_sources(built):
     sdist, _ = built
     with tarfile.open(sdist) as tar:
         names = {n.partition("/")[2] for n in tar.getnames()}
-    wanted = {f"pmwatch/{f}" for f in [*package_files.FILES, *C_SOURCES, *TYPE_FILES]} | {"setup.py", "pyproject.toml", "README.md"}
+    wanted = {f"pmwatch/{f}" for f in [*package_files.FILES, *C_SOURCES, *TYPE_FILES]} | {
+        "setup.py",
+        "pyproject.toml",
+        "README.md",
+    }
     assert not wanted - names, f"not in the sdist: {sorted(wanted - names)}"
 
 
@@ -140,9 +167,13 @@ def test_an_install_without_its_stylesheet_says_so_in_one_line(built, tmp_path):
     _, wheel = built
     zipfile.ZipFile(wheel).extractall(tmp_path / "site")
     (tmp_path / "site" / "pmwatch" / "ui" / "pmwatch.tcss").unlink()
-    code = (f"import sys; sys.path.insert(0, {str(tmp_path / 'site')!r}); from pmwatch.cli import main; "
-            f"sys.exit(main([{str(ROOT / 'sample_logs')!r}, '--store', {str(tmp_path / 'store')!r}]))")
+    code = (
+        f"import sys; sys.path.insert(0, {str(tmp_path / 'site')!r}); from pmwatch.cli import main; "
+        f"sys.exit(main([{str(ROOT / 'sample_logs')!r}, '--store', {str(tmp_path / 'store')!r}]))"
+    )
     run = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert run.returncode == 3 and run.stderr.count("\n") == 1, run.stderr
-    assert run.stderr.startswith("pmwatch: this pmwatch installation is incomplete: pmwatch/ui/pmwatch.tcss (the live UI's stylesheet)")
+    assert run.stderr.startswith(
+        "pmwatch: this pmwatch installation is incomplete: pmwatch/ui/pmwatch.tcss (the live UI's stylesheet)"
+    )
     assert run.stderr.rstrip().endswith("reinstall pmwatch")

@@ -23,10 +23,35 @@ HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n<SensingData device="1" tickUni
 JOINT_PARAMS = ("angle", "current", "voltage", "temperature")
 POSE_PARAMS = ("x", "y", "z", "roll", "pitch", "yaw")
 #: Attribute values, numbers and not: Python's float and int are the judges of what they mean.
-ODD_NUMBERS = ["1e5", "nan", "inf", "", "-", ".", "1-2", "1.2.3", "007", "-0", "-0.0", "5.", ".5", "-.5", "+1", "1_0", " 1",
-               "1 ", "9" * 30, "0." + "1234567890" * 3, "&#49;.5", "1&amp;", "&undefined;", "\xc3\xa9", "0x10", "1" * 41]
+ODD_NUMBERS = [
+    "1e5",
+    "nan",
+    "inf",
+    "",
+    "-",
+    ".",
+    "1-2",
+    "1.2.3",
+    "007",
+    "-0",
+    "-0.0",
+    "5.",
+    ".5",
+    "-.5",
+    "+1",
+    "1_0",
+    " 1",
+    "1 ",
+    "9" * 30,
+    "0." + "1234567890" * 3,
+    "&#49;.5",
+    "1&amp;",
+    "&undefined;",
+    "\xc3\xa9",
+    "0x10",
+    "1" * 41,
+]
 ODD_TICKS = ["x", "1.5", "-5", "0007", "", "1" * 20, "1e3", "+5", " 15", "9" * 14, "-158986922868"]
-
 
 
 @pytest.fixture(params=["compiled", "numpy"], autouse=True)
@@ -71,23 +96,27 @@ def frame(draw: st.DrawFn, tick: int) -> bytes:
     lines.append(f"    <Pose {pose}/>\n  </Frame>\n")
     text = "".join(lines)
     if odd:
-        text = draw(st.sampled_from([
-            text,
-            text.replace("\n", "\r\n"),
-            text.replace('"', "'"),
-            text.replace("<Pose", "<!-- a comment 1.5 --><Pose"),
-            text.replace("  </Frame>", "  12.5</Frame>"),
-            text.replace("</Frame>", "</Frame >"),
-            text.replace("<Joint", "<Joint1", 1),
-            text.replace('tick="', 'tick="1', 1),
-            text.replace("<Frame", "<frame").replace("</Frame", "</frame"),
-            text[: len(text) // 2],  # cut: the rest is damage
-            text.replace("<Pose", "<Pose \udcff"),
-            text.replace("<Pose", "<Frame><Pose").replace("</Frame>", "</Frame></Frame>"),
-            text.replace("<Pose", "<Pose><Sub x='1'/></Pose><Pose"),
-            f'  <Frame tick="{tick}"/>\n',
-            "  junk 42 <?pi 1?>\n" + text,
-        ]))
+        text = draw(
+            st.sampled_from(
+                [
+                    text,
+                    text.replace("\n", "\r\n"),
+                    text.replace('"', "'"),
+                    text.replace("<Pose", "<!-- a comment 1.5 --><Pose"),
+                    text.replace("  </Frame>", "  12.5</Frame>"),
+                    text.replace("</Frame>", "</Frame >"),
+                    text.replace("<Joint", "<Joint1", 1),
+                    text.replace('tick="', 'tick="1', 1),
+                    text.replace("<Frame", "<frame").replace("</Frame", "</frame"),
+                    text[: len(text) // 2],  # cut: the rest is damage
+                    text.replace("<Pose", "<Pose \udcff"),
+                    text.replace("<Pose", "<Frame><Pose").replace("</Frame>", "</Frame></Frame>"),
+                    text.replace("<Pose", "<Pose><Sub x='1'/></Pose><Pose"),
+                    f'  <Frame tick="{tick}"/>\n',
+                    "  junk 42 <?pi 1?>\n" + text,
+                ]
+            )
+        )
     return text.encode("utf-8", "surrogateescape")
 
 
@@ -95,8 +124,14 @@ def frame(draw: st.DrawFn, tick: int) -> bytes:
 def value_record(draw: st.DrawFn, tick: int) -> bytes:
     """A value-shape record, usually regular, sometimes not."""
     joint, sensor = draw(st.sampled_from([(1, "angle"), (2, "current"), (3, "voltage"), (0, "x"), (0, "yaw"), ("pose", "z")]))
-    fields = [("tickCount", str(tick)), ("deviceId", "1"), ("jointId", str(joint)), ("sensorId", sensor), ("unit", "rad"),
-              ("sensingValue", f"{draw(st.floats(-50, 50)):.5f}")]
+    fields = [
+        ("tickCount", str(tick)),
+        ("deviceId", "1"),
+        ("jointId", str(joint)),
+        ("sensorId", sensor),
+        ("unit", "rad"),
+        ("sensingValue", f"{draw(st.floats(-50, 50)):.5f}"),
+    ]
     if draw(st.integers(0, 6)) == 0:
         i = draw(st.integers(0, len(fields) - 1))
         change = draw(st.sampled_from(["drop", "odd", "pad", "dup", "device", "unit2"]))
@@ -139,7 +174,9 @@ def _read(doc: bytes, sizes: list[int], restarts: set[int], bulk: bool, max_reco
 
     def stream(header: bytes | None = None, offset: int = 0, damaged: bool = False) -> RecordStream:
         reader = BulkReader(partial(layout, device="1"), max_record, latest_tick(10)) if bulk else None
-        return RecordStream("f", RECORD_TAGS, header=header, offset=offset, max_record_bytes=max_record, damaged=damaged, bulk=reader)
+        return RecordStream(
+            "f", RECORD_TAGS, header=header, offset=offset, max_record_bytes=max_record, damaged=damaged, bulk=reader
+        )
 
     s = stream()
     out, pos, i = [], 0, 0
@@ -148,10 +185,19 @@ def _read(doc: bytes, sizes: list[int], restarts: set[int], bulk: bool, max_reco
         items, skipped = s.feed(doc[pos : pos + n])
         pos += n
         samples, problems = decoder.decode(items)
-        out.append((
-            s.committed, s.pending_bytes, s.broken, s.finished, [(k.start, k.end, k.reason) for k in skipped],
-            samples.t.tolist(), samples.ch.tolist(), samples.val.view(np.int64).tolist(), [(p.kind, p.offset, p.message) for p in problems],
-        ))
+        out.append(
+            (
+                s.committed,
+                s.pending_bytes,
+                s.broken,
+                s.finished,
+                [(k.start, k.end, k.reason) for k in skipped],
+                samples.t.tolist(),
+                samples.ch.tolist(),
+                samples.val.view(np.int64).tolist(),
+                [(p.kind, p.offset, p.message) for p in problems],
+            )
+        )
         if i in restarts and s.header is not None:
             pos = s.committed
             s = stream(s.header, s.committed, s.broken)
@@ -159,9 +205,17 @@ def _read(doc: bytes, sizes: list[int], restarts: set[int], bulk: bool, max_reco
     return out, channels.keys
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
-@given(document(), st.lists(st.integers(1, 5000), min_size=1, max_size=8), st.sets(st.integers(0, 30), max_size=3),
-       st.sampled_from([1 << 20, 1 << 20, 1200]))
+@settings(
+    max_examples=150,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture],
+)
+@given(
+    document(),
+    st.lists(st.integers(1, 5000), min_size=1, max_size=8),
+    st.sets(st.integers(0, 30), max_size=3),
+    st.sampled_from([1 << 20, 1 << 20, 1200]),
+)
 def test_bulk_reading_equals_expat(doc, sizes, restarts, max_record):
     assert _read(doc, sizes, restarts, True, max_record) == _read(doc, sizes, restarts, False, max_record)
 
@@ -173,27 +227,35 @@ def _blocks(doc: bytes) -> list[Block]:
 
 
 def test_regular_logs_are_read_in_bulk():
-    frames = b"".join(f'  <Frame tick="{t}">\n    <Joint id="1" angle="0.{t % 97:05d}" current="-1.5"/>\n    <Pose x="0.2"/>\n  </Frame>\n'.encode()
-                      for t in range(1000, 3000))
+    frames = b"".join(
+        f'  <Frame tick="{t}">\n    <Joint id="1" angle="0.{t % 97:05d}" current="-1.5"/>\n    <Pose x="0.2"/>\n  </Frame>\n'.encode()
+        for t in range(1000, 3000)
+    )
     blocks = _blocks(HEAD + frames)
     assert sum(len(b) for b in blocks) > 1900
-    values = b"".join(f"  <DataFrame><tickCount>{t // 3}</tickCount><deviceId>1</deviceId><jointId>{t % 3}</jointId>"
-                      f"<sensorId>{['angle', 'current', 'x'][t % 3]}</sensorId><unit>A</unit><sensingValue>{t}.5</sensingValue></DataFrame>\n".encode()
-                      for t in range(3000, 9000))
+    values = b"".join(
+        f"  <DataFrame><tickCount>{t // 3}</tickCount><deviceId>1</deviceId><jointId>{t % 3}</jointId>"
+        f"<sensorId>{['angle', 'current', 'x'][t % 3]}</sensorId><unit>A</unit><sensingValue>{t}.5</sensingValue></DataFrame>\n".encode()
+        for t in range(3000, 9000)
+    )
     blocks = _blocks(HEAD + values)
     assert sum(len(b) for b in blocks) > 5900 and len(blocks[-1].templates) == 3
 
 
 def _regular_frame(t: int) -> bytes:
-    joints = "".join(f'    <Joint id="{j}" angle="{(t * j) % 1000 / 997:.5f}" current="-{j}.{t % 10}" voltage="11.9{t % 7}" temperature="24.0000"/>\n'
-                     for j in range(1, 7))
+    joints = "".join(
+        f'    <Joint id="{j}" angle="{(t * j) % 1000 / 997:.5f}" current="-{j}.{t % 10}" voltage="11.9{t % 7}" temperature="24.0000"/>\n'
+        for j in range(1, 7)
+    )
     return f'  <Frame tick="{t}">\n{joints}    <Pose x="0.2{t % 5}" y="-0.00{t % 3}" z="0.1" roll="0" pitch="-0" yaw="1.5"/>\n  </Frame>\n'.encode()
 
 
 def _regular_value(t: int) -> bytes:
     joint, sensor = [(1, "angle"), (2, "current"), (0, "yaw")][t % 3]
-    return (f"  <DataFrame><tickCount>{t // 3}</tickCount><deviceId>1</deviceId><jointId>{joint}</jointId>"
-            f"<sensorId>{sensor}</sensorId><unit>rad</unit><sensingValue>{t % 17}.25</sensingValue></DataFrame>\n").encode()
+    return (
+        f"  <DataFrame><tickCount>{t // 3}</tickCount><deviceId>1</deviceId><jointId>{joint}</jointId>"
+        f"<sensorId>{sensor}</sensorId><unit>rad</unit><sensingValue>{t % 17}.25</sensingValue></DataFrame>\n"
+    ).encode()
 
 
 def _frame_without(t: int, dropped: str) -> bytes:
@@ -201,9 +263,15 @@ def _frame_without(t: int, dropped: str) -> bytes:
     return re.sub(f' {dropped}="[^"]*"'.encode(), b"", _regular_frame(t)) if dropped else _regular_frame(t)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.sampled_from(["", "current", "voltage"]), st.integers(1, 70)), min_size=1, max_size=12),
-       st.sampled_from([[1 << 20], [5000], [777, 4096]]))
+@settings(
+    max_examples=60,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.function_scoped_fixture],
+)
+@given(
+    st.lists(st.tuples(st.sampled_from(["", "current", "voltage"]), st.integers(1, 70)), min_size=1, max_size=12),
+    st.sampled_from([[1 << 20], [5000], [777, 4096]]),
+)
 def test_runs_of_layouts_equal_expat(runs, sizes):
     """Runs of records of a few layouts, long and short, in any order: read in bulk (runs of one
     layout compared as one, the rest looked up record by record) exactly as expat reads them."""
@@ -218,20 +286,57 @@ def test_runs_of_layouts_equal_expat(runs, sizes):
 
 
 FRAME_CHANGES = [
-    (b"<Joint", b"<Joint1"), (b"angle=", b"angle2="), (b'angle="0', b'angle="'), (b'current="-', b'current="1e5'), (b'current="-', b'current="nan'),
-    (b'current="-', b'current="--'), (b'current="-', b'current="1-'), (b'current="-', b'current="00'), (b'voltage="11.9', b'voltage="11.'),
-    (b'temperature="24.0000"', b'temperature=".5"'), (b'temperature="24.0000"', b'temperature=""'), (b'temperature="24.0000"', b'temperature="5."'), (b'temperature="24.0000"', b'temperature="+1"'),
-    (b'id="2"', b'id="07"'), (b'id="2"', b'id="1.0"'), (b'id="2"', b'id="-1"'), (b'id="2"', b'id="200"'), (b'id="2"', b'id="a"'),
-    (b"  </Frame>\n", b"  </Frame>\n12"), (b"  </Frame>\n", b"  7</Frame>\n"), (b"\n    <Pose", b"\n 5  <Pose"), (b'x="0.2', b'x="&#49;'), (b"<Pose", b"<!-- 1 --><Pose"),
-    (b'yaw="1.5"', b'yaw="' + b"1" * 41 + b'"'), (b'tick="', b'tick="99999999999999999999'), (b'tick="', b'tick="9'), (b'tick="', b'tick="-'), (b'">\n    <Joint id="1"', b'.0">\n    <Joint id="1"'),
-    (b'    <Joint id="3"', b'    <Joint id="3" torque="1"'), (b'yaw="1.5"', b'yaw="1\xff"'), (b"  </Frame>\n", b""), (b"/>\n  </Frame>", b">\n  </Frame>"),
-    (b'roll="0"', b"roll='0'"), (b"<Pose", b"<Pose><Sub a='1'/></Pose><Pose"), (b"  <Frame", b"  <Frame><Frame"), (b"  <Frame", b"  <Frame x=\"1\""),
+    (b"<Joint", b"<Joint1"),
+    (b"angle=", b"angle2="),
+    (b'angle="0', b'angle="'),
+    (b'current="-', b'current="1e5'),
+    (b'current="-', b'current="nan'),
+    (b'current="-', b'current="--'),
+    (b'current="-', b'current="1-'),
+    (b'current="-', b'current="00'),
+    (b'voltage="11.9', b'voltage="11.'),
+    (b'temperature="24.0000"', b'temperature=".5"'),
+    (b'temperature="24.0000"', b'temperature=""'),
+    (b'temperature="24.0000"', b'temperature="5."'),
+    (b'temperature="24.0000"', b'temperature="+1"'),
+    (b'id="2"', b'id="07"'),
+    (b'id="2"', b'id="1.0"'),
+    (b'id="2"', b'id="-1"'),
+    (b'id="2"', b'id="200"'),
+    (b'id="2"', b'id="a"'),
+    (b"  </Frame>\n", b"  </Frame>\n12"),
+    (b"  </Frame>\n", b"  7</Frame>\n"),
+    (b"\n    <Pose", b"\n 5  <Pose"),
+    (b'x="0.2', b'x="&#49;'),
+    (b"<Pose", b"<!-- 1 --><Pose"),
+    (b'yaw="1.5"', b'yaw="' + b"1" * 41 + b'"'),
+    (b'tick="', b'tick="99999999999999999999'),
+    (b'tick="', b'tick="9'),
+    (b'tick="', b'tick="-'),
+    (b'">\n    <Joint id="1"', b'.0">\n    <Joint id="1"'),
+    (b'    <Joint id="3"', b'    <Joint id="3" torque="1"'),
+    (b'yaw="1.5"', b'yaw="1\xff"'),
+    (b"  </Frame>\n", b""),
+    (b"/>\n  </Frame>", b">\n  </Frame>"),
+    (b'roll="0"', b"roll='0'"),
+    (b"<Pose", b"<Pose><Sub a='1'/></Pose><Pose"),
+    (b"  <Frame", b"  <Frame><Frame"),
+    (b"  <Frame", b'  <Frame x="1"'),
 ]
 VALUE_CHANGES = [
-    (b"<deviceId>1<", b"<deviceId>2<"), (b"<deviceId>1<", b"<deviceId>01<"), (b"<jointId>1<", b"<jointId>tcp<"), (b"<jointId>1<", b"<jointId>200<"),
-    (b"<sensingValue>", b"<sensingValue> "), (b".25</sensingValue>", b"e5</sensingValue>"), (b"</tickCount>", b".5</tickCount>"),
-    (b"<unit>rad</unit>", b"<unit>m2</unit>"), (b"<tickCount>", b"<tickCount>99"), (b"<sensorId>angle</sensorId>", b""), (b"<sensorId>angle", b"<sensorId>angle1"),
-    (b"</DataFrame>", b"<sensingValue>7</sensingValue></DataFrame>"), (b"<tickCount>", b"<tickCount>-"),
+    (b"<deviceId>1<", b"<deviceId>2<"),
+    (b"<deviceId>1<", b"<deviceId>01<"),
+    (b"<jointId>1<", b"<jointId>tcp<"),
+    (b"<jointId>1<", b"<jointId>200<"),
+    (b"<sensingValue>", b"<sensingValue> "),
+    (b".25</sensingValue>", b"e5</sensingValue>"),
+    (b"</tickCount>", b".5</tickCount>"),
+    (b"<unit>rad</unit>", b"<unit>m2</unit>"),
+    (b"<tickCount>", b"<tickCount>99"),
+    (b"<sensorId>angle</sensorId>", b""),
+    (b"<sensorId>angle", b"<sensorId>angle1"),
+    (b"</DataFrame>", b"<sensingValue>7</sensingValue></DataFrame>"),
+    (b"<tickCount>", b"<tickCount>-"),
 ]
 
 
@@ -250,7 +355,10 @@ def test_irregular_records_among_regular_ones(shape, change):
 
 @pytest.mark.parametrize("bulk", [True, False])
 def test_hostile_documents_are_refused_in_bulk_too(bulk):
-    doc = HEAD.replace(b"<SensingData", b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData') + b'  <Frame tick="1"><Pose x="&a;"/></Frame>\n' * 50
+    doc = (
+        HEAD.replace(b"<SensingData", b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData')
+        + b'  <Frame tick="1"><Pose x="&a;"/></Frame>\n' * 50
+    )
     with pytest.raises(HostileDocument):
         _read(doc, [100], set(), bulk, 1 << 20)
 
@@ -265,7 +373,9 @@ def test_empty_frames_among_regular_ones(form, every):
     it beside one template with samples were read as if every record were of that template (the
     numbers of the next records, ticks among them, taken for joint ids and values)."""
     t0 = 158986922868
-    records = [form.format(t=t).encode() if i % every == every - 1 else _regular_frame(t) for i, t in enumerate(range(t0, t0 + 900))]
+    records = [
+        form.format(t=t).encode() if i % every == every - 1 else _regular_frame(t) for i, t in enumerate(range(t0, t0 + 900))
+    ]
     records[600:606] = [form.format(t=t0 + 600 + i).encode() for i in range(6)]  # a dropout of several frames
     doc = HEAD + b"".join(records) + b"</SensingData>\n"
     for sizes in ([len(doc)], [777], [4096, 13]):

@@ -23,8 +23,9 @@ from pmwatch.testing import check_detector, make_group
 DOCS = Path(__file__).parents[1] / "docs" / "plugins.md"
 #: docs/plugins.md's example: a third-party detector written only against the public plugin API,
 #: and its tests (so the example a plugin author copies is one that works)
-THIRD_PARTY, THIRD_PARTY_TESTS = re.findall(r"```python\n(.*?)```", DOCS.read_text().split("## Writing a detector", 1)[1], re.S)[:2]
-
+THIRD_PARTY, THIRD_PARTY_TESTS = re.findall(r"```python\n(.*?)```", DOCS.read_text().split("## Writing a detector", 1)[1], re.S)[
+    :2
+]
 
 
 @pytest.fixture(scope="module")
@@ -48,8 +49,17 @@ def test_builtin_detectors_are_registered_through_the_hooks():
     pm = plugin_manager(autoload=False)
     assert [pm.get_name(p) for p in pm.get_plugins()] != []
     assert set(DEFAULT_PLUGINS) <= {pm.get_name(p) for p in pm.get_plugins()}
-    assert set(detector_classes(pm)) == {"median_residual", "variance_filter", "pm_method", "static_window", "history_residual",
-                                         "duration_residual", "shape_residual", "spread_residual", "verdict"}
+    assert set(detector_classes(pm)) == {
+        "median_residual",
+        "variance_filter",
+        "pm_method",
+        "static_window",
+        "history_residual",
+        "duration_residual",
+        "shape_residual",
+        "spread_residual",
+        "verdict",
+    }
     blocked = plugin_manager(["static_window"], autoload=False)
     assert "static_window" not in detector_classes(blocked)
 
@@ -71,11 +81,29 @@ def _plugin_returning(detectors: object = None, defaults: object = None) -> obje
     return Odd()
 
 
-@pytest.mark.parametrize("detectors, defaults, readers, message", [
-    (_Lone, None, (detector_classes, config_defaults, plugin_infos), "plugin returned <class '.*_Lone'>, which is not a list of detector classes"),
-    ([int], None, (detector_classes, config_defaults, plugin_infos), "plugin returned <class 'int'>, which is not a named Detector"),
-    (None, ["cache", 100], (config_defaults,), r"plugin odd: pmwatch_config_defaults returned \['cache', 100\], which is not \{section: \{key: value\}\}"),
-])
+@pytest.mark.parametrize(
+    "detectors, defaults, readers, message",
+    [
+        (
+            _Lone,
+            None,
+            (detector_classes, config_defaults, plugin_infos),
+            "plugin returned <class '.*_Lone'>, which is not a list of detector classes",
+        ),
+        (
+            [int],
+            None,
+            (detector_classes, config_defaults, plugin_infos),
+            "plugin returned <class 'int'>, which is not a named Detector",
+        ),
+        (
+            None,
+            ["cache", 100],
+            (config_defaults,),
+            r"plugin odd: pmwatch_config_defaults returned \['cache', 100\], which is not \{section: \{key: value\}\}",
+        ),
+    ],
+)
 def test_a_plugin_returning_the_wrong_thing_is_one_error(detectors, defaults, readers, message):
     """What a plugin's hook returns is checked where it is read: a wrong kind of value is a
     PmwatchError (one line), not a TypeError deep in pmwatch."""
@@ -119,6 +147,7 @@ def test_third_party_plugin_through_entry_points(third_party, simulated, tmp_pat
 
 
 # --- conformance: every registered detector, and what the checks refuse --------------------------
+
 
 def _all_classes() -> list[type]:
     namespace: dict = {}
@@ -190,9 +219,17 @@ class _Unsaved(StreamDetector):
         return []
 
 
-@pytest.mark.parametrize("cls, complaint", [(_Flagger, "anomalous with nothing measured"), (_Renamed, "not kept under its name"),
-                                            (_Meddler, "changed its input"), (_WrongShape, "score shape"), (_Unsaved, "JSON-able")],
-                         ids=lambda x: x.name if isinstance(x, type) else "")
+@pytest.mark.parametrize(
+    "cls, complaint",
+    [
+        (_Flagger, "anomalous with nothing measured"),
+        (_Renamed, "not kept under its name"),
+        (_Meddler, "changed its input"),
+        (_WrongShape, "score shape"),
+        (_Unsaved, "JSON-able"),
+    ],
+    ids=lambda x: x.name if isinstance(x, type) else "",
+)
 def test_the_conformance_checks_name_what_a_detector_does_wrong(cls, complaint):
     with pytest.raises(AssertionError, match=complaint):
         check_detector(cls)
@@ -215,8 +252,14 @@ def test_detector_defaults_are_the_constructors_and_configurable():
     assert "detectors.spread_residual.min_spread = 0.1" in shown and "detectors.verdict.components = [" in shown
 
 
-@pytest.mark.parametrize("setting, message", [("threshold = nan", "a finite number"), ("min_run = 0", "min_run must be an integer at least 1"),
-                                              ("min_run = 2.5", "min_run must be an integer at least 1")])
+@pytest.mark.parametrize(
+    "setting, message",
+    [
+        ("threshold = nan", "a finite number"),
+        ("min_run = 0", "min_run must be an integer at least 1"),
+        ("min_run = 2.5", "min_run must be an integer at least 1"),
+    ],
+)
 def test_a_bad_detector_parameter_is_one_line_naming_it(setting, message, tmp_path):
     config = tmp_path / "c.toml"
     config.write_text(f"[detectors.spread_residual]\n{setting}\n")

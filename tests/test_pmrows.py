@@ -14,7 +14,15 @@ pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit
 
 
 def _row(g: int, k: int) -> dict[str, int]:
-    return {"pm_idx": g, "program_idx": k, "motion_id": 40 + k, "pm_id": 40 + k, "program_id": 7, "boot_idx": 300 + g, "first_pmi_idx": 5 * g}
+    return {
+        "pm_idx": g,
+        "program_idx": k,
+        "motion_id": 40 + k,
+        "pm_id": 40 + k,
+        "program_id": 7,
+        "boot_idx": 300 + g,
+        "first_pmi_idx": 5 * g,
+    }
 
 
 @given(st.lists(st.tuples(st.integers(0, 60), st.integers(0, 1 << 40)), max_size=80))

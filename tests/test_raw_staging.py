@@ -30,6 +30,7 @@ def _slow_segment(start: int, rows: int, delay: float, built_on: list[str]):
         time.sleep(delay)
         built_on.append(threading.current_thread().name)
         return pa.table({"x": pa.array(range(start, start + rows), pa.int64())})
+
     return make
 
 
@@ -85,11 +86,14 @@ DAY = 86_400_000
 
 
 @settings(max_examples=150, deadline=None, derandomize=True)
-@given(st.lists(st.integers(0, 3 * DAY // 2), min_size=0, max_size=60), st.lists(st.integers(0, 8), max_size=12),
-       st.integers(17_000, 20_000))
+@given(
+    st.lists(st.integers(0, 3 * DAY // 2), min_size=0, max_size=60),
+    st.lists(st.integers(0, 8), max_size=12),
+    st.integers(17_000, 20_000),
+)
 def test_raw_samples_split_by_day_as_each_sample_says(steps, cuts, first_day):
     t = first_day * DAY - DAY // 2 + np.cumsum(np.array(steps, np.int64))
-    t[len(t) // 2:] = np.maximum(t[len(t) // 2:], (first_day + 1) * DAY)  # a sample on midnight
+    t[len(t) // 2 :] = np.maximum(t[len(t) // 2 :], (first_day + 1) * DAY)  # a sample on midnight
     samples = Samples(t, np.arange(len(t), dtype=np.int32), t.astype(float))
     bounds = sorted({min(c * 7, len(t)) for c in cuts} | {0, len(t)})
     parts = [samples.take(slice(lo, hi)) for lo, hi in zip(bounds, bounds[1:])]
@@ -123,4 +127,6 @@ def test_a_days_raw_table_is_its_large_parts_without_a_copy_and_its_small_ones_j
     chunks = table["value"].chunks
     assert [len(c) for c in chunks] == [big, 1, big, 2000, big]  # the 50 small parts are one chunk
     assert chunks[0].buffers()[1].address == parts[0].val.ctypes.data  # large parts: their own memory
-    assert chunks[2].buffers()[1].address == parts[2].val.ctypes.data and chunks[4].buffers()[1].address == parts[-1].val.ctypes.data
+    assert (
+        chunks[2].buffers()[1].address == parts[2].val.ctypes.data and chunks[4].buffers()[1].address == parts[-1].val.ctypes.data
+    )

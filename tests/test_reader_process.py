@@ -50,16 +50,23 @@ def logs(tmp_path_factory) -> Path:
     """Two days of a robot in both sensing shapes' worth of trouble: several sensing files,
     power losses, faults, a damaged stretch of frames and a file that must be refused."""
     out = tmp_path_factory.mktemp("logs")
-    simulate(out, SimOptions(seed=29, days=2, boots_per_day=(2, 2), runs_per_boot=(1, 2), iterations=(2, 3),
-                             power_loss_rate=0.5, fault_rate=0.1))
+    simulate(
+        out,
+        SimOptions(
+            seed=29, days=2, boots_per_day=(2, 2), runs_per_boot=(1, 2), iterations=(2, 3), power_loss_rate=0.5, fault_rate=0.1
+        ),
+    )
     sensing = sorted(out.glob("SensingData-*.xml"))
     assert len(sensing) >= 2
     data = bytearray(sensing[0].read_bytes())
     at = data.index(b"<Frame ", len(data) // 3)
     data[at + 1 : at + 40] = b"#" * 39  # not well-formed: skipped to the next record
     sensing[0].write_bytes(bytes(data))
-    (out / "SensingData-2020-05-21.xml").write_bytes(HEAD + b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData device="1" tickUnit="10ms">\n'
-                                                      + b'  <Frame tick="159004800000"><Pose x="&a;"/></Frame>\n' * 20)
+    (out / "SensingData-2020-05-21.xml").write_bytes(
+        HEAD
+        + b'<!DOCTYPE s [<!ENTITY a "1">]><SensingData device="1" tickUnit="10ms">\n'
+        + b'  <Frame tick="159004800000"><Pose x="&a;"/></Frame>\n' * 20
+    )
     return out
 
 
@@ -149,8 +156,14 @@ class _Crash(Exception):
     pass
 
 
-def _crash_after_commits(logs: Path, store: Path, chunk: int, commit_bytes: int, crash_after: int,
-                         until: Callable[[dict], bool] = lambda checkpoint: False) -> list[int]:
+def _crash_after_commits(
+    logs: Path,
+    store: Path,
+    chunk: int,
+    commit_bytes: int,
+    crash_after: int,
+    until: Callable[[dict], bool] = lambda checkpoint: False,
+) -> list[int]:
     """Read ``crash_after`` bytes of the backlog in a second process (or until a checkpoint
     satisfies ``until``), committing every ``commit_bytes`` as a backlog does, then stop as a
     crash would: what was read since the last commit is lost. Returns, per commit, the chunks it
@@ -198,6 +211,7 @@ def test_commits_with_chunks_read_ahead_checkpoint_what_was_used(logs, here, tmp
 def test_an_archive_read_to_its_end_ahead_of_a_commit_is_not_checkpointed_finished(gz_logs, gz_here, tmp_path, chunk):
     """Reading ahead can reach an archive's end before its last chunks are used; a crash after
     the first checkpoint that calls an archive finished must still lose none of it."""
+
     def finished(checkpoint: dict) -> bool:
         return any(s["compressed"] and s["finished"] for s in checkpoint["streams"])
 
@@ -229,7 +243,6 @@ def test_a_killed_reader_process_is_replaced_by_reading_here(logs, here, tmp_pat
         ingest.close()
 
 
-
 def _read_bytes(ingest: Ingest) -> int:
     return sum(p.read_bytes for p in ingest.pipelines.values())
 
@@ -255,6 +268,7 @@ def test_bytes_a_new_reader_reads_again_are_counted_once(logs, tmp_path, readers
     finally:
         whole.close()
         switched.close()
+
 
 def test_the_reader_process_ends_when_its_parent_is_killed():
     code = "import time; from pmwatch.parse.readers import InlineReaders, ProcessReaders; print(ProcessReaders().pid, flush=True); time.sleep(60)"
@@ -312,7 +326,12 @@ def test_a_chunk_lent_is_read_by_the_reader_process_itself_unless_its_file_no_lo
             there.lend("b", fh.fileno(), lent(cut, len(data)))  # beyond its end
         for _ in range(2):
             want, got = here.take("a"), there.take("a")
-            assert (got.size, got.records, got.committed, got.problems) == (want.size, want.records, want.committed, want.problems)
+            assert (got.size, got.records, got.committed, got.problems) == (
+                want.size,
+                want.records,
+                want.committed,
+                want.problems,
+            )
             assert got.samples.t.tolist() == want.samples.t.tolist() and got.samples.val.tolist() == want.samples.val.tolist()
         assert there.take("b") is None
         with open(path, "r+b") as fh:
@@ -355,6 +374,7 @@ def test_the_reading_process_reads_one_chunk_ahead_of_the_one_it_parses():
     arrived: readers.queue.SimpleQueue = readers.queue.SimpleQueue()
     room = threading.Semaphore(1 + readers.READ_AHEAD)
     threading.Thread(target=readers._take_requests, args=(Requests(), arrived, room), daemon=True).start()
+
     def reads_once_settled(n: int) -> list[int]:
         deadline = time.monotonic() + 10
         while len(read) < n and time.monotonic() < deadline:
@@ -514,7 +534,9 @@ def test_following_a_large_backlog_reads_it_in_a_second_process_then_goes_on_her
     follower.start()
     try:
         deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and not (used and isinstance(ingest.sensing, InlineReaders) and ingest.backlog_bytes() == 0):
+        while time.monotonic() < deadline and not (
+            used and isinstance(ingest.sensing, InlineReaders) and ingest.backlog_bytes() == 0
+        ):
             time.sleep(0.05)
     finally:
         stop.set()

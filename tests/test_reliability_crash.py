@@ -139,9 +139,11 @@ def _kill_trials(clean: Clean, tmp_path: Path, kills: int, seed: int) -> Tally:
 
 def _report(name: str, clean: Clean, tally: Tally) -> None:
     worst = max(tally.recoveries, default=0.0)
-    print(f"\n{name}: {tally.kills} SIGKILLs over {tally.trials} trials, all equal to a clean run "
-          f"({clean.seconds:.2f} s); slowest recovering run {worst:.2f} s; "
-          f"{tally.printed_then_killed} killed after printing")
+    print(
+        f"\n{name}: {tally.kills} SIGKILLs over {tally.trials} trials, all equal to a clean run "
+        f"({clean.seconds:.2f} s); slowest recovering run {worst:.2f} s; "
+        f"{tally.printed_then_killed} killed after printing"
+    )
 
 
 def test_sigkill_during_once_at_random_moments_changes_nothing(clean, tmp_path):
@@ -163,9 +165,12 @@ def _follow_with_kills(tmp_path: Path, kills: int, seed: int, rotation: str, rot
     (kills, logdir, store)."""
     logdir, store = tmp_path / "logs", tmp_path / "store"
     boots = max(2, kills // 2)  # about 3 s of writing per boot: time for the kills
-    options = SimOptions(seed=5, boots_per_day=(boots, boots), runs_per_boot=(1, 1), iterations=(2, 3), power_loss_rate=0.0, fault_rate=0.15)
-    writer = threading.Thread(target=simulate, args=(logdir, options),
-                              kwargs=dict(live=True, speed=40.0, rotate_bytes=rotate_bytes, rotation=rotation))
+    options = SimOptions(
+        seed=5, boots_per_day=(boots, boots), runs_per_boot=(1, 1), iterations=(2, 3), power_loss_rate=0.0, fault_rate=0.15
+    )
+    writer = threading.Thread(
+        target=simulate, args=(logdir, options), kwargs=dict(live=True, speed=40.0, rotate_bytes=rotate_bytes, rotation=rotation)
+    )
     writer.start()
     while not logdir.exists():
         time.sleep(0.01)
@@ -175,8 +180,13 @@ def _follow_with_kills(tmp_path: Path, kills: int, seed: int, rotation: str, rot
     done = 0
     try:
         while writer.is_alive():
-            child = subprocess.Popen(pmwatch_command(logdir, store, "--jsonl", config=config), stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.PIPE, text=True, env=child_env())
+            child = subprocess.Popen(
+                pmwatch_command(logdir, store, "--jsonl", config=config),
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+                text=True,
+                env=child_env(),
+            )
             writer.join(timeout=rng.uniform(0.3, 2.5))
             child.send_signal(signal.SIGKILL if done < kills else signal.SIGTERM)
             _, err = child.communicate()

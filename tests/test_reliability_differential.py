@@ -40,12 +40,26 @@ from pmwatch.sim import SimOptions, simulate
 from pmwatch.tail.head import read_head
 
 #: The tables of what pmwatch read (detection is compared elsewhere: its timing differs live).
-READ_TABLES = ("boots", "programs", "program_runs", "motions", "pm_idx", "pmis", "features", "events", "raw",
-               "faults", "fault_records", "fault_samples")
+READ_TABLES = (
+    "boots",
+    "programs",
+    "program_runs",
+    "motions",
+    "pm_idx",
+    "pmis",
+    "features",
+    "events",
+    "raw",
+    "faults",
+    "fault_records",
+    "fault_samples",
+)
 BASES = {  # each a few MB at most: every example reads one five times
     "A frame plain": dict(style="A", shape="frame", runs_per_boot=(2, 2), iterations=(2, 3)),
     "B value plain": dict(style="B", shape="value", runs_per_boot=(1, 1), iterations=(2, 2), programs=1),
-    "A frame rotated and gzipped": dict(style="A", shape="frame", runs_per_boot=(2, 2), iterations=(2, 3), gzip_archives=True, rotate_bytes=60_000),
+    "A frame rotated and gzipped": dict(
+        style="A", shape="frame", runs_per_boot=(2, 2), iterations=(2, 3), gzip_archives=True, rotate_bytes=60_000
+    ),
 }
 SMALL = dict(boots_per_day=(1, 1), fault_rate=0.1, power_loss_rate=0.0)
 MAX_BASE_BYTES = 3 << 20
@@ -72,6 +86,7 @@ def bases(tmp_path_factory) -> dict[str, Path]:
 
 # --- damage --------------------------------------------------------------------------------------
 
+
 def _line_damage(rng: random.Random, lines: list[bytes], i: int) -> None:
     line = lines[i]
     kind = rng.choice(["empty frame", "attribute", "joint", "tick", "cut", "double", "swap", "drop", "bytes"])
@@ -79,14 +94,19 @@ def _line_damage(rng: random.Random, lines: list[bytes], i: int) -> None:
         j = i + 1
         while j < len(lines) and b"</Frame>" not in lines[j]:
             j += 1
-        lines[i:j + 1] = [line.rstrip(b"\r\n>") + rng.choice([b"></Frame>\n", b"/>\n"])]
+        lines[i : j + 1] = [line.rstrip(b"\r\n>") + rng.choice([b"></Frame>\n", b"/>\n"])]
     elif kind == "attribute" and b'="' in line:
         attrs = list(re.finditer(rb' (\w+)="([^"]*)"', line))
         m = rng.choice(attrs)
         change = rng.choice(["drop", "unknown", "duplicate", "value"])
-        new = {"drop": b"", "unknown": b' wobble="1.5"' + m.group(0), "duplicate": m.group(0) * 2,
-               "value": b' %s="%s"' % (m.group(1), rng.choice([b"nan", b"inf", b"-inf", b"1e308", b"-5", b"", b"abc", b"9" * 30, b"0x10"]))}[change]
-        lines[i] = line[:m.start()] + new + line[m.end():]
+        new = {
+            "drop": b"",
+            "unknown": b' wobble="1.5"' + m.group(0),
+            "duplicate": m.group(0) * 2,
+            "value": b' %s="%s"'
+            % (m.group(1), rng.choice([b"nan", b"inf", b"-inf", b"1e308", b"-5", b"", b"abc", b"9" * 30, b"0x10"])),
+        }[change]
+        lines[i] = line[: m.start()] + new + line[m.end() :]
     elif kind == "joint" and (b'id="' in line or b"<jointId>" in line):
         odd = rng.choice([b"0", b"-1", b"200", b"1.5", b"x", b"99999999999"])
         lines[i] = re.sub(rb'id="[^"]*"', b'id="' + odd + b'"', re.sub(rb"<jointId>[^<]*<", b"<jointId>" + odd + b"<", line))
@@ -94,7 +114,7 @@ def _line_damage(rng: random.Random, lines: list[bytes], i: int) -> None:
         m = re.search(rb'(?:tick="|<tickCount>)(\d+)', line)
         t = int(m.group(1))
         new = rng.choice([t - rng.randint(1, 500), t, t + 360_000, 9_223_372_036_854_775_807, -1, 10**15])
-        lines[i] = line[:m.start(1)] + str(new).encode() + line[m.end(1):]
+        lines[i] = line[: m.start(1)] + str(new).encode() + line[m.end(1) :]
     elif kind == "cut":
         lines[i] = line[: rng.randint(0, len(line))]
     elif kind == "double":
@@ -104,10 +124,23 @@ def _line_damage(rng: random.Random, lines: list[bytes], i: int) -> None:
     elif kind == "drop":
         del lines[i]
     else:
-        noise = rng.choice([b"garbage 42 <", b"\x00\x00", b"\xff\xfe", b"\xef\xbb\xbf", b"<!-- 1.5 -->", b"<?pi 7?>",
-                            b"<![CDATA[<Frame>]]>", b"&undefined;", b"</Frame>"])
+        noise = rng.choice(
+            [
+                b"garbage 42 <",
+                b"\x00\x00",
+                b"\xff\xfe",
+                b"\xef\xbb\xbf",
+                b"<!-- 1.5 -->",
+                b"<?pi 7?>",
+                b"<![CDATA[<Frame>]]>",
+                b"&undefined;",
+                b"</Frame>",
+            ]
+        )
         at = rng.randint(0, len(line))
-        lines[i] = (line[:at] + noise + line[at:]).replace(b"\n", b"\r\n") if rng.random() < 0.3 else line[:at] + noise + line[at:]
+        lines[i] = (
+            (line[:at] + noise + line[at:]).replace(b"\n", b"\r\n") if rng.random() < 0.3 else line[:at] + noise + line[at:]
+        )
 
 
 def damage(data: bytes, seed: int, count: int, truncate: bool) -> bytes:
@@ -139,6 +172,7 @@ def damaged_copy(base: Path, out: Path, which: str, seed: int, count: int, trunc
 
 
 # --- the paths -------------------------------------------------------------------------------------
+
 
 def _read_live(logs: Path, store: Path, seed: int) -> dict:
     """The files of ``logs`` growing in random chunks in a folder of their own, read after each
@@ -223,8 +257,13 @@ def _clean_pmis(base: Path) -> int:
     return len(motion_sections(ops, style)[0])
 
 
-CASES = st.tuples(st.sampled_from(sorted(BASES)), st.sampled_from(["operation", "sensing", "both"]),
-                  st.integers(0, 2**30), st.integers(1, 6), st.booleans())
+CASES = st.tuples(
+    st.sampled_from(sorted(BASES)),
+    st.sampled_from(["operation", "sensing", "both"]),
+    st.integers(0, 2**30),
+    st.integers(1, 6),
+    st.booleans(),
+)
 FUZZ = dict(deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 
 

@@ -60,12 +60,15 @@ def public(simulated) -> Iterator[Path]:
 def _unprivileged(root: Path, *argv: str) -> subprocess.CompletedProcess:
     """``pmwatch *argv`` as a user that permissions apply to."""
     if os.geteuid() != 0:
-        return subprocess.run([sys.executable, "-m", "pmwatch", *argv], capture_output=True, text=True, env=child_env(), timeout=120)
+        return subprocess.run(
+            [sys.executable, "-m", "pmwatch", *argv], capture_output=True, text=True, env=child_env(), timeout=120
+        )
     warm = root / "warm"  # a run over real logs, so that every code path has imported what it needs
     if not warm.exists():
         shutil.copytree(root / "logs", warm)
-    return subprocess.run([sys.executable, "-c", _AS_NOBODY, str(warm), *argv], capture_output=True, text=True,
-                          env=child_env(), timeout=120)
+    return subprocess.run(
+        [sys.executable, "-c", _AS_NOBODY, str(warm), *argv], capture_output=True, text=True, env=child_env(), timeout=120
+    )
 
 
 def _once(root: Path, logdir: Path, name: str) -> subprocess.CompletedProcess:

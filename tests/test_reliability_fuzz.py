@@ -68,7 +68,11 @@ def _read(data: bytes, sizes: list[int], max_record: int = 4096) -> tuple[list, 
 
 
 @SETTINGS
-@given(damaged_documents(), st.lists(st.integers(1, 300), min_size=1, max_size=6), st.lists(st.integers(1, 300), min_size=1, max_size=6))
+@given(
+    damaged_documents(),
+    st.lists(st.integers(1, 300), min_size=1, max_size=6),
+    st.lists(st.integers(1, 300), min_size=1, max_size=6),
+)
 def test_the_record_reader_survives_any_damage_and_any_chunking(data, sizes, other_sizes):
     try:
         records, skipped, stream = _read(data, sizes)
@@ -89,7 +93,7 @@ def _check_tiling(data: bytes, records: list, skipped: list, stream: RecordStrea
     assert stream.committed <= len(data) and stream.pending_bytes == len(data) - stream.committed
     assert not spans or spans[-1][1] <= stream.committed
     for start, end, tag, _ in records:
-        assert data[start : end].lstrip(b"<").lower().startswith(tag.lower().encode()) and data[end - 1 : end] == b">"
+        assert data[start:end].lstrip(b"<").lower().startswith(tag.lower().encode()) and data[end - 1 : end] == b">"
 
 
 @SETTINGS
@@ -152,8 +156,16 @@ def test_message_rules_take_bounded_time_on_adversarial_messages():
     """Long runs of blanks and repeated near-matches: each classified in well under a second
     (before white space was normalised, 4,000 blanks took over a minute)."""
     n = 64 * 1024  # the longest text a record may carry
-    messages = [" " * n, " a" * (n // 2), "m:info" + " motion=f(" * (MAX_MESSAGE // 10), "a:info" + " programName=a programVersion" * (n // 28),
-                "on: " + "a" * n + " x", "start: " + " " * n + "x", "m : " * (n // 4), "off: x(" + "a" * n]
+    messages = [
+        " " * n,
+        " a" * (n // 2),
+        "m:info" + " motion=f(" * (MAX_MESSAGE // 10),
+        "a:info" + " programName=a programVersion" * (n // 28),
+        "on: " + "a" * n + " x",
+        "start: " + " " * n + "x",
+        "m : " * (n // 4),
+        "off: x(" + "a" * n,
+    ]
     for message in messages:
         for identifier in ("#BOOT", "#PROGRAM", "#MOTION"):
             started = time.perf_counter()
@@ -163,20 +175,34 @@ def test_message_rules_take_bounded_time_on_adversarial_messages():
 
 
 @SETTINGS
-@given(NAME, NAME, st.integers(1, 255), st.lists(NUMBER, min_size=6, max_size=6), st.from_regex(r"[0-9]\.[0-9]\.[0-9]", fullmatch=True))
+@given(
+    NAME,
+    NAME,
+    st.integers(1, 255),
+    st.lists(NUMBER, min_size=6, max_size=6),
+    st.from_regex(r"[0-9]\.[0-9]\.[0-9]", fullmatch=True),
+)
 def test_both_styles_read_their_fields_back(program, motion, run, pose, version):
     command = f"movePose({','.join(pose)})"
     a = {
         ("#PROGRAM", f"{program}:ON({run}/255)"): ("program_on", {"name": program, "run": f"{run}/255"}),
-        ("#PROGRAM", f"{program}:INFO, programName={program}, programVersion={version}"): ("program_info", {"name": program, "version": version}),
+        ("#PROGRAM", f"{program}:INFO, programName={program}, programVersion={version}"): (
+            "program_info",
+            {"name": program, "version": version},
+        ),
         ("#MOTION", f"{motion}:START"): ("motion_start", {"name": motion}),
-        ("#MOTION", f"{motion}:INFO, motion={command}, startPos=(0,0,0,0,0,0), targetPos=({','.join(pose)})"):
-            ("motion_info", {"name": motion, "command": command, "target_pos": f"({','.join(pose)})"}),
+        ("#MOTION", f"{motion}:INFO, motion={command}, startPos=(0,0,0,0,0,0), targetPos=({','.join(pose)})"): (
+            "motion_info",
+            {"name": motion, "command": command, "target_pos": f"({','.join(pose)})"},
+        ),
         ("#MOTION", f"{motion}:END"): ("motion_end", {"name": motion}),
         ("#PROGRAM", f"{program}:OFF"): ("program_off", {"name": program}),
     }
     b = {
-        ("#PROGRAM", f"ON: {program}({run}) ver_{version}"): ("program_on", {"name": program, "run": str(run), "version": version}),
+        ("#PROGRAM", f"ON: {program}({run}) ver_{version}"): (
+            "program_on",
+            {"name": program, "run": str(run), "version": version},
+        ),
         ("#MOTION", f"START: {command.lower()}"): ("motion_start", {"command": command.lower()}),
         ("#MOTION", f"END: {command.lower()}"): ("motion_end", {"command": command.lower()}),
         ("#PROGRAM", f"OFF: {program}({run})"): ("program_off", {"name": program}),
@@ -192,8 +218,14 @@ def test_both_styles_read_their_fields_back(program, motion, run, pose, version)
 RULE_TABLES = st.dictionaries(
     st.sampled_from([*ACTIONS, "bogus"]),
     st.one_of(
-        st.fixed_dictionaries({"identifier": st.sampled_from(["#BOOT", "#MOTION", 3]), "pattern": st.text(alphabet=st.sampled_from(r"ab()[]?*+\:P<>{}^$"), max_size=12)}),
-        st.text(max_size=5), st.integers(),
+        st.fixed_dictionaries(
+            {
+                "identifier": st.sampled_from(["#BOOT", "#MOTION", 3]),
+                "pattern": st.text(alphabet=st.sampled_from(r"ab()[]?*+\:P<>{}^$"), max_size=12),
+            }
+        ),
+        st.text(max_size=5),
+        st.integers(),
     ),
     max_size=3,
 )

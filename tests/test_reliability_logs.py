@@ -54,9 +54,15 @@ def day_clean(day, tmp_path_factory) -> dict:
 
 
 #: Every rotation scheme of logrotate that users run (as the simulator's directives, pmwatch/sim/rotation.py).
-ROTATIONS = ["rename", "copytruncate", "compress", "compress delaycompress", "copytruncate compress",
-             "dateext compress delaycompress dateformat -%Y%m%d-%H%M%S",
-             "dateext extension .xml compress dateformat -%Y%m%d-%H%M%S"]
+ROTATIONS = [
+    "rename",
+    "copytruncate",
+    "compress",
+    "compress delaycompress",
+    "copytruncate compress",
+    "dateext compress delaycompress dateformat -%Y%m%d-%H%M%S",
+    "dateext extension .xml compress dateformat -%Y%m%d-%H%M%S",
+]
 
 
 def _follow_rotating(tmp_path: Path, options: SimOptions, rotation: str, rotate_bytes: int) -> int:
@@ -162,8 +168,10 @@ def test_a_new_file_on_the_old_inode_is_a_new_stream(day, day_clean, tmp_path, m
     op, sense = _pair(day)
     cut_op, cut_sense = _split_by_time(op, sense, 0.5)
     close_op, close_sense = b"</OperationData>\n", b"</SensingData>\n"
-    halves = [(op[:cut_op] + close_op, sense[:cut_sense] + close_sense),
-              (_header(op) + op[cut_op:], _header(sense) + sense[cut_sense:])]
+    halves = [
+        (op[:cut_op] + close_op, sense[:cut_sense] + close_sense),
+        (_header(op) + op[cut_op:], _header(sense) + sense[cut_sense:]),
+    ]
     logs = tmp_path / "logs"
     logs.mkdir()
     store = tmp_path / "store"
@@ -472,8 +480,11 @@ def test_an_archive_is_known_by_what_it_holds_not_by_its_first_record(day, tmp_p
     doc = device_doc(run_once(logs, store))
     assert "duplicate_file" not in doc["problems"], doc["messages"]
     read = {f["path"]: f["committed_bytes"] for f in doc["files"]}
-    assert read == {"OperationData-a.xml.gz": cut_op + len(b"</OperationData>\n"), "OperationData-b.xml.gz": len(other),
-                    SENSE: len(sense)}
+    assert read == {
+        "OperationData-a.xml.gz": cut_op + len(b"</OperationData>\n"),
+        "OperationData-b.xml.gz": len(other),
+        SENSE: len(sense),
+    }
 
 
 class _ReadWhenTaken(InlineReaders):
@@ -570,7 +581,10 @@ def test_a_sensing_log_minutes_ahead_of_or_behind_its_operation_log(day, day_cle
     op, sense = _pair(day)
     from pmwatch.timebase import parse_datetime_ms, zone
 
-    stamps = [(m.start(), parse_datetime_ms(m.group(1).decode(), zone("UTC"))) for m in re.finditer(rb"<DataFrame>\s*<DateTime>([^<]+)<", op)]
+    stamps = [
+        (m.start(), parse_datetime_ms(m.group(1).decode(), zone("UTC")))
+        for m in re.finditer(rb"<DataFrame>\s*<DateTime>([^<]+)<", op)
+    ]
     ticks = [(m.start(), int(m.group(1)) * 10) for m in re.finditer(rb'<Frame tick="(\d+)"', sense)]
     t0, t1 = stamps[0][1], stamps[-1][1]
     logs = tmp_path / "logs"

@@ -61,7 +61,9 @@ def test_a_sensing_log_alone_indexes_nothing_and_says_why(tmp_path, simulated):
     assert d["coverage"] and d["coverage"][0].startswith("no operation log:")
 
 
-def _follow(logs: Path, store: Path, errors: list[BaseException], **overrides) -> tuple[Ingest, threading.Event, threading.Thread]:
+def _follow(
+    logs: Path, store: Path, errors: list[BaseException], **overrides
+) -> tuple[Ingest, threading.Event, threading.Thread]:
     ingest = make_ingest(logs, store, ingest__commit_interval_s=0.2, ingest__poll_interval_s=0.05, **overrides)
     ingest.set_detectors(build_detectors(ingest.config))
     stop = threading.Event()
@@ -158,7 +160,9 @@ def ur3_frame_log(out: Path) -> int:
                 names = (f"Current_J{j}", "Temperature_T0" if j == 0 else f"Temperature_J{j}", f"Speed_J{j}")
                 values = [v[n].replace(",", ".") for n in names]
                 if all(values):
-                    joints.append(f'    <Joint id="{j + 1}" current="{values[0]}" temperature="{values[1]}" speed="{values[2]}"/>\n')
+                    joints.append(
+                        f'    <Joint id="{j + 1}" current="{values[0]}" temperature="{values[1]}" speed="{values[2]}"/>\n'
+                    )
             if len(joints) < 6:
                 empty += 1
                 lines.append(f'  <Frame tick="{tick}"></Frame>\n')
@@ -199,10 +203,13 @@ def test_the_ur3_recording_with_its_dropouts_as_empty_frames(scanner, ur3_dropou
 
 
 NOT_LOGS = {  # what a file named OperationData.xml holds -> the reason it is refused (None: it waits)
-    "utf-16": (lambda op: op.decode().replace('encoding="UTF-8"', 'encoding="UTF-16"').encode("utf-16"), "UTF-16 text (byte-order mark ff fe)"),
+    "utf-16": (
+        lambda op: op.decode().replace('encoding="UTF-8"', 'encoding="UTF-16"').encode("utf-16"),
+        "UTF-16 text (byte-order mark ff fe)",
+    ),
     "utf-32": (lambda op: op.decode().encode("utf-32"), "UTF-32 text"),
     "binary": (lambda op: bytes(range(256)) * 50, "binary data (a NUL byte at offset 0)"),
-    "json": (lambda op: b'{"records": [1, 2, 3]}\n', "not XML: it starts with '{\"records\""),
+    "json": (lambda op: b'{"records": [1, 2, 3]}\n', 'not XML: it starts with \'{"records"'),
     "html": (lambda op: b"<!DOCTYPE html><html><body>Not found</body></html>\n", "refused: document declares a DTD"),
     "empty": (lambda op: b"", None),
     "half a first record": (lambda op: op[:120], None),
@@ -216,8 +223,12 @@ def test_a_file_named_like_a_log_that_cannot_be_read_is_listed_with_its_reason(k
     logs.mkdir()
     shutil.copy(SAMPLE / "SensingData.xml", logs)
     (logs / "OperationData.xml").write_bytes(make((SAMPLE / "OperationData.xml").read_bytes()))
-    run = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--store", str(tmp_path / "store")],
-                         capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--store", str(tmp_path / "store")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     doc = json.loads(run.stdout)
     assert "internal error" not in run.stderr, run.stderr
     if reason is None:  # may still become a log: listed, the status unchanged
@@ -233,7 +244,9 @@ def test_a_byte_that_is_not_utf8_in_the_root_start_tag_loses_only_the_tag(tmp_pa
     logs = tmp_path / "logs"
     logs.mkdir()
     op = (SAMPLE / "OperationData.xml").read_bytes()
-    (logs / "OperationData.xml").write_bytes(op.replace(b'<OperationData device="1"', b'<OperationData device="1" site="\xff"', 1))
+    (logs / "OperationData.xml").write_bytes(
+        op.replace(b'<OperationData device="1"', b'<OperationData device="1" site="\xff"', 1)
+    )
     doc = run_once(logs, tmp_path / "store")
     d = device_doc(doc)
     clean = json.loads((SAMPLE / "truth.json").read_text())["devices"][0]["counts"]

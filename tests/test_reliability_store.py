@@ -201,8 +201,14 @@ def test_a_write_failure_in_a_real_child_is_one_clear_line_and_the_next_run_resu
     config = tmp_path / "pmwatch.toml"
     config.write_text(SMALL_COMMITS)
     before = sorted(p.name for p in (store / "devices" / "1" / "checkpoints").glob("*.json"))
-    result = subprocess.run(pmwatch_command(logs, store, mode, config=config), capture_output=True, text=True,
-                            env=child_env(), preexec_fn=_file_size_limit(64 << 10), timeout=120)
+    result = subprocess.run(
+        pmwatch_command(logs, store, mode, config=config),
+        capture_output=True,
+        text=True,
+        env=child_env(),
+        preexec_fn=_file_size_limit(64 << 10),
+        timeout=120,
+    )
     assert result.returncode == 3 and "Traceback" not in result.stderr, result.stderr
     assert result.stderr.startswith("pmwatch: cannot write the store") and "File too large" in result.stderr
     assert sorted(p.name for p in (store / "devices" / "1" / "checkpoints").glob("*.json")) == before

@@ -18,8 +18,12 @@ SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
 
 
 def _once(logs: Path, store: Path) -> tuple[int, dict, str]:
-    run = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],
-                         capture_output=True, text=True, timeout=300)
+    run = subprocess.run(
+        [sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     return run.returncode, json.loads(run.stdout) if run.stdout else {}, run.stderr
 
 
@@ -41,7 +45,7 @@ def _damaged(tmp_path: Path, name: str, old: str, new: str, after: int) -> tuple
     shutil.copytree(SAMPLE, logs)
     text = (logs / name).read_text()
     at = text.index(old, after)
-    (logs / name).write_text(text[:at] + new + text[at + len(old):])
+    (logs / name).write_text(text[:at] + new + text[at + len(old) :])
     tag = "<DataFrame" if name.startswith("Operation") else "<Frame"
     return logs, len(text[: text.rindex(tag, 0, at + len(tag))].encode())
 
@@ -60,7 +64,10 @@ def _one_bad_time(logs: Path, store: Path) -> tuple[dict, dict]:
 def test_an_operation_tick_outside_the_times_is_counted_and_its_datetime_used(tick, clean, tmp_path):
     logs, offset = _damaged(tmp_path, "OperationData.xml", "<DateTime>", f"<Tick>{tick}</Tick><DateTime>", 5000)
     doc, device = _one_bad_time(logs, tmp_path / "store")
-    assert f"OperationData.xml:{offset}: Tick {tick} is outside the times pmwatch accepts (1970 to 2200); its DateTime is used" in device["messages"]
+    assert (
+        f"OperationData.xml:{offset}: Tick {tick} is outside the times pmwatch accepts (1970 to 2200); its DateTime is used"
+        in device["messages"]
+    )
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
     code, again, err = _once(logs, tmp_path / "store")  # the run after it, from the store
@@ -71,7 +78,7 @@ def test_a_datetime_outside_the_times_skips_its_record_only(clean, tmp_path):
     logs, offset = _damaged(tmp_path, "OperationData.xml", "<Identifier>#EVENT", "<Identifier>#EVENT", 0)
     text = (logs / "OperationData.xml").read_text()
     stamp = text.index("<DateTime>", offset) + len("<DateTime>")
-    (logs / "OperationData.xml").write_text(text[:stamp] + "2250" + text[stamp + 4:])  # an event record: no section moves
+    (logs / "OperationData.xml").write_text(text[:stamp] + "2250" + text[stamp + 4 :])  # an event record: no section moves
     _, device = _one_bad_time(logs, tmp_path / "store")
     assert any(m.startswith(f"OperationData.xml:{offset}: DateTime '2250") for m in device["messages"])
     assert device["counts"]["pmi_idx"] == clean["devices"][0]["counts"]["pmi_idx"]
@@ -81,7 +88,9 @@ def test_a_datetime_outside_the_times_skips_its_record_only(clean, tmp_path):
 def test_a_sensing_tick_outside_the_times_drops_that_frame_only(prefix, clean, tmp_path):
     logs, offset = _damaged(tmp_path, "SensingData.xml", '<Frame tick="', f'<Frame tick="{prefix}', 300_000)
     doc, device = _one_bad_time(logs, tmp_path / "store")
-    assert any(m.startswith(f"SensingData.xml:{offset}: tick {prefix}") and "outside the times" in m for m in device["messages"]), device["messages"]
+    assert any(
+        m.startswith(f"SensingData.xml:{offset}: tick {prefix}") and "outside the times" in m for m in device["messages"]
+    ), device["messages"]
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
 
@@ -94,10 +103,13 @@ def test_one_record_stamped_a_decade_ahead_is_counted_and_the_log_judged_as_clea
     end = text.index("Motion2:END")
     stamp = text.rindex("<DateTime>2020", 0, end) + len("<DateTime>")
     offset = len(text[: text.rindex("<DataFrame", 0, stamp)].encode())
-    (logs / "OperationData.xml").write_text(text[:stamp] + "2030" + text[stamp + 4:])
+    (logs / "OperationData.xml").write_text(text[:stamp] + "2030" + text[stamp + 4 :])
     doc, device = _one_bad_time(logs, tmp_path / "store")
     assert "non_monotonic_time" not in device["problems"]
-    assert any(m.startswith(f"OperationData.xml:{offset}: time ") and "ahead of the records before and after it" in m for m in device["messages"])
+    assert any(
+        m.startswith(f"OperationData.xml:{offset}: time ") and "ahead of the records before and after it" in m
+        for m in device["messages"]
+    )
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
 
@@ -109,7 +121,9 @@ def test_one_sensing_frame_stamped_years_off_is_dropped_and_the_log_judged_as_cl
     counted at its place, and every other value is read."""
     logs, offset = _damaged(tmp_path, "SensingData.xml", f'<Frame tick="{old}', f'<Frame tick="{new}', 300_000)
     doc, device = _one_bad_time(logs, tmp_path / "store")
-    assert any(m.startswith(f"SensingData.xml:{offset}: time ") and "the values before and after it" in m for m in device["messages"]), device["messages"]
+    assert any(
+        m.startswith(f"SensingData.xml:{offset}: time ") and "the values before and after it" in m for m in device["messages"]
+    ), device["messages"]
     assert "late_sample" not in device["problems"], device["messages"]
     assert device["counts"] == clean["devices"][0]["counts"]
     assert _verdicts(doc) == _verdicts(clean)
@@ -127,7 +141,7 @@ def test_a_clock_set_forward_is_kept_not_counted(clean, tmp_path):
         return f"<{m.group(1)}>{moment:%Y-%m-%d %H:%M:%S.%f}"[:-3]
 
     head = text[: text[:cut].lower().rindex("<datetime>")]
-    (logs / "OperationData.xml").write_text(head + re.sub(r"<(datetime)>([^<]+)", later, text[len(head):], flags=re.I))
+    (logs / "OperationData.xml").write_text(head + re.sub(r"<(datetime)>([^<]+)", later, text[len(head) :], flags=re.I))
     code, doc, err = _once(logs, tmp_path / "store")
     assert code in (0, 1, 2) and "internal error" not in err, err
     device = doc["devices"][0]

@@ -23,8 +23,11 @@ HOSTILE = {
     "billion-laughs": b'<?xml version="1.0"?>\n<!DOCTYPE lolz [<!ENTITY lol "lol">'
     + b"".join(b'<!ENTITY lol%d "%s">' % (i, b"&lol%d;" % (i - 1) * 10 if i > 1 else b"&lol;" * 10) for i in range(1, 10))
     + b']>\n<OperationData device="1"><DataFrame><Message>&lol9;</Message></DataFrame></OperationData>\n',
-    "quadratic-blowup": b'<?xml version="1.0"?>\n<!DOCTYPE q [<!ENTITY a "' + b"a" * 100_000 + b'">]>\n<OperationData device="1"><DataFrame><Message>'
-    + b"&a;" * 20_000 + b"</Message></DataFrame></OperationData>\n",
+    "quadratic-blowup": b'<?xml version="1.0"?>\n<!DOCTYPE q [<!ENTITY a "'
+    + b"a" * 100_000
+    + b'">]>\n<OperationData device="1"><DataFrame><Message>'
+    + b"&a;" * 20_000
+    + b"</Message></DataFrame></OperationData>\n",
     "xxe-local-file": b'<?xml version="1.0"?>\n<!DOCTYPE x [<!ENTITY s SYSTEM "file://{secret}">]>\n'
     b'<OperationData device="1"><DataFrame><DateTime>2020-05-19 06:00:00.000</DateTime><Level>INFO</Level>'
     b"<Identifier>#EVENT</Identifier><Message>&s;</Message></DataFrame></OperationData>\n",
@@ -63,8 +66,9 @@ def _measure(dirs: list[Path], tmp_path: Path) -> list[dict]:
     first; return per dir its document, exit status, seconds, and peak memory (kB) over the
     resident set it started with."""
     runs = [(str(d), str(tmp_path / f"store-{d.name}")) for d in dirs]
-    result = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(runs)], capture_output=True, text=True,
-                            env=child_env(), timeout=600)
+    result = subprocess.run(
+        [sys.executable, "-c", _CHILD, json.dumps(runs)], capture_output=True, text=True, env=child_env(), timeout=600
+    )
     assert result.returncode == 0 and "Traceback" not in result.stderr, result.stderr
     return json.loads(result.stdout)
 
@@ -96,7 +100,7 @@ def test_hostile_documents_are_refused_fast_cheaply_and_without_any_access(good,
     with pytest.raises(BlockingIOError):
         listener.accept()  # nobody connected: no DTD or entity was fetched
     listener.close()
-    for name, cost, r in zip(HOSTILE, results, results[len(alone):]):
+    for name, cost, r in zip(HOSTILE, results, results[len(alone) :]):
         assert cost["seconds"] < 1.0 and cost["peak_kb"] < 10 * 1024, (name, cost["seconds"], cost["peak_kb"])
         device = device_doc(r["doc"])
         assert device["counts"] == device_doc(base["doc"])["counts"], name  # the rest of the directory is indexed
@@ -105,7 +109,9 @@ def test_hostile_documents_are_refused_fast_cheaply_and_without_any_access(good,
         assert "TOPSECRET" not in json.dumps(r["doc"]) + json.dumps(cost["doc"]), name
     for store in tmp_path.glob("store-*"):
         assert not any(b"TOPSECRET" in f.read_bytes() for f in store.rglob("*") if f.is_file())
-    print("\nhostile, alone:", {n: f"{c['seconds'] * 1000:.0f} ms, {c['peak_kb'] / 1024:.1f} MB" for n, c in zip(HOSTILE, results)})
+    print(
+        "\nhostile, alone:", {n: f"{c['seconds'] * 1000:.0f} ms, {c['peak_kb'] / 1024:.1f} MB" for n, c in zip(HOSTILE, results)}
+    )
 
 
 def _record_starts(data: bytes, tag: bytes) -> list[int]:
@@ -173,8 +179,10 @@ def test_damage_is_skipped_with_file_and_offset_memory_capped_and_reading_goes_o
     assert device["counts"] == device_doc(base["doc"])["counts"]
     extra_kb = r["peak_kb"] - base["peak_kb"]
     assert extra_kb < DAMAGE_CAP_MB * 1024, f"peak memory {extra_kb / 1024:.0f} MB over a clean run"
-    print(f"\ndamage: {len(expected)} damaged regions ({3 * HUGE >> 20} MB of oversized data) skipped in "
-          f"{r['seconds']:.2f} s (clean {base['seconds']:.2f} s), peak {extra_kb / 1024:.1f} MB over a clean run")
+    print(
+        f"\ndamage: {len(expected)} damaged regions ({3 * HUGE >> 20} MB of oversized data) skipped in "
+        f"{r['seconds']:.2f} s (clean {base['seconds']:.2f} s), peak {extra_kb / 1024:.1f} MB over a clean run"
+    )
     clean = tmp_path / "clean"
     run_once(good, clean)
     got = store_content(tmp_path / f"store-{damaged.name}", without=("offset",))
@@ -190,9 +198,15 @@ def test_a_log_that_names_ever_new_channels_is_capped_and_counted(tmp_path):
 
     logs = tmp_path / "logs"
     logs.mkdir()
-    frames = b"".join(b'  <Frame tick="%d"><Joint id="1" ' % (158986922868 + i) + b" ".join(b'p%d_%d="1.5"' % (i, k) for k in range(100))
-                      + b"/></Frame>\n" for i in range(30))
-    (logs / "SensingData.xml").write_bytes(b'<?xml version="1.0"?>\n<SensingData device="1" tickUnit="10ms">\n' + frames + b"</SensingData>\n")
+    frames = b"".join(
+        b'  <Frame tick="%d"><Joint id="1" ' % (158986922868 + i)
+        + b" ".join(b'p%d_%d="1.5"' % (i, k) for k in range(100))
+        + b"/></Frame>\n"
+        for i in range(30)
+    )
+    (logs / "SensingData.xml").write_bytes(
+        b'<?xml version="1.0"?>\n<SensingData device="1" tickUnit="10ms">\n' + frames + b"</SensingData>\n"
+    )
     d = device_doc(run_once(logs, tmp_path / "store"))
     assert d["problems"]["too_many_channels"] == 30 * 100 - MAX_CHANNELS
     assert d["files"][0]["complete"]

@@ -34,12 +34,17 @@ _V1_SETTLED = pa.schema([*SCHEMAS["settled"], pa.field("doc", pa.string())])
 @pytest.fixture(scope="module")
 def logs(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("runs")
-    simulate(out, SimOptions(seed=23, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.08, power_loss_rate=0.0))
+    simulate(
+        out,
+        SimOptions(seed=23, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.08, power_loss_rate=0.0),
+    )
     return out
 
 
 def _ingest(logdir: Path, store: Path) -> Ingest:
-    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": AFTER, "ingest.commit_bytes": 1 << 20, "ingest.chunk_bytes": 1 << 18})
+    config = load_config(
+        Path("/dev/null"), {"detection.settle_after_runs": AFTER, "ingest.commit_bytes": 1 << 20, "ingest.chunk_bytes": 1 << 18}
+    )
     return Ingest(logdir, Store(store, logdir), config, build_detectors(config, None, None))
 
 
@@ -82,7 +87,9 @@ def test_a_restart_reports_what_the_first_run_did(logs, first, tmp_path):
         again.close()
 
 
-def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs_when_it_needs_them(logs, first, monkeypatch):
+def test_features_segments_know_their_executions_and_a_restart_reads_only_those_it_needs_when_it_needs_them(
+    logs, first, monkeypatch
+):
     store, _ = first
     entries = DeviceStore(store, "1")
     entries.load()
@@ -138,17 +145,31 @@ def _downgrade(store: Path) -> None:
     checkpoint = json.loads(newest.read_text())
     docs = []
     for kind, name in (("anomaly", "settled_anomalies"), ("variance", "settled_variance")):
-        for row in table_rows(device.read(name, SCHEMAS[name]).select(SCHEMAS["pm_variance" if kind == "variance" else name].names)):
+        for row in table_rows(
+            device.read(name, SCHEMAS[name]).select(SCHEMAS["pm_variance" if kind == "variance" else name].names)
+        ):
             if kind == "anomaly":
                 reasons = row.pop("reasons")
                 row = {"row": row, "reasons": None if reasons is None else json.loads(reasons)}
-            docs.append({"kind": kind, "pm_idx": row.get("pm_idx", row.get("row", {}).get("pm_idx")),
-                         "pm_id": row.get("pm_id", row.get("row", {}).get("pm_id")),
-                         "program_idx": row.get("program_idx", row.get("row", {}).get("program_idx")), "doc": json.dumps(row)})
+            docs.append(
+                {
+                    "kind": kind,
+                    "pm_idx": row.get("pm_idx", row.get("row", {}).get("pm_idx")),
+                    "pm_id": row.get("pm_id", row.get("row", {}).get("pm_id")),
+                    "program_idx": row.get("program_idx", row.get("row", {}).get("program_idx")),
+                    "doc": json.dumps(row),
+                }
+            )
     numbers = device.read("settled", SCHEMAS["settled"])
     numbers = numbers.append_column("doc", pa.array([""] * numbers.num_rows, pa.string()))
-    extra = pa.table({f.name: pa.array([d.get(f.name, 0 if f.name in ("time_ms", "width") else [] if f.name == "values" else "1")
-                                        for d in docs], f.type) for f in _V1_SETTLED}).cast(_V1_SETTLED)
+    extra = pa.table(
+        {
+            f.name: pa.array(
+                [d.get(f.name, 0 if f.name in ("time_ms", "width") else [] if f.name == "values" else "1") for d in docs], f.type
+            )
+            for f in _V1_SETTLED
+        }
+    ).cast(_V1_SETTLED)
     name = f"{checkpoint['seq']:08d}-9999.arrow"
     entry = seal_table(device.dir / "settled" / name, pa.concat_tables([numbers.cast(_V1_SETTLED), extra]), "zstd")
     entry.update(name=name, seq=checkpoint["seq"], rows=numbers.num_rows + extra.num_rows)
@@ -184,7 +205,9 @@ def test_a_schema_1_store_is_migrated_and_reports_the_same(logs, first, tmp_path
 
 
 def test_row_log_keeps_rows_in_order_whatever_way_they_came():
-    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(10)]
+    rows = [
+        {"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(10)
+    ]
     log = RowLog("intervals", "1", rows_to_table("intervals", "1", rows[:3]))
     log.extend(rows[3:5])
     log.add_table(rows_to_table("intervals", "1", rows[5:8]))
@@ -194,7 +217,9 @@ def test_row_log_keeps_rows_in_order_whatever_way_they_came():
 
 
 def test_a_row_log_lets_stored_rows_go_and_reads_them_back_only_when_asked():
-    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(12)]
+    rows = [
+        {"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(12)
+    ]
     stored: list[dict] = []
     reads = []
 
@@ -226,7 +251,9 @@ def test_a_row_log_lets_stored_rows_go_and_reads_them_back_only_when_asked():
 
 
 def test_a_row_log_left_with_rows_to_keep_keeps_the_newest_as_a_copy():
-    rows = [{"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(20)]
+    rows = [
+        {"detector": "d", "joint": j % 7, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(20)
+    ]
     stored: list[dict] = []
     log = RowLog("intervals", "1", rows_to_table("intervals", "1", rows[:12]))
     log.extend(rows[12:15])
@@ -278,7 +305,9 @@ def test_fault_samples_sealed_as_they_gather_make_the_same_store(logs, first, tm
 def test_a_row_log_of_many_small_tables_keeps_few_parts():
     """A part per settled run, with nothing asking for the table in between (a --once backlog),
     must not pile up thousands of small tables."""
-    rows = [{"detector": "d", "joint": 1, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(500)]
+    rows = [
+        {"detector": "d", "joint": 1, "parameter": "angle", "start_ms": j, "end_ms": j + 5, "score": j / 3} for j in range(500)
+    ]
     log = RowLog("intervals", "1")
     for j in range(0, 500, 2):
         log.add_table(rows_to_table("intervals", "1", rows[j : j + 2]))
@@ -293,11 +322,22 @@ def test_the_json_document_reads_back_as_it_was(first):
 
 
 def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
-    table = pa.table({"device": pa.array(["1", "é\"", None]), "n": pa.array([1, None, -3], pa.int32()),
-                      "x": pa.array([0.1, float("nan"), float("-inf")]), "y": pa.array([1e-7, 2.5, None], pa.float32()),
-                      "ok": pa.array([True, False, None]), "k": pa.array(["a", "b", "a"]).dictionary_encode()})
+    table = pa.table(
+        {
+            "device": pa.array(["1", 'é"', None]),
+            "n": pa.array([1, None, -3], pa.int32()),
+            "x": pa.array([0.1, float("nan"), float("-inf")]),
+            "y": pa.array([1e-7, 2.5, None], pa.float32()),
+            "ok": pa.array([True, False, None]),
+            "k": pa.array(["a", "b", "a"]).dictionary_encode(),
+        }
+    )
     rows = TableRows(table)
-    assert rows.json_text(",\n") == ",\n".join(json.dumps(r) for r in table.to_pylist()) and len(rows) == 3 and rows[-1] == table.to_pylist()[2]
+    assert (
+        rows.json_text(",\n") == ",\n".join(json.dumps(r) for r in table.to_pylist())
+        and len(rows) == 3
+        and rows[-1] == table.to_pylist()[2]
+    )
     assert to_json({"a": rows, "b": TableRows(table.slice(0, 0))}) == to_json({"a": table.to_pylist(), "b": []})
     texts = [json.dumps(r) for r in table.to_pylist()]
     for known in ([texts[0], None, texts[2]], [None, None, None], texts):  # kept texts are written as they are
@@ -308,8 +348,11 @@ def test_rows_kept_as_a_table_are_written_as_json_writes_their_dictionaries():
 
 def test_once_json_on_a_restart_prints_the_same_document(logs, first):
     store, _ = first
-    run = lambda: subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],  # noqa: E731
-                                 capture_output=True, text=True, check=False)
+
+    def run() -> subprocess.CompletedProcess:
+        argv = [sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)]
+        return subprocess.run(argv, capture_output=True, text=True, check=False)
+
     a, b = (json.loads(run().stdout) for _ in range(2))
     for doc in (a, b):
         for key in ("started", "finished"):
@@ -323,8 +366,18 @@ def test_once_json_on_a_restart_prints_the_same_document(logs, first):
 def edited(tmp_path_factory) -> Path:
     """Programs edited often: many versions, so many PM_ids whose program has a newer version."""
     out = tmp_path_factory.mktemp("edited")
-    simulate(out, SimOptions(seed=29, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.05,
-                             power_loss_rate=0.0, revision_rate=0.6))
+    simulate(
+        out,
+        SimOptions(
+            seed=29,
+            boots_per_day=(4, 4),
+            runs_per_boot=(3, 3),
+            iterations=(3, 3),
+            fault_rate=0.05,
+            power_loss_rate=0.0,
+            revision_rate=0.6,
+        ),
+    )
     return out
 
 
@@ -468,7 +521,13 @@ def test_saved_verdicts_are_taken_only_for_groups_made_of_the_same_executions(lo
 
 
 @settings(max_examples=5, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.integers(100_000, 2_000_000), st.sampled_from(["go", "judge", "restart", "judge_restart", "crash"])), min_size=1, max_size=8))
+@given(
+    st.lists(
+        st.tuples(st.integers(100_000, 2_000_000), st.sampled_from(["go", "judge", "restart", "judge_restart", "crash"])),
+        min_size=1,
+        max_size=8,
+    )
+)
 def test_restarts_anywhere_with_saved_verdicts_report_what_one_run_does(logs, first, tmp_path_factory, steps):
     store = tmp_path_factory.mktemp("steps") / "store"
     ingest = _ingest(logs, store)

@@ -19,9 +19,39 @@ from pmwatch.parse import bulk
 _scan = bulk._scan
 pytestmark = pytest.mark.skipif(_scan is None, reason="pmwatch was built without its C scanner")
 
-EDGES = ["0", "-0", "-0.0", "00.000", ".5", "-.5", "5.", "-", ".", "-.", "1-2", "--1", "1..2", "1.2.3", "0" * 30, "0." + "0" * 30 + "1",
-         "9007199254740992", "9007199254740993", "-9007199254740993.5", "1" * 19, "1" * 20, "1" * 400, "0.1", "0.2", "0.30000000000000004",
-         "1.7976931348623157", "2.2250738585072014", "4.9406564584124654", "123456789012345678.9", "0." + "1" * 22, "0." + "1" * 23]
+EDGES = [
+    "0",
+    "-0",
+    "-0.0",
+    "00.000",
+    ".5",
+    "-.5",
+    "5.",
+    "-",
+    ".",
+    "-.",
+    "1-2",
+    "--1",
+    "1..2",
+    "1.2.3",
+    "0" * 30,
+    "0." + "0" * 30 + "1",
+    "9007199254740992",
+    "9007199254740993",
+    "-9007199254740993.5",
+    "1" * 19,
+    "1" * 20,
+    "1" * 400,
+    "0.1",
+    "0.2",
+    "0.30000000000000004",
+    "1.7976931348623157",
+    "2.2250738585072014",
+    "4.9406564584124654",
+    "123456789012345678.9",
+    "0." + "1" * 22,
+    "0." + "1" * 23,
+]
 
 
 def _float_or_none(text: str) -> float | None:
@@ -133,6 +163,11 @@ def test_the_reading_process_reads_without_loading_arrow():
         "print(sorted(m for m in sys.modules if m.split('.')[0] == 'pyarrow'))\n"
     )
     root = Path(__file__).resolve().parents[1]
-    out = subprocess.run([sys.executable, "-c", code, str(root / "sample_logs" / "SensingData.xml")], cwd=root,
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(root / "sample_logs" / "SensingData.xml")],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert out.stdout.strip() == "[]"

@@ -28,14 +28,20 @@ CUT_FREE = {"median_residual", "history_residual", "duration_residual", "shape_r
 def runs_log(tmp_path_factory):
     """Twelve program runs of one robot, with faults."""
     out = tmp_path_factory.mktemp("runs")
-    simulate(out, SimOptions(seed=21, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.08, power_loss_rate=0.0))
+    simulate(
+        out,
+        SimOptions(seed=21, boots_per_day=(4, 4), runs_per_boot=(3, 3), iterations=(3, 3), fault_rate=0.08, power_loss_rate=0.0),
+    )
     return out
 
 
 def _result(ingest) -> dict:
     engine = ingest.pipelines["1"].engine
     rows = sorted(json.dumps(r, sort_keys=True) for r in anomaly_rows(engine))
-    records = sorted(json.dumps({k: v for k, v in r.items() if k != "events"}, sort_keys=True, default=str) for r in anomaly_records(engine, 0, 0))
+    records = sorted(
+        json.dumps({k: v for k, v in r.items() if k != "events"}, sort_keys=True, default=str)
+        for r in anomaly_records(engine, 0, 0)
+    )
     drift = sorted(json.dumps(r, sort_keys=True) for r in drift_rows(engine, {"default": 0.01}, min_runs=3, min_change=0.0))
     return {"rows": rows, "records": records, "drift": drift}
 
@@ -55,7 +61,9 @@ def _assert_slim(history: list) -> None:
     """Settled history executions keep only what a reference reads."""
     assert all(set(e.row) == set(_HISTORY_KEYS) for e in history)
     assert not any(e.count.size or e.minimum.size or e.maximum.size for e in history)
-    assert any(e.mean.size for e in history) and all(len(e.channels) == len(e.mean) == len(e.std) == len(e.rough) for e in history)
+    assert any(e.mean.size for e in history) and all(
+        len(e.channels) == len(e.mean) == len(e.std) == len(e.rough) for e in history
+    )
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +105,13 @@ def test_settling_leaves_every_cut_free_verdict_as_it_was(runs_log, settled_once
 
 
 @settings(max_examples=6, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.integers(50_000, 3_000_000), st.sampled_from(["go", "judge", "commit", "restart", "crash"])), min_size=1, max_size=10))
+@given(
+    st.lists(
+        st.tuples(st.integers(50_000, 3_000_000), st.sampled_from(["go", "judge", "commit", "restart", "crash"])),
+        min_size=1,
+        max_size=10,
+    )
+)
 def test_what_settles_does_not_depend_on_how_the_logs_were_read(runs_log, settled_once, tmp_path_factory, steps):
     store = tmp_path_factory.mktemp("chunked") / "store"
     ingest = _ingest(runs_log, store)
@@ -159,7 +173,9 @@ def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monk
     def checked(self, name, runs):
         got = population(self, name, runs)
         live = [v for g, v in self.measures[name].items() if runs is None or self.pm_rows[g]["program_idx"] in runs]
-        want = self._stack([v for (n, g), v in settled.items() if n == name and self.pm_rows[g]["program_idx"] in self.settled_runs] + live)
+        want = self._stack(
+            [v for (n, g), v in settled.items() if n == name and self.pm_rows[g]["program_idx"] in self.settled_runs] + live
+        )
         assert got.shape == want.shape
         order = lambda m: m[np.lexsort(np.nan_to_num(m, nan=np.inf).T[::-1])] if len(m) else m  # noqa: E731
         np.testing.assert_array_equal(order(got), order(want))

@@ -51,10 +51,14 @@ def _logs(directory: Path, kind: str) -> list[Path]:
 def test_same_seed_gives_identical_bytes(tmp_path):
     args = ["simulate", "--seed", "5", "--boots", "2-2", "--runs", "1-1", "--iterations", "2-2"]
     for name in ("one", "two"):
-        subprocess.run([sys.executable, "-m", "pmwatch", args[0], str(tmp_path / name), *args[1:]], check=True, capture_output=True)
+        subprocess.run(
+            [sys.executable, "-m", "pmwatch", args[0], str(tmp_path / name), *args[1:]], check=True, capture_output=True
+        )
     assert _digest(tmp_path / "one") == _digest(tmp_path / "two")
     other = tmp_path / "three"
-    subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(other), "--seed", "6", *args[3:]], check=True, capture_output=True)
+    subprocess.run(
+        [sys.executable, "-m", "pmwatch", "simulate", str(other), "--seed", "6", *args[3:]], check=True, capture_output=True
+    )
     assert _digest(other)["SensingData-2020-05-19.xml"] != _digest(tmp_path / "one")["SensingData-2020-05-19.xml"]
 
 
@@ -120,11 +124,15 @@ def test_quirks_can_be_switched_off(simulated):
 
 # --- physics ------------------------------------------------------------------------------
 
+
 @pytest.fixture(scope="module")
 def faulty(tmp_path_factory):
     """A log with many faults of every kind, read back independently."""
     out = tmp_path_factory.mktemp("faulty")
-    truth = simulate(out, SimOptions(seed=12, fault_rate=0.12, boots_per_day=(3, 3), runs_per_boot=(3, 3), iterations=(5, 6), power_loss_rate=0.0))
+    truth = simulate(
+        out,
+        SimOptions(seed=12, fault_rate=0.12, boots_per_day=(3, 3), runs_per_boot=(3, 3), iterations=(5, 6), power_loss_rate=0.0),
+    )
     ops = operation_records(_logs(out, "Operation"))
     sections, _ = motion_sections(ops, "A")
     samples = sensing_samples(_logs(out, "Sensing"))
@@ -145,7 +153,8 @@ def _by_kind(device, sections, kind):
             continue
         s = sections[f["pmi_idx"] - 1]
         normal = [
-            o for i, o in enumerate(sections)
+            o
+            for i, o in enumerate(sections)
             if (o.program, o.version, o.name, o.command) == (s.program, s.version, s.name, s.command)
             and i + 1 not in {g["pmi_idx"] for g in device["faults"]}
             and o.end_ms is not None
@@ -247,6 +256,7 @@ def test_history_is_deterministic_and_versions_change_commands():
 
 # --- live mode ---------------------------------------------------------------------------
 
+
 def test_live_mode_grows_files_with_the_root_left_open(tmp_path):
     options = SimOptions(seed=1, boots_per_day=(1, 1), runs_per_boot=(1, 1), iterations=(2, 2), power_loss_rate=0.0)
     done = threading.Event()
@@ -302,6 +312,7 @@ def test_the_truth_file_appears_whole(tmp_path, monkeypatch):
 
 # --- logrotate's directives (live rotation) ------------------------------------------------
 
+
 def _rotate_three_times(tmp_path: Path, directives: str, name: str = "SensingData.xml", step_s: int = 1) -> dict[str, bytes]:
     """Append ``b"one"`` to ``name``, rotate, ``b"two"``, rotate, ``b"three"``, rotate, ``b"four"``
     (``step_s`` of robot time apart, from 2026-12-25 08:00 UTC); what the directory then holds,
@@ -317,27 +328,79 @@ def _rotate_three_times(tmp_path: Path, directives: str, name: str = "SensingDat
     return {p.name: gzip.decompress(p.read_bytes()) if p.name.endswith(".gz") else p.read_bytes() for p in tmp_path.iterdir()}
 
 
-@pytest.mark.parametrize("directives, step_s, files", [
-    ("rename", 1, {"SensingData.xml": b"four", "SensingData.xml.1": b"three", "SensingData.xml.2": b"two", "SensingData.xml.3": b"one"}),
-    ("compress", 1, {"SensingData.xml": b"four", "SensingData.xml.1.gz": b"three", "SensingData.xml.2.gz": b"two",
-                     "SensingData.xml.3.gz": b"one"}),
-    # the newest rotated file stays plain until the next rotation compresses it
-    ("compress delaycompress", 1, {"SensingData.xml": b"four", "SensingData.xml.1": b"three", "SensingData.xml.2.gz": b"two",
-                                   "SensingData.xml.3.gz": b"one"}),
-    ("copytruncate compress", 1, {"SensingData.xml": b"four", "SensingData.xml.1.gz": b"three", "SensingData.xml.2.gz": b"two",
-                                  "SensingData.xml.3.gz": b"one"}),
-    # one rotation a day with the default dateformat: the later ones are skipped, the file grows on
-    ("dateext compress", 1, {"SensingData.xml": b"twothreefour", "SensingData.xml-20261225.gz": b"one"}),
-    ("dateext compress delaycompress dateformat -%Y%m%d-%H%M%S", 1,
-     {"SensingData.xml": b"four", "SensingData.xml-20261225-080002": b"three", "SensingData.xml-20261225-080001.gz": b"two",
-      "SensingData.xml-20261225-080000.gz": b"one"}),
-    ("dateext dateformat -%s extension .xml compress", 60,
-     {"SensingData.xml": b"four", "SensingData-1798185600.xml.gz": b"one", "SensingData-1798185660.xml.gz": b"two",
-      "SensingData-1798185720.xml.gz": b"three"}),
-    ("dateext extension .xml compress delaycompress dateformat -%Y%m%d%H%M", 60,
-     {"SensingData.xml": b"four", "SensingData-202612250802.xml": b"three", "SensingData-202612250801.xml.gz": b"two",
-      "SensingData-202612250800.xml.gz": b"one"}),
-])
+@pytest.mark.parametrize(
+    "directives, step_s, files",
+    [
+        (
+            "rename",
+            1,
+            {"SensingData.xml": b"four", "SensingData.xml.1": b"three", "SensingData.xml.2": b"two", "SensingData.xml.3": b"one"},
+        ),
+        (
+            "compress",
+            1,
+            {
+                "SensingData.xml": b"four",
+                "SensingData.xml.1.gz": b"three",
+                "SensingData.xml.2.gz": b"two",
+                "SensingData.xml.3.gz": b"one",
+            },
+        ),
+        # the newest rotated file stays plain until the next rotation compresses it
+        (
+            "compress delaycompress",
+            1,
+            {
+                "SensingData.xml": b"four",
+                "SensingData.xml.1": b"three",
+                "SensingData.xml.2.gz": b"two",
+                "SensingData.xml.3.gz": b"one",
+            },
+        ),
+        (
+            "copytruncate compress",
+            1,
+            {
+                "SensingData.xml": b"four",
+                "SensingData.xml.1.gz": b"three",
+                "SensingData.xml.2.gz": b"two",
+                "SensingData.xml.3.gz": b"one",
+            },
+        ),
+        # one rotation a day with the default dateformat: the later ones are skipped, the file grows on
+        ("dateext compress", 1, {"SensingData.xml": b"twothreefour", "SensingData.xml-20261225.gz": b"one"}),
+        (
+            "dateext compress delaycompress dateformat -%Y%m%d-%H%M%S",
+            1,
+            {
+                "SensingData.xml": b"four",
+                "SensingData.xml-20261225-080002": b"three",
+                "SensingData.xml-20261225-080001.gz": b"two",
+                "SensingData.xml-20261225-080000.gz": b"one",
+            },
+        ),
+        (
+            "dateext dateformat -%s extension .xml compress",
+            60,
+            {
+                "SensingData.xml": b"four",
+                "SensingData-1798185600.xml.gz": b"one",
+                "SensingData-1798185660.xml.gz": b"two",
+                "SensingData-1798185720.xml.gz": b"three",
+            },
+        ),
+        (
+            "dateext extension .xml compress delaycompress dateformat -%Y%m%d%H%M",
+            60,
+            {
+                "SensingData.xml": b"four",
+                "SensingData-202612250802.xml": b"three",
+                "SensingData-202612250801.xml.gz": b"two",
+                "SensingData-202612250800.xml.gz": b"one",
+            },
+        ),
+    ],
+)
 def test_live_rotation_names_and_compresses_as_logrotate_does(tmp_path, directives, step_s, files):
     assert _rotate_three_times(tmp_path, directives, step_s=step_s) == files
 
@@ -363,12 +426,15 @@ def test_an_archive_is_written_in_place_then_given_the_original_times(tmp_path, 
     assert archive.stat().st_mtime == 2_000_000
 
 
-@pytest.mark.parametrize("directives, message", [
-    ("compress nocompress", "unknown rotation directive 'nocompress'"),
-    ("dateext dateformat", "dateformat needs a value"),
-    ("dateext dateformat -%Y%b", "not %b"),
-    ("delaycompress", "delaycompress needs compress"),
-])
+@pytest.mark.parametrize(
+    "directives, message",
+    [
+        ("compress nocompress", "unknown rotation directive 'nocompress'"),
+        ("dateext dateformat", "dateformat needs a value"),
+        ("dateext dateformat -%Y%b", "not %b"),
+        ("delaycompress", "delaycompress needs compress"),
+    ],
+)
 def test_unknown_rotation_directives_are_refused_with_their_name(directives, message):
     with pytest.raises(ValueError, match=message):
         Rotation.parse(directives)

@@ -50,7 +50,9 @@ def test_files_no_checkpoint_lists_are_removed_on_load_and_listed_ones_kept(tmp_
     reopened.load()
     assert not any(p.exists() for p in [*stray, half])
     assert not (store.dir / "numbers" / "date=2099-01-01").exists()  # an emptied day folder goes too
-    assert reopened.read("numbers")["x"].to_pylist() == list(range(10)) and reopened.read("flat")["x"].to_pylist() == list(range(10, 15))
+    assert reopened.read("numbers")["x"].to_pylist() == list(range(10)) and reopened.read("flat")["x"].to_pylist() == list(
+        range(10, 15)
+    )
 
 
 def test_a_tables_current_part_is_replaced_alone_and_never_merged(tmp_path):

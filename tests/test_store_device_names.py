@@ -17,8 +17,32 @@ from pmwatch.store.device import MAX_DIR_NAME, safe_name
 pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
 
 SAMPLE = Path(__file__).resolve().parents[1] / "sample_logs"
-TRICKY = [".", "..", "...", "", "/", "a/b", "../x", "x\x00y", "%", "%2E", "%00", " ", "é", "€", " AC", "%20AC", "1", "x" * 300,
-          "x" * 300 + "y", "ロボット", "\\", "con", "-rf", "a" * MAX_DIR_NAME]
+TRICKY = [
+    ".",
+    "..",
+    "...",
+    "",
+    "/",
+    "a/b",
+    "../x",
+    "x\x00y",
+    "%",
+    "%2E",
+    "%00",
+    " ",
+    "é",
+    "€",
+    " AC",
+    "%20AC",
+    "1",
+    "x" * 300,
+    "x" * 300 + "y",
+    "ロボット",
+    "\\",
+    "con",
+    "-rf",
+    "a" * MAX_DIR_NAME,
+]
 
 
 def test_every_name_gets_a_directory_of_its_own_that_stays_inside():
@@ -49,8 +73,12 @@ def test_a_device_named_to_escape_leaves_the_store_and_the_other_device_alone(de
     store = tmp_path / "store"
     docs = []
     for _ in range(3):
-        run = subprocess.run([sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],
-                             capture_output=True, text=True, timeout=300)
+        run = subprocess.run(
+            [sys.executable, "-m", "pmwatch", str(logs), "--once", "--json", "--all", "--store", str(store)],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert run.returncode in (1, 2) and "internal error" not in run.stderr, run.stderr
         docs.append(json.loads(run.stdout))
         if len(docs) == 1:

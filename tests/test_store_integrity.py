@@ -120,7 +120,9 @@ def flip_trials(logs: Path, config: Path, built: Path, clean: dict, work: Path, 
             assert "Traceback" not in err and "internal error" not in err, case
             if status == 3:
                 lines = err.strip().splitlines()
-                assert len(lines) == 1 and lines[0].startswith("pmwatch: ") and rel.name in lines[0] and "damaged" in lines[0], case
+                assert len(lines) == 1 and lines[0].startswith("pmwatch: ") and rel.name in lines[0] and "damaged" in lines[0], (
+                    case
+                )
                 assert json.loads(out)["error"] == lines[0].removeprefix("pmwatch: "), case
                 outcomes["clear error"] += 1
             else:
@@ -140,7 +142,9 @@ def test_a_byte_flipped_in_the_middle_of_any_store_file(logs, config, built, cle
 
 @pytest.mark.slow
 def test_bytes_flipped_all_over_every_store_file(logs, config, built, clean, tmp_path):
-    outcomes = flip_trials(logs, config, built, clean, tmp_path, lambda size: sorted({0, size - 1, *(size * i // 11 for i in range(1, 11))}))
+    outcomes = flip_trials(
+        logs, config, built, clean, tmp_path, lambda size: sorted({0, size - 1, *(size * i // 11 for i in range(1, 11))})
+    )
     assert sum(outcomes.values()) >= 10 * len(store_files(built))
 
 
@@ -189,8 +193,10 @@ def test_store_check_names_the_damage_a_run_does_not_read_and_repair_sets_it_asi
     status, out, err = pmwatch("store", "check", str(logs), "--store", str(store))
     assert status == 1 and not err
     damaged = [line for line in out.splitlines() if line.startswith("damaged: ")]
-    assert damaged == [f"damaged: {older.relative_to(store)}: its checksum does not match its content",
-                       f"damaged: {raw.relative_to(store)}: does not match its CRC-32"], out
+    assert damaged == [
+        f"damaged: {older.relative_to(store)}: its checksum does not match its content",
+        f"damaged: {raw.relative_to(store)}: does not match its CRC-32",
+    ], out
     status, out, err = pmwatch("store", "repair", str(logs), "--store", str(store), "--config", str(config))
     assert status == 0 and out.splitlines()[-2].endswith("all intact"), out
     for rel, data in damaged_bytes.items():  # kept as they were found
@@ -205,8 +211,10 @@ def test_a_marker_that_is_not_json_is_written_again(logs, config, built, clean, 
     (store / "pmwatch-store.json").write_bytes(b"\x00" * 40)
     status, out, err = once(logs, store, config, "--all")
     assert (status, answer(out)) == clean["all"] and not err
-    assert json.loads(out)["recovery"] == [f"pmwatch-store.json is damaged (not JSON (Expecting value: line 1 column 1 (char 0))): "
-                                           f"moved to {QUARANTINE}/pmwatch-store.json and written again for {logs.resolve()}"]
+    assert json.loads(out)["recovery"] == [
+        f"pmwatch-store.json is damaged (not JSON (Expecting value: line 1 column 1 (char 0))): "
+        f"moved to {QUARANTINE}/pmwatch-store.json and written again for {logs.resolve()}"
+    ]
     assert pmwatch("store", "check", str(logs), "--store", str(store))[0] == 0
 
 

@@ -28,7 +28,8 @@ def _row_by_row(rows: list[dict], level_runs: int) -> tuple[dict[str, np.ndarray
             levels.setdefault(pm_id, []).append((run, r["time_ms"], numbers))
     engine = DetectionEngine("1", [])
     return {name: engine._stack(arrays) for name, arrays in measures.items()}, {
-        pm_id: sorted(kept, key=lambda x: x[0])[-level_runs:] for pm_id, kept in levels.items()}
+        pm_id: sorted(kept, key=lambda x: x[0])[-level_runs:] for pm_id, kept in levels.items()
+    }
 
 
 @st.composite
@@ -36,7 +37,11 @@ def _settled_rows(draw) -> list[dict]:
     rows = []
     for _ in range(draw(st.integers(0, 25))):
         kind = draw(st.sampled_from(["measure:a", "measure:b", "level"]))
-        key = {"pm_idx": -1 if kind == "level" else draw(st.integers(0, 4)), "pm_id": draw(st.integers(0, 3)), "program_idx": draw(st.integers(0, 3))}
+        key = {
+            "pm_idx": -1 if kind == "level" else draw(st.integers(0, 4)),
+            "pm_id": draw(st.integers(0, 3)),
+            "program_idx": draw(st.integers(0, 3)),
+        }
         if kind == "level" or draw(st.booleans()):  # a (C,) array
             values, width = draw(st.lists(st.floats(-1e3, 1e3), max_size=5)), -1
         else:  # an (m, k) array

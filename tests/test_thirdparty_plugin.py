@@ -17,8 +17,17 @@ from pathlib import Path
 import pytest
 
 PLUGIN = Path(__file__).parents[1] / "plugins" / "pmwatch-multivariate"
-BUILTIN = {"median_residual", "variance_filter", "pm_method", "static_window", "history_residual", "duration_residual",
-           "shape_residual", "spread_residual", "verdict"}
+BUILTIN = {
+    "median_residual",
+    "variance_filter",
+    "pm_method",
+    "static_window",
+    "history_residual",
+    "duration_residual",
+    "shape_residual",
+    "spread_residual",
+    "verdict",
+}
 
 
 @pytest.fixture(scope="module")
@@ -31,11 +40,30 @@ def site(work) -> Path:
     """The directory the plugin is pip-installed into (built by the setuptools backend its pyproject names)."""
     source, target = work / "source", work / "site"
     shutil.copytree(PLUGIN, source, ignore=shutil.ignore_patterns("build", "dist", "*.egg-info", "__pycache__", ".*_cache"))
-    pip = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "--no-input", "--disable-pip-version-check",
-                          "--quiet", "--target", str(target), str(source)], capture_output=True, text=True, timeout=300)
+    pip = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "--no-deps",
+            "--no-input",
+            "--disable-pip-version-check",
+            "--quiet",
+            "--target",
+            str(target),
+            str(source),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert pip.returncode == 0, pip.stdout + pip.stderr
     assert (target / "pmwatch_multivariate" / "__init__.py").is_file()
-    assert "multivariate = pmwatch_multivariate" in next(target.glob("pmwatch_multivariate-*.dist-info/entry_points.txt")).read_text()
+    assert (
+        "multivariate = pmwatch_multivariate"
+        in next(target.glob("pmwatch_multivariate-*.dist-info/entry_points.txt")).read_text()
+    )
     return target
 
 
@@ -61,7 +89,9 @@ def _pmwatch(args: list[str], site: Path | None = None, **env: str) -> subproces
     base = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PMWATCH_DISABLE_PLUGIN_AUTOLOAD")}
     if site is not None:
         base["PYTHONPATH"] = str(site)
-    return subprocess.run([sys.executable, "-m", "pmwatch", *args], capture_output=True, text=True, env={**base, **env}, timeout=120)
+    return subprocess.run(
+        [sys.executable, "-m", "pmwatch", *args], capture_output=True, text=True, env={**base, **env}, timeout=120
+    )
 
 
 def _plugins(site: Path | None, config: Path, **env: str) -> dict[str, dict]:
@@ -71,7 +101,9 @@ def _plugins(site: Path | None, config: Path, **env: str) -> dict[str, dict]:
 
 
 def _once(logdir: Path, store: Path, config: Path, site: Path | None, *extra: str, **env: str) -> dict:
-    run = _pmwatch([str(logdir), "--once", "--json", "--scores", "--store", str(store), "--config", str(config), *extra], site, **env)
+    run = _pmwatch(
+        [str(logdir), "--once", "--json", "--scores", "--store", str(store), "--config", str(config), *extra], site, **env
+    )
     assert run.stdout and "Traceback" not in run.stderr, run.stderr
     return json.loads(run.stdout)
 
@@ -86,8 +118,13 @@ def test_plugin_is_listed_with_its_parameters(site, work):
     [detector] = plugin["detectors"]
     assert (detector["name"], detector["kind"], detector["requires"]) == ("multivariate", "pm", [])
     floors = plugins["pmwatch.detectors.median_residual"]["detectors"][0]["parameters"]["floors"]
-    assert detector["parameters"] == {"threshold": 1.5, "min_spread": 0.02, "min_reference": 3,
-                                      "features": ["mean", "std", "duration"], "floors": floors}
+    assert detector["parameters"] == {
+        "threshold": 1.5,
+        "min_spread": 0.02,
+        "min_reference": 3,
+        "features": ["mean", "std", "duration"],
+        "floors": floors,
+    }
     text = _pmwatch(["plugins", "--config", str(empty)], site)
     assert "multivariate (pmwatch-multivariate 0.1.0)" in text.stdout and "multivariate [pm] v0.1.0" in text.stdout
 
@@ -106,9 +143,17 @@ def test_scores_and_anomalies_in_the_json(site, logs, work):
     assert all(a["joint"] is None and a["score"] > 1.5 and a["command"] for a in anomalies)  # one verdict per execution
     assert faults and faults <= {a["pmi_idx"] for a in anomalies}  # the simulator's labelled fault is found
     # its parameters come from the configuration like a shipped detector's
-    strict = _once(logdir, work / "store-strict", _config(work, "strict", "[detectors.multivariate]\nthreshold = 1000.0\n"), site, "--all-detectors")
+    strict = _once(
+        logdir,
+        work / "store-strict",
+        _config(work, "strict", "[detectors.multivariate]\nthreshold = 1000.0\n"),
+        site,
+        "--all-detectors",
+    )
     assert not [a for a in strict["anomalies"] if a["detector"] == "multivariate"]
-    assert {s["pmi_idx"]: s["score"] for s in strict["scores"] if s["detector"] == "multivariate"} == {p: s["score"] for p, s in scores.items()}
+    assert {s["pmi_idx"]: s["score"] for s in strict["scores"] if s["detector"] == "multivariate"} == {
+        p: s["score"] for p, s in scores.items()
+    }
 
 
 def test_the_plugin_joins_the_combined_verdict_when_configured(site, logs, work):
@@ -136,7 +181,12 @@ def test_switched_off(site, logs, work, switch):
 
 def test_the_plugins_own_test_suite_passes():
     """The distribution's own tests (run from its directory, as its maintainers would)."""
-    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests"], cwd=PLUGIN,
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "tests"],
+        cwd=PLUGIN,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     assert " passed" in result.stdout

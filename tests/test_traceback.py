@@ -24,7 +24,9 @@ def _near_one_by_one(events: list[dict], start_ms: int, end_ms: int, pmi_idx: in
     return out
 
 
-_event = st.fixed_dictionaries({"t_ms": st.integers(0, 2_000), "pmi_idx": st.one_of(st.none(), st.integers(0, 5)), "level": st.sampled_from([2, 3])})
+_event = st.fixed_dictionaries(
+    {"t_ms": st.integers(0, 2_000), "pmi_idx": st.one_of(st.none(), st.integers(0, 5)), "level": st.sampled_from([2, 3])}
+)
 _span = st.tuples(st.integers(0, 2_000), st.integers(0, 300), st.one_of(st.none(), st.integers(0, 5)))
 
 
@@ -43,6 +45,6 @@ def test_events_near_each_is_events_near_of_each_span_whatever_the_events_order(
         assert all(e["time"] == iso_utc(engine.events[e["event_idx"]]["t_ms"]) and e["level"] in ("WARN", "ERROR") for e in near)
 
 
-@given(st.lists(st.integers(-10**12, 4 * 10**12), max_size=50))
+@given(st.lists(st.integers(-(10**12), 4 * 10**12), max_size=50))
 def test_iso_utc_many_is_iso_utc_of_each(times):
     assert iso_utc_many(times) == [iso_utc(t) for t in times]

@@ -46,8 +46,13 @@ async def settled(pilot, rows: int = 1) -> None:
     for _ in range(400):
         await pilot.pause(0.05)
         snap = app.snapshot
-        if snap and snap.devices and snap.backlog_bytes == 0 and snap.devices[0].counts["pmi_idx"] == TRUTH["counts"]["pmi_idx"] \
-                and app.query_one(AnomalyTable).row_count >= rows:
+        if (
+            snap
+            and snap.devices
+            and snap.backlog_bytes == 0
+            and snap.devices[0].counts["pmi_idx"] == TRUTH["counts"]["pmi_idx"]
+            and app.query_one(AnomalyTable).row_count >= rows
+        ):
             await pilot.pause(0.3)
             return
     raise AssertionError("the UI never showed the sample logs")
@@ -83,7 +88,9 @@ async def test_selecting_an_anomaly_shows_its_traceback(tmp_path):
         assert chain["pmi_idx"] == chosen.pmi_idx and chain["command"] == chosen.command and chain["motion"] == chosen.motion
         run = next(r for r in TRUTH["program_runs"] if r["program_idx"] == chain["program_idx"])
         assert (chain["program"], chain["version"], chain["boot_idx"]) == (run["program"], run["version"], run["boot_idx"])
-        expected = (chosen.joint, chosen.parameter) if chosen.joint is not None else (2, "current")  # whole-execution reasons plot σ's channel
+        expected = (
+            (chosen.joint, chosen.parameter) if chosen.joint is not None else (2, "current")
+        )  # whole-execution reasons plot σ's channel
         assert (screen.view.joint, screen.view.parameter) == expected
         assert len(screen.view.curve[0]) > 10 and screen.view.rep_curve is not None
         text = screen.text()
@@ -96,8 +103,23 @@ async def test_selecting_an_anomaly_shows_its_traceback(tmp_path):
 
 
 def _once_count(threshold: float, tmp_path: Path) -> int:
-    result = subprocess.run([sys.executable, "-m", "pmwatch", str(SAMPLE), "--once", "--json", "--all", "--threshold", str(threshold),
-                             "--store", str(tmp_path / f"once-{threshold}")], capture_output=True, text=True)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pmwatch",
+            str(SAMPLE),
+            "--once",
+            "--json",
+            "--all",
+            "--threshold",
+            str(threshold),
+            "--store",
+            str(tmp_path / f"once-{threshold}"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert result.returncode in (0, 1, 2), result.stderr  # 1 or 2: it found anomalies
     return len({a["pmi_idx"] for a in json.loads(result.stdout)["anomalies"] if a["detector"] == "verdict"})
 
@@ -168,6 +190,7 @@ async def test_a_pipeline_error_is_shown_not_fatal(tmp_path):
 
 # --- snapshots -----------------------------------------------------------------------------------
 
+
 def test_main_screen_snapshot(snap_compare, tmp_path):
     async def ready(pilot):
         await settled(pilot)
@@ -187,11 +210,34 @@ def test_traceback_screen_snapshot(snap_compare, tmp_path):
 
 # --- a real terminal -----------------------------------------------------------------------------
 
+
 @needs_tmux
 def test_real_terminal_follows_a_live_log(tmp_path):
     logs = tmp_path / "logs"
-    writer = subprocess.Popen([sys.executable, "-m", "pmwatch", "simulate", str(logs), "--seed", "44", "--boots", "1-1", "--runs", "3-3",
-                               "--iterations", "5-5", "--fault-rate", "0.1", "--power-loss-rate", "0", "--live", "--speed", "20"])
+    writer = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "pmwatch",
+            "simulate",
+            str(logs),
+            "--seed",
+            "44",
+            "--boots",
+            "1-1",
+            "--runs",
+            "3-3",
+            "--iterations",
+            "5-5",
+            "--fault-rate",
+            "0.1",
+            "--power-loss-rate",
+            "0",
+            "--live",
+            "--speed",
+            "20",
+        ]
+    )
     try:
         while not (logs / "SensingData.xml").exists():
             time.sleep(0.05)
@@ -203,7 +249,9 @@ def test_real_terminal_follows_a_live_log(tmp_path):
                 m = re.search(r"anomalous (\d+)", s)
                 return int(m.group(1)) if m else 0
 
-            later = term.wait_for(lambda s: anomalous(s) > 0 and ANOMALY_ROW.search(s) is not None)  # rows appeared while the log grew
+            later = term.wait_for(
+                lambda s: anomalous(s) > 0 and ANOMALY_ROW.search(s) is not None
+            )  # rows appeared while the log grew
             assert later != first
             walk_the_ui(term)
     finally:
@@ -220,7 +268,8 @@ def test_real_terminal_a_ui_that_crashes_exits_3_with_one_line(tmp_path):
         "import pmwatch.ui.app as a\n"
         "def on_mount(self):\n"
         "    raise RuntimeError('made to fail on mount')\n"
-        "a.PmwatchApp.on_mount = on_mount\n")
+        "a.PmwatchApp.on_mount = on_mount\n"
+    )
     command = f"{sys.executable} -m pmwatch {SAMPLE} --store {tmp_path / 'store'}"
     env = {"PYTHONPATH": str(hook), "XDG_STATE_HOME": str(tmp_path / "state")}
     with Terminal(command, tmp_path, tmp_path / "exit-status", env=env) as term:
@@ -255,6 +304,7 @@ async def test_a_refresh_after_the_last_screen_is_gone_is_skipped(tmp_path, monk
 
 
 # --- failures: a non-zero exit status and one line, the traceback in a crash report --------------
+
 
 async def test_a_crash_on_mount_exits_3_with_one_line_and_a_crash_report(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))

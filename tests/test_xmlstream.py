@@ -18,7 +18,7 @@ pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit
 DOC = (
     b'<?xml version="1.0" encoding="UTF-8"?>\n<OperationData device="7">\n'
     b"  <DataFrame><DateTime>2020-05-19 14:22:30.001</DateTime><Message>Boot:ON &amp; more</Message></DataFrame>\n"
-    b'  <DataFrame><DateTime>2020-05-19 14:22:31.001</DateTime><Message><![CDATA[a <b>]]></Message></DataFrame>\n'
+    b"  <DataFrame><DateTime>2020-05-19 14:22:31.001</DateTime><Message><![CDATA[a <b>]]></Message></DataFrame>\n"
     b"  <DataFrame/>\n"
     b"  <!-- a comment --><DataFrame><Message>\xc3\xa9t\xc3\xa9</Message></DataFrame>\n"
 )
@@ -121,7 +121,11 @@ def test_damaged_records_are_skipped_and_reading_goes_on():
     [
         b'<?xml version="1.0"?><!DOCTYPE l [<!ENTITY a "aaaaaaaaaa"><!ENTITY b "&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;">'
         b'<!ENTITY c "&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;"><!ENTITY d "&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;">]><Op><DataFrame>&d;&d;&d;</DataFrame></Op>',
-        b'<?xml version="1.0"?><!DOCTYPE l [<!ENTITY x "' + b"x" * 100_000 + b'">]><Op><DataFrame>' + b"&x;" * 1000 + b"</DataFrame></Op>",
+        b'<?xml version="1.0"?><!DOCTYPE l [<!ENTITY x "'
+        + b"x" * 100_000
+        + b'">]><Op><DataFrame>'
+        + b"&x;" * 1000
+        + b"</DataFrame></Op>",
         b'<?xml version="1.0"?><!DOCTYPE l [<!ENTITY x SYSTEM "file:///etc/passwd">]><Op><DataFrame>&x;</DataFrame></Op>',
         b'<?xml version="1.0"?><!DOCTYPE Op SYSTEM "http://example.invalid/op.dtd"><Op><DataFrame/></Op>',
     ],

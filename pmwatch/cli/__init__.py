@@ -51,20 +51,48 @@ def _main_parser() -> argparse.ArgumentParser:
         "(pmwatch COMMAND --help for each)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)")
+    parser.add_argument(
+        "logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)"
+    )
     mode = parser.add_mutually_exclusive_group()
-    mode.add_argument("--once", action="store_true", help="ingest what is there, judge, print a summary and exit (without it: the live terminal UI)")
-    mode.add_argument("--jsonl", action="store_true", help="follow the logs and print one JSON object per new verdict (until interrupted)")
+    mode.add_argument(
+        "--once",
+        action="store_true",
+        help="ingest what is there, judge, print a summary and exit (without it: the live terminal UI)",
+    )
+    mode.add_argument(
+        "--jsonl", action="store_true", help="follow the logs and print one JSON object per new verdict (until interrupted)"
+    )
     parser.add_argument("--json", action="store_true", help="with --once: print the summary as JSON")
     parser.add_argument("--scores", action="store_true", help="with --once --json: add every judged PMI's score per detector")
-    parser.add_argument("--all-detectors", action="store_true", help="list every detector's anomalies (and --jsonl verdicts), not only the combined verdict's")
+    parser.add_argument(
+        "--all-detectors",
+        action="store_true",
+        help="list every detector's anomalies (and --jsonl verdicts), not only the combined verdict's",
+    )
     cron = parser.add_argument_group("cron and monitoring (with --once; see docs/operations.md)")
     which = cron.add_mutually_exclusive_group()
-    which.add_argument("--all", action="store_true", help="report every current anomaly, not only those new since the previous run (does not change what counts as new)")
-    which.add_argument("--since", metavar="TIME", help="report the anomalies that started at or after TIME (log time): 2020-05-19, 2020-05-19T14:00+02:00, or 6h, 2d back from now")
-    which.add_argument("--from-end", action="store_true", help="on the first run of a store, report nothing and remember the backlog as seen (like check_logfiles)")
-    cron.add_argument("--nagios", action="store_true", help="print one Nagios plugin line with performance data instead of the summary")
-    cron.add_argument("--prom", type=Path, metavar="FILE", help="also write Prometheus textfile-collector metrics to FILE (atomically)")
+    which.add_argument(
+        "--all",
+        action="store_true",
+        help="report every current anomaly, not only those new since the previous run (does not change what counts as new)",
+    )
+    which.add_argument(
+        "--since",
+        metavar="TIME",
+        help="report the anomalies that started at or after TIME (log time): 2020-05-19, 2020-05-19T14:00+02:00, or 6h, 2d back from now",
+    )
+    which.add_argument(
+        "--from-end",
+        action="store_true",
+        help="on the first run of a store, report nothing and remember the backlog as seen (like check_logfiles)",
+    )
+    cron.add_argument(
+        "--nagios", action="store_true", help="print one Nagios plugin line with performance data instead of the summary"
+    )
+    cron.add_argument(
+        "--prom", type=Path, metavar="FILE", help="also write Prometheus textfile-collector metrics to FILE (atomically)"
+    )
     store_options(parser)
     detector_options(parser)
     parser.add_argument("--version", action="version", version=f"pmwatch {__version__}")
@@ -75,8 +103,18 @@ def _main_parser() -> argparse.ArgumentParser:
 def _run_main(args: argparse.Namespace) -> int:
     if args.jsonl:
         return _run_jsonl(args)
-    once_only = [flag for flag, on in (("--json", args.json), ("--all", args.all), ("--since", args.since), ("--from-end", args.from_end),
-                                        ("--nagios", args.nagios), ("--prom", args.prom)) if on]
+    once_only = [
+        flag
+        for flag, on in (
+            ("--json", args.json),
+            ("--all", args.all),
+            ("--since", args.since),
+            ("--from-end", args.from_end),
+            ("--nagios", args.nagios),
+            ("--prom", args.prom),
+        )
+        if on
+    ]
     if not args.once:
         if once_only:
             raise PmwatchError(f"{once_only[0]} needs --once")
@@ -302,7 +340,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: its traceback goes to a crash report; exit 3 ("could not run"), never 1
         from pmwatch import crash
 
-        return _could_not_run(crash.one_line(f"{type(exc).__name__}: {exc}", crash.write_report(exc, args_list)), args_list, started)
+        return _could_not_run(
+            crash.one_line(f"{type(exc).__name__}: {exc}", crash.write_report(exc, args_list)), args_list, started
+        )
     finally:
         while LOCKS:
             LOCKS.pop().release()

@@ -48,8 +48,6 @@ def _fraction(text: str) -> float:
     return value
 
 
-
-
 def _rotation(text: str) -> str:
     """logrotate's directives, checked (:class:`pmwatch.sim.rotation.Rotation`)."""
     from pmwatch.sim.rotation import Rotation
@@ -82,19 +80,49 @@ def _simulate_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--boots", type=_range, default=(3, 10), metavar="MIN-MAX", help="boots per day (default 3-10)")
     p.add_argument("--runs", type=_range, default=(2, 4), metavar="MIN-MAX", help="program runs per boot (default 2-4)")
     p.add_argument("--iterations", type=_range, default=(3, 8), metavar="MIN-MAX", help="loop iterations per run (default 3-8)")
-    p.add_argument("--power-loss-rate", type=_fraction, default=0.1, help="fraction of boots that end in a power loss (default 0.1)")
-    p.add_argument("--overload-run-rate", type=_fraction, default=0.0, help="fraction of program runs in which a heavier tool is fitted from some iteration on (default 0)")
-    p.add_argument("--wear-per-day", type=_fraction, default=0.0, metavar="FRACTION", help="growth of one joint's friction per day, e.g. 0.05 (default 0: no wear)")
-    p.add_argument("--wear-joint", type=int, choices=range(1, 7), default=2, metavar="1-6", help="the joint that wears (default 2)")
-    p.add_argument("--revision-rate", type=_fraction, default=0.1, help="chance an operator edits a program before a boot (default 0.1)")
+    p.add_argument(
+        "--power-loss-rate", type=_fraction, default=0.1, help="fraction of boots that end in a power loss (default 0.1)"
+    )
+    p.add_argument(
+        "--overload-run-rate",
+        type=_fraction,
+        default=0.0,
+        help="fraction of program runs in which a heavier tool is fitted from some iteration on (default 0)",
+    )
+    p.add_argument(
+        "--wear-per-day",
+        type=_fraction,
+        default=0.0,
+        metavar="FRACTION",
+        help="growth of one joint's friction per day, e.g. 0.05 (default 0: no wear)",
+    )
+    p.add_argument(
+        "--wear-joint", type=int, choices=range(1, 7), default=2, metavar="1-6", help="the joint that wears (default 2)"
+    )
+    p.add_argument(
+        "--revision-rate", type=_fraction, default=0.1, help="chance an operator edits a program before a boot (default 0.1)"
+    )
     p.add_argument("--no-quirks", action="store_true", help="write textbook logs, without the quirks real controllers show")
-    p.add_argument("--gzip-archives", action="store_true", help="gzip every day but the last (or every rotated file with --rotate-size)")
-    p.add_argument("--rotate-size", type=int, default=0, metavar="BYTES", help="rotate files when they reach BYTES, like logrotate (0: one file per day)")
+    p.add_argument(
+        "--gzip-archives", action="store_true", help="gzip every day but the last (or every rotated file with --rotate-size)"
+    )
+    p.add_argument(
+        "--rotate-size",
+        type=int,
+        default=0,
+        metavar="BYTES",
+        help="rotate files when they reach BYTES, like logrotate (0: one file per day)",
+    )
     live = p.add_argument_group("live mode")
     live.add_argument("--live", action="store_true", help="append in real time (100 Hz), root elements left open")
     live.add_argument("--speed", type=positive, default=1.0, help="time factor in live mode, e.g. 10 for ten times real time")
-    live.add_argument("--rotation", type=_rotation, default="rename", metavar="DIRECTIVES",
-                      help="how live files are rotated with --rotate-size, as logrotate's directives: rename (the default), copytruncate, compress, delaycompress, dateext, 'dateformat FMT', 'extension EXT', e.g. 'compress delaycompress dateext'")
+    live.add_argument(
+        "--rotation",
+        type=_rotation,
+        default="rename",
+        metavar="DIRECTIVES",
+        help="how live files are rotated with --rotate-size, as logrotate's directives: rename (the default), copytruncate, compress, delaycompress, dateext, 'dateformat FMT', 'extension EXT', e.g. 'compress delaycompress dateext'",
+    )
     p.set_defaults(run=_run_simulate)
 
 
@@ -130,17 +158,25 @@ def _run_simulate(args: argparse.Namespace) -> int:
     if args.days < 1 or args.programs < 1:
         raise PmwatchError("--days and --programs must be at least 1")
     try:
-        truth = simulate(args.outdir, options, live=args.live, speed=args.speed, rotate_bytes=args.rotate_size, rotation=args.rotation)
+        truth = simulate(
+            args.outdir, options, live=args.live, speed=args.speed, rotate_bytes=args.rotate_size, rotation=args.rotation
+        )
     except KeyboardInterrupt:
         return 130
     counts = truth["devices"][0]["counts"]
-    output.write(f"wrote {args.outdir}: {counts['boot_idx']} boots, {counts['program_idx']} program runs, "
-                 f"{counts['pmi_idx']} motion executions, {len(truth['devices'][0]['faults'])} faulty")
+    output.write(
+        f"wrote {args.outdir}: {counts['boot_idx']} boots, {counts['program_idx']} program runs, "
+        f"{counts['pmi_idx']} motion executions, {len(truth['devices'][0]['faults'])} faulty"
+    )
     return 0
 
 
 def _plugins_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("plugins", help="list the loaded plugins and their detectors", description="List the loaded plugins, their detectors, versions and parameters.")
+    p = sub.add_parser(
+        "plugins",
+        help="list the loaded plugins and their detectors",
+        description="List the loaded plugins, their detectors, versions and parameters.",
+    )
     p.add_argument("--json", action="store_true", help="as JSON")
     p.add_argument("--config", type=Path, help="configuration file")
     p.set_defaults(run=_run_plugins)
@@ -155,8 +191,12 @@ def _run_plugins(args: argparse.Namespace) -> int:
     active = {d.name: d.params() for d in [*build_detectors(config).pm, *build_detectors(config).stream]}
     infos = plugin_infos(plugin_manager(config.get("plugins.disable")))
     doc: list[dict[str, Any]] = [
-        {"name": i.name, "source": i.source, "version": i.version,
-         "detectors": [{**describe(c), "parameters": active.get(c.name, describe(c)["parameters"])} for c in i.detectors]}
+        {
+            "name": i.name,
+            "source": i.source,
+            "version": i.version,
+            "detectors": [{**describe(c), "parameters": active.get(c.name, describe(c)["parameters"])} for c in i.detectors],
+        }
         for i in infos
     ]
     if args.json:
@@ -176,7 +216,11 @@ def _run_plugins(args: argparse.Namespace) -> int:
 
 
 def _trace_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("trace", help="the whole chain behind one motion execution", description="Ingest LOGDIR, judge, and print everything known about one PMI: its place in the PM index, program and motion command, every channel's E_PMI against the representative's, each detector's verdict, and the WARN/ERROR events near it.")
+    p = sub.add_parser(
+        "trace",
+        help="the whole chain behind one motion execution",
+        description="Ingest LOGDIR, judge, and print everything known about one PMI: its place in the PM index, program and motion command, every channel's E_PMI against the representative's, each detector's verdict, and the WARN/ERROR events near it.",
+    )
     p.add_argument("logdir", type=Path)
     p.add_argument("pmi_idx", type=int)
     p.add_argument("--device", help="the device (needed when LOGDIR holds several)")
@@ -203,7 +247,9 @@ def _run_trace(args: argparse.Namespace) -> int:
     if not found:
         raise PmwatchError(f"no judged motion execution with PMI_idx {args.pmi_idx}")
     if len(found) > 1:
-        raise PmwatchError(f"PMI_idx {args.pmi_idx} exists on devices {', '.join(t['device'] for t in found)}; choose one with --device")
+        raise PmwatchError(
+            f"PMI_idx {args.pmi_idx} exists on devices {', '.join(t['device'] for t in found)}; choose one with --device"
+        )
     from pmwatch.report import trace_text
 
     output.write(json.dumps(found[0], indent=1) if args.json else trace_text(found[0]))
@@ -211,10 +257,16 @@ def _run_trace(args: argparse.Namespace) -> int:
 
 
 def _evaluate_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("evaluate", help="compare verdicts with a truth file", description="Ingest LOGDIR, judge, and compare every detector's verdicts with a truth file (the simulator's or an importer's): PMI precision, recall and F1, program-run accuracy, false-positive intervals, recall per fault type.")
+    p = sub.add_parser(
+        "evaluate",
+        help="compare verdicts with a truth file",
+        description="Ingest LOGDIR, judge, and compare every detector's verdicts with a truth file (the simulator's or an importer's): PMI precision, recall and F1, program-run accuracy, false-positive intervals, recall per fault type.",
+    )
     p.add_argument("logdir", type=Path)
     p.add_argument("--truth", type=Path, help="truth file (default: LOGDIR/truth.json, or truth.json in each device folder)")
-    p.add_argument("--table", action="store_true", help="also print the anomaly rate per joint x parameter x program (the paper's Table 2)")
+    p.add_argument(
+        "--table", action="store_true", help="also print the anomaly rate per joint x parameter x program (the paper's Table 2)"
+    )
     p.add_argument("--json", action="store_true", help="as JSON")
     store_options(p)
     detector_options(p)
@@ -262,9 +314,12 @@ def _run_evaluate(args: argparse.Namespace) -> int:
 
 
 def _config_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("config", help="show the effective configuration and where each value came from",
-                       description="Read the configuration (--config, else the user's config directory, else /etc/pmwatch.toml) "
-                       "over the defaults, check it, and print every setting with where its value came from.")
+    p = sub.add_parser(
+        "config",
+        help="show the effective configuration and where each value came from",
+        description="Read the configuration (--config, else the user's config directory, else /etc/pmwatch.toml) "
+        "over the defaults, check it, and print every setting with where its value came from.",
+    )
     p.add_argument("--show", action="store_true", help="print the effective configuration (the default action)")
     p.add_argument("--json", action="store_true", help="as JSON: {key: {value, source}}")
     p.add_argument("--config", type=Path, help="configuration file")
@@ -278,8 +333,10 @@ def _run_config(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     build_detectors(config)  # adds the plugins' defaults and checks every detector's parameters
     if args.json:
-        doc = {"file": str(config.path) if config.path else None,
-               "settings": {key: {"value": value, "source": source} for key, value, source in effective(config)}}
+        doc = {
+            "file": str(config.path) if config.path else None,
+            "settings": {key: {"value": value, "source": source} for key, value, source in effective(config)},
+        }
         output.write(json.dumps(doc, indent=1))
     else:
         output.write(show(config))
@@ -287,12 +344,21 @@ def _run_config(args: argparse.Namespace) -> int:
 
 
 def _export_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("export", help="write the store's tables as Parquet or CSV, partitioned by device and date",
-                       description="Bring the store up to date with LOGDIR, then write its tables (executions with features, "
-                       "anomalies, PM_idx variances, events, fault records, ...) under OUT as OUT/<table>/device=<d>/date=<day>/, "
-                       "which DuckDB, polars, pandas and Spark read as they are (docs/querying.md).")
-    p.add_argument("logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)")
-    p.add_argument("out", type=Path, help="directory to write: absent, empty, or an earlier export (whose files are replaced; nothing else in OUT is touched)")
+    p = sub.add_parser(
+        "export",
+        help="write the store's tables as Parquet or CSV, partitioned by device and date",
+        description="Bring the store up to date with LOGDIR, then write its tables (executions with features, "
+        "anomalies, PM_idx variances, events, fault records, ...) under OUT as OUT/<table>/device=<d>/date=<day>/, "
+        "which DuckDB, polars, pandas and Spark read as they are (docs/querying.md).",
+    )
+    p.add_argument(
+        "logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)"
+    )
+    p.add_argument(
+        "out",
+        type=Path,
+        help="directory to write: absent, empty, or an earlier export (whose files are replaced; nothing else in OUT is touched)",
+    )
     p.add_argument("--format", choices=("parquet", "csv"), default="parquet", help="file format (default parquet)")
     store_options(p)
     detector_options(p)
@@ -315,9 +381,12 @@ def _run_export(args: argparse.Namespace) -> int:
 
 
 def _schema_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("schema", help="print the JSON Schema of the --once --json document",
-                       description="Print the JSON Schema (draft 2020-12) that every --once --json document of this "
-                       "pmwatch validates against, as shipped inside the installation (docs/operations.md).")
+    p = sub.add_parser(
+        "schema",
+        help="print the JSON Schema of the --once --json document",
+        description="Print the JSON Schema (draft 2020-12) that every --once --json document of this "
+        "pmwatch validates against, as shipped inside the installation (docs/operations.md).",
+    )
     p.set_defaults(run=_run_schema)
 
 
@@ -330,13 +399,18 @@ def _run_schema(args: argparse.Namespace) -> int:
 
 def _store_parser(sub: argparse._SubParsersAction) -> None:
     """Add ``store check`` and ``store repair`` to ``sub``."""
-    p = sub.add_parser("store", help="check every file of a store against its checksum, or repair it",
-                       description="check: verify every file of the store (marker, reported anomalies, checkpoints, segments) "
-                       "against its checksum and name those damaged or missing; exit status 0 when all are intact, 1 when not. "
-                       "repair: move the damaged files to STORE/quarantine/ and bring the store up to date with the logs, "
-                       "rebuilding what they held (docs/operations.md).")
+    p = sub.add_parser(
+        "store",
+        help="check every file of a store against its checksum, or repair it",
+        description="check: verify every file of the store (marker, reported anomalies, checkpoints, segments) "
+        "against its checksum and name those damaged or missing; exit status 0 when all are intact, 1 when not. "
+        "repair: move the damaged files to STORE/quarantine/ and bring the store up to date with the logs, "
+        "rebuilding what they held (docs/operations.md).",
+    )
     p.add_argument("action", choices=("check", "repair"))
-    p.add_argument("logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)")
+    p.add_argument(
+        "logdir", nargs="?", type=Path, help="log directory (default: $PMWATCH_LOGDIR, the config's logdir, /var/log/cobot)"
+    )
     p.add_argument("--store", type=Path, help="store directory (default: the LOGDIR's)")
     p.add_argument("--config", type=Path, help="configuration file")
     p.set_defaults(run=_run_store)

@@ -19,6 +19,7 @@ EXIT_USAGE = 3
 
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report it
 
+
 def positive(text: str) -> float:
     try:
         value = float(text)
@@ -31,16 +32,27 @@ def positive(text: str) -> float:
 
 def store_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--store", type=Path, help="store directory (default: one per LOGDIR under the user's state directory)")
-    p.add_argument("--config", type=Path, help="configuration file (default: the user's config directory, then /etc/pmwatch.toml)")
+    p.add_argument(
+        "--config", type=Path, help="configuration file (default: the user's config directory, then /etc/pmwatch.toml)"
+    )
 
 
 def detector_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--threshold", type=positive, help="relative threshold of every detector that has one (default 0.15, the paper's)")
-    p.add_argument("--detector", action="append", metavar="NAME", help="run only this detector (repeatable; requirements are added)")
+    p.add_argument(
+        "--threshold", type=positive, help="relative threshold of every detector that has one (default 0.15, the paper's)"
+    )
+    p.add_argument(
+        "--detector", action="append", metavar="NAME", help="run only this detector (repeatable; requirements are added)"
+    )
 
 
-def ingested(args: argparse.Namespace, progress: bool = False, settle: bool = True, reading_process: Started | None = None,
-              config: Config | None = None):
+def ingested(
+    args: argparse.Namespace,
+    progress: bool = False,
+    settle: bool = True,
+    reading_process: Started | None = None,
+    config: Config | None = None,
+):
     """Config, detectors and a finished --once ingest for commands that need the judged index.
 
     With ``progress``, a long run on a terminal shows a progress bar on stderr. Without
@@ -54,8 +66,14 @@ def ingested(args: argparse.Namespace, progress: bool = False, settle: bool = Tr
     config = config if config is not None else load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = resolve_logdir(args, config)
-    ingest = Ingest(logdir, open_store(args, config, logdir), config, detectors, settle_after_runs=None if settle else 0,
-                    reading_process=reading_process)
+    ingest = Ingest(
+        logdir,
+        open_store(args, config, logdir),
+        config,
+        detectors,
+        settle_after_runs=None if settle else 0,
+        reading_process=reading_process,
+    )
     bar = None
     if progress and sys.stderr.isatty():
         from pmwatch.progress import ReadProgress

@@ -69,7 +69,10 @@ class _Parameters:
         the configuration's ``[detectors.<name>]`` defaults and ``pmwatch plugins`` come from
         here, so a detector states its defaults once."""
         signature = inspect.signature(cls.__init__).parameters
-        return {name: None if signature[name].default is inspect.Parameter.empty else signature[name].default for name in cls.param_names()}
+        return {
+            name: None if signature[name].default is inspect.Parameter.empty else signature[name].default
+            for name in cls.param_names()
+        }
 
     def params(self) -> dict[str, Any]:
         """The parameters this instance was made with."""
@@ -105,7 +108,9 @@ class Verdicts:
     anomalous: np.ndarray
     details: dict[str, np.ndarray] = field(default_factory=dict)
     cut: float | None = None
-    _per_pmi: dict[str, np.ndarray] = field(default_factory=dict, init=False, repr=False)  # pmi_score and pmi_anomalous, once made
+    _per_pmi: dict[str, np.ndarray] = field(
+        default_factory=dict, init=False, repr=False
+    )  # pmi_score and pmi_anomalous, once made
 
     @property
     def per_channel(self) -> bool:
@@ -118,7 +123,9 @@ class Verdicts:
         out = self._per_pmi.get("score")
         if out is None:
             nan = np.isnan(self.score)
-            out = self._per_pmi["score"] = np.where(nan.all(axis=1), np.nan, np.where(nan, -np.inf, self.score).max(axis=1, initial=-np.inf))
+            out = self._per_pmi["score"] = np.where(
+                nan.all(axis=1), np.nan, np.where(nan, -np.inf, self.score).max(axis=1, initial=-np.inf)
+            )
             out.flags.writeable = False
         return out
 
@@ -218,19 +225,35 @@ class ParameterError(ValueError):
     """A detector parameter out of its range; the message begins with the parameter's name."""
 
 
-def check_number(name: str, value: Any, *, above: float | None = None, at_least: float | None = None,
-                 at_most: float | None = None, below: float | None = None, integer: bool = False) -> None:
+def check_number(
+    name: str,
+    value: Any,
+    *,
+    above: float | None = None,
+    at_least: float | None = None,
+    at_most: float | None = None,
+    below: float | None = None,
+    integer: bool = False,
+) -> None:
     """Raise :class:`ParameterError` (a ``ValueError``) unless ``value`` is a finite number (an integer if ``integer``) in the
     range the bounds give: what a detector's constructor checks of each numeric parameter, so that
     a configuration's ``threshold = nan`` or ``min_run = 0.5`` is one line naming it."""
-    bounds = [f"greater than {above}" if above is not None else "", f"at least {at_least}" if at_least is not None else "",
-              f"at most {at_most}" if at_most is not None else "", f"less than {below}" if below is not None else ""]
+    bounds = [
+        f"greater than {above}" if above is not None else "",
+        f"at least {at_least}" if at_least is not None else "",
+        f"at most {at_most}" if at_most is not None else "",
+        f"less than {below}" if below is not None else "",
+    ]
     wanted = ("an integer " if integer else "a number ") + " and ".join(b for b in bounds if b)
     number = isinstance(value, (int, float)) and not isinstance(value, bool)
     if not number or not math.isfinite(value) or (integer and value != int(value)):
         raise ParameterError(f"{name} must be {wanted.strip()}, got {value!r}")
-    if ((above is not None and not value > above) or (at_least is not None and not value >= at_least)
-            or (at_most is not None and not value <= at_most) or (below is not None and not value < below)):
+    if (
+        (above is not None and not value > above)
+        or (at_least is not None and not value >= at_least)
+        or (at_most is not None and not value <= at_most)
+        or (below is not None and not value < below)
+    ):
         raise ParameterError(f"{name} must be {wanted.strip()}, got {value!r}")
 
 

@@ -24,13 +24,16 @@ class DetectorSet:
         return [d.name for d in self.pm] + [d.name for d in self.stream]
 
 
-def _instantiate(cls: DetectorClass, settings: dict[str, Any], floors: dict[str, float], threshold: float | None,
-                 sources: dict[str, str]) -> Detector | StreamDetector:
+def _instantiate(
+    cls: DetectorClass, settings: dict[str, Any], floors: dict[str, float], threshold: float | None, sources: dict[str, str]
+) -> Detector | StreamDetector:
     params = cls.param_names()
     unknown = set(settings) - set(params)
     if unknown:
         name = sorted(unknown)[0]
-        raise PmwatchError(f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})")
+        raise PmwatchError(
+            f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})"
+        )
     # each value of the kind of its constructor default: a wrong one is one line naming the key,
     # not an error deep in judging
     defaults = cls.defaults()
@@ -47,7 +50,9 @@ def _instantiate(cls: DetectorClass, settings: dict[str, Any], floors: dict[str,
         return cls(**kwargs)
     except (TypeError, ValueError) as exc:
         prefix = f"detectors.{cls.name}."
-        where = next((src for key, src in sources.items() if key.startswith(prefix) and not src.startswith("plugin ")), "the configuration")
+        where = next(
+            (src for key, src in sources.items() if key.startswith(prefix) and not src.startswith("plugin ")), "the configuration"
+        )
         what = f"detectors.{cls.name}." if isinstance(exc, ParameterError) else f"detectors.{cls.name}: "
         raise PmwatchError(f"{where}: {what}{exc}") from None
 
@@ -67,9 +72,13 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
     settings = config.data.get("detectors", {})
     for name in settings:
         if name not in classes:
-            where = next((src for key, src in config.sources.items() if key.startswith(f"detectors.{name}.")), "the configuration")
-            raise PmwatchError(f"{where}: [detectors.{name}]: no detector of that name{did_you_mean(name, classes)}; "
-                               f"the installed and enabled ones: {', '.join(sorted(classes))}")
+            where = next(
+                (src for key, src in config.sources.items() if key.startswith(f"detectors.{name}.")), "the configuration"
+            )
+            raise PmwatchError(
+                f"{where}: [detectors.{name}]: no detector of that name{did_you_mean(name, classes)}; "
+                f"the installed and enabled ones: {', '.join(sorted(classes))}"
+            )
     floors = config.data.get("floors", {})
     made: dict[str, Detector | StreamDetector] = {}
 
@@ -78,8 +87,11 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
             return
         if name not in classes:
             who = f"detector {wanted_by!r} requires" if wanted_by else "no detector named"
-            raise PmwatchError(f"{who} {name!r}" + ("" if wanted_by else f" (available: {', '.join(sorted(classes))})")
-                               + (", which is not enabled" if wanted_by else ""))
+            raise PmwatchError(
+                f"{who} {name!r}"
+                + ("" if wanted_by else f" (available: {', '.join(sorted(classes))})")
+                + (", which is not enabled" if wanted_by else "")
+            )
         made[name] = _instantiate(classes[name], dict(settings.get(name, {})), floors, threshold, config.sources)
         for req in getattr(made[name], "requires", ()):
             make(req, name)

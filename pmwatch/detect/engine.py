@@ -146,8 +146,13 @@ class DetectionEngine:
         #: what settled groups leave for reports (filled by ``on_settle``), columnar: "anomalies"
         #: (rows of the anomalies table with their reasons) and "variance" (PM_idx variances);
         #: the ingest may leave their first rows in the store until they are asked for
-        self.settled: dict[str, RowLog] = {"anomalies": RowLog("settled_anomalies", self.device), "variance": RowLog("pm_variance", self.device)}
-        self.levels: dict[int, list[tuple[int, int, np.ndarray]]] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
+        self.settled: dict[str, RowLog] = {
+            "anomalies": RowLog("settled_anomalies", self.device),
+            "variance": RowLog("pm_variance", self.device),
+        }
+        self.levels: dict[
+            int, list[tuple[int, int, np.ndarray]]
+        ] = {}  # per PM_id of settled runs: (program_idx, t_ms, E_PMI medians)
         self._to_settle: list[int] = []  # closed runs due to settle, in order
         self.events: list[dict[str, Any]] = []  # WARN and ERROR records
         self._event_index: tuple[np.ndarray, np.ndarray] = (np.empty(0, np.int64), np.empty(0, np.int64))
@@ -172,7 +177,9 @@ class DetectionEngine:
         #: saved of them (the store's snapshots) is still what they are
         self.revision = 0
         self._unfilled: list[Execution] = []  # given without their features (see features_source)
-        self._levels_cache: dict[int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]] = {}  # per group: ((executions, channels), level)
+        self._levels_cache: dict[
+            int, tuple[tuple[int, int], tuple[int, np.ndarray] | None]
+        ] = {}  # per group: ((executions, channels), level)
         #: per population detector: the measures of the groups of settled runs, as rows (they are
         #: kept only so: a settled group's measure is one row of the population, for ever)
         self._settled_rows: dict[str, _Rows] = {}
@@ -263,8 +270,19 @@ class DetectionEngine:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
                 for interval in det.feed(t_sorted[lo:hi], val_sorted[lo:hi], state, joint, parameter):
                     found.append((det.name, interval))
-        self.intervals.extend([{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms,
-                                "score": i.score} for name, i in found])
+        self.intervals.extend(
+            [
+                {
+                    "detector": name,
+                    "joint": i.joint,
+                    "parameter": i.parameter,
+                    "start_ms": i.start_ms,
+                    "end_ms": i.end_ms,
+                    "score": i.score,
+                }
+                for name, i in found
+            ]
+        )
         return found
 
     def replace_detectors(self, detectors: list[Detector]) -> None:
@@ -304,10 +322,26 @@ class DetectionEngine:
             return np.array([e.row[key] for e in execs], dtype=dtype)
 
         return PMGroup(
-            context, self.channels, col("pmi_idx"), col("iteration"), col("start_ms"), col("end_ms"), col("duration_ms"),
-            col("n_warn"), col("n_error"), col("truncated", bool), arrays["mean"], arrays["std"], arrays["count"],
-            arrays["minimum"], arrays["maximum"], arrays["rough"], profile, closed=row["program_idx"] in self.closed_runs,
-            history=history, curve_source=self.curve_source,
+            context,
+            self.channels,
+            col("pmi_idx"),
+            col("iteration"),
+            col("start_ms"),
+            col("end_ms"),
+            col("duration_ms"),
+            col("n_warn"),
+            col("n_error"),
+            col("truncated", bool),
+            arrays["mean"],
+            arrays["std"],
+            arrays["count"],
+            arrays["minimum"],
+            arrays["maximum"],
+            arrays["rough"],
+            profile,
+            closed=row["program_idx"] in self.closed_runs,
+            history=history,
+            curve_source=self.curve_source,
         )
 
     def _row(self, g: int) -> dict[str, Any]:
@@ -318,7 +352,19 @@ class DetectionEngine:
         row = self._row(g)
         program, version = self.programs.get(row["program_id"], ("", ""))
         motion, command = self.motions.get(row["motion_id"], ("", ""))
-        return Context(self.device, g, row["pm_id"], row["motion_id"], row["program_id"], row["program_idx"], row["boot_idx"], program, version, motion, command)
+        return Context(
+            self.device,
+            g,
+            row["pm_id"],
+            row["motion_id"],
+            row["program_id"],
+            row["program_idx"],
+            row["boot_idx"],
+            program,
+            version,
+            motion,
+            command,
+        )
 
     def outline(self, g: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """PMI_idx, start and end (ms) of the executions of group ``g`` in PMI_idx order (the rows
@@ -430,7 +476,9 @@ class DetectionEngine:
                 population = Population(self._population(det.name, runs))
                 summary = det.summary(population)
                 before = self.summaries.get(det.name)
-                if runs is None and (before is None or before.shape != summary.shape or not np.array_equal(before, summary, equal_nan=True)):
+                if runs is None and (
+                    before is None or before.shape != summary.shape or not np.array_equal(before, summary, equal_nan=True)
+                ):
                     targets = set(self.groups)  # every group may be judged differently now
                     self.summaries[det.name] = summary
             mine: set[int] = set()
@@ -479,7 +527,10 @@ class DetectionEngine:
             old = [i for i, r in enumerate(runs) if r in self.settled_runs]
             keep = set([i for i in old if _info_only(executions[i].row)][-self.history_window :])
             drop = set(old) - keep
-            self._by_pm_id[pm_id] = ([e for i, e in enumerate(executions) if i not in drop], [r for i, r in enumerate(runs) if i not in drop])
+            self._by_pm_id[pm_id] = (
+                [e for i, e in enumerate(executions) if i not in drop],
+                [r for i, r in enumerate(runs) if i not in drop],
+            )
         self._slim_history(pm_ids)
 
     def _slim_history(self, pm_ids: Iterable[int]) -> None:
@@ -538,7 +589,12 @@ class DetectionEngine:
         if runs is None:
             rest = [g for g in self.groups if g in store]
         else:
-            rest = [g for r in sorted(runs - self.settled_runs) for g in self._run_groups.get(r, ()) if g in store and g in self.groups]
+            rest = [
+                g
+                for r in sorted(runs - self.settled_runs)
+                for g in self._run_groups.get(r, ())
+                if g in store and g in self.groups
+            ]
         return self._settled_rows.setdefault(name, _Rows()).joined(self._stack(store[g] for g in rest))
 
     def add_settled_rows(self, name: str, rows: np.ndarray) -> None:
@@ -587,11 +643,18 @@ class DetectionEngine:
         :meth:`take_judged` instead of judging it again."""
         out: dict[int, Judged] = {}
         for g in sorted(self.groups):
-            if g in self._dirty or any(g not in self.results[d.name] or (d.population and g not in self.measures[d.name]) for d in self.detectors):
+            if g in self._dirty or any(
+                g not in self.results[d.name] or (d.population and g not in self.measures[d.name]) for d in self.detectors
+            ):
                 continue
-            out[g] = Judged(self._row(g)["program_idx"] in self.closed_runs, self.outline(g)[0], self._reference_key(g),
-                            {d.name: self.results[d.name][g] for d in self.detectors},
-                            {d.name: self.measures[d.name][g] for d in self.detectors if d.population}, self._level(g))
+            out[g] = Judged(
+                self._row(g)["program_idx"] in self.closed_runs,
+                self.outline(g)[0],
+                self._reference_key(g),
+                {d.name: self.results[d.name][g] for d in self.detectors},
+                {d.name: self.measures[d.name][g] for d in self.detectors if d.population},
+                self._level(g),
+            )
         return dict(self.summaries), out
 
     def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged], report: bool = True) -> list[Change]:
@@ -604,9 +667,14 @@ class DetectionEngine:
         population = {d.name for d in self.detectors if d.population}
         taken = set()
         for g, j in judged.items():
-            if (g not in self.groups or j.verdicts.keys() != names or j.measures.keys() != population
-                    or (self._row(g)["program_idx"] in self.closed_runs) != j.closed
-                    or not np.array_equal(self.outline(g)[0], j.pmi_idx) or not np.array_equal(self._reference_key(g), j.reference)):
+            if (
+                g not in self.groups
+                or j.verdicts.keys() != names
+                or j.measures.keys() != population
+                or (self._row(g)["program_idx"] in self.closed_runs) != j.closed
+                or not np.array_equal(self.outline(g)[0], j.pmi_idx)
+                or not np.array_equal(self._reference_key(g), j.reference)
+            ):
                 continue
             for name, verdict in j.verdicts.items():
                 self.results[name][g] = verdict
@@ -641,8 +709,10 @@ class DetectionEngine:
         times, pmis = self._event_index
         if len(times) != len(self.events):
             new = self.events[len(times) :]
-            self._event_index = (np.concatenate([times, np.array([e["t_ms"] for e in new], np.int64)]),
-                                 np.concatenate([pmis, np.array([-1 if e.get("pmi_idx") is None else e["pmi_idx"] for e in new], np.int64)]))
+            self._event_index = (
+                np.concatenate([times, np.array([e["t_ms"] for e in new], np.int64)]),
+                np.concatenate([pmis, np.array([-1 if e.get("pmi_idx") is None else e["pmi_idx"] for e in new], np.int64)]),
+            )
         return self._event_index
 
     def pm_idx_of(self, pmi_idx: int) -> int | None:
@@ -744,10 +814,23 @@ def _robust(references: list[list[Execution]], c: int, bins: int, profile_window
         median = nan_median(stats, axis=1)
         mad = nan_median(np.abs(stats[..., : 2 * c + 1] - median[:, None, : 2 * c + 1]), axis=1)  # not of the roughness
     mean, spread, duration, rough = slice(0, c), slice(c, 2 * c), 2 * c, slice(2 * c + 1, 3 * c + 1)
-    return [History(len(ref), len({e.row["program_idx"] for e in ref}), median[k, mean], mad[k, mean], median[k, spread], mad[k, spread],
-                    median[k, rough], None, None, float(median[k, duration]), float(mad[k, duration]),
-                    partial(_profile_stats, ref[-profile_window:], c, bins))
-            for k, ref in enumerate(references)]
+    return [
+        History(
+            len(ref),
+            len({e.row["program_idx"] for e in ref}),
+            median[k, mean],
+            mad[k, mean],
+            median[k, spread],
+            mad[k, spread],
+            median[k, rough],
+            None,
+            None,
+            float(median[k, duration]),
+            float(mad[k, duration]),
+            partial(_profile_stats, ref[-profile_window:], c, bins),
+        )
+        for k, ref in enumerate(references)
+    ]
 
 
 def _profile_stats(reference: list[Execution], c: int, bins: int) -> tuple[np.ndarray, np.ndarray]:

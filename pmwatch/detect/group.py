@@ -49,10 +49,21 @@ class History:
     of its own does not need them), may be left None and given as ``profiles``: a function that
     computes both when they are first read."""
 
-    def __init__(self, n: int, runs: int, mean_median: np.ndarray, mean_mad: np.ndarray, spread_median: np.ndarray,
-                 spread_mad: np.ndarray, rough_median: np.ndarray, profile_median: np.ndarray | None,
-                 profile_mad: np.ndarray | None, duration_median: float, duration_mad: float,
-                 profiles: Callable[[], tuple[np.ndarray, np.ndarray]] | None = None) -> None:
+    def __init__(
+        self,
+        n: int,
+        runs: int,
+        mean_median: np.ndarray,
+        mean_mad: np.ndarray,
+        spread_median: np.ndarray,
+        spread_mad: np.ndarray,
+        rough_median: np.ndarray,
+        profile_median: np.ndarray | None,
+        profile_mad: np.ndarray | None,
+        duration_median: float,
+        duration_mad: float,
+        profiles: Callable[[], tuple[np.ndarray, np.ndarray]] | None = None,
+    ) -> None:
         self.n, self.runs = n, runs
         self.mean_median, self.mean_mad, self.spread_median, self.spread_mad = mean_median, mean_mad, spread_median, spread_mad
         self.rough_median, self.duration_median, self.duration_mad = rough_median, duration_median, duration_mad
@@ -111,16 +122,40 @@ class PMGroup:
     results: dict[str, Verdicts]
     curve_source: CurveSource | None = field(repr=False)
 
-    def __init__(self, context: Context, channels: list[tuple[int, str]], pmi_idx: np.ndarray, iteration: np.ndarray,
-                 start_ms: np.ndarray, end_ms: np.ndarray, duration_ms: np.ndarray, n_warn: np.ndarray, n_error: np.ndarray,
-                 truncated: np.ndarray, mean: np.ndarray, std: np.ndarray, count: np.ndarray, minimum: np.ndarray,
-                 maximum: np.ndarray, rough: np.ndarray | None = None, profile: np.ndarray | None = None, closed: bool = False,
-                 history: History | None = None, results: dict[str, Verdicts] | None = None,
-                 curve_source: CurveSource | None = None) -> None:
+    def __init__(
+        self,
+        context: Context,
+        channels: list[tuple[int, str]],
+        pmi_idx: np.ndarray,
+        iteration: np.ndarray,
+        start_ms: np.ndarray,
+        end_ms: np.ndarray,
+        duration_ms: np.ndarray,
+        n_warn: np.ndarray,
+        n_error: np.ndarray,
+        truncated: np.ndarray,
+        mean: np.ndarray,
+        std: np.ndarray,
+        count: np.ndarray,
+        minimum: np.ndarray,
+        maximum: np.ndarray,
+        rough: np.ndarray | None = None,
+        profile: np.ndarray | None = None,
+        closed: bool = False,
+        history: History | None = None,
+        results: dict[str, Verdicts] | None = None,
+        curve_source: CurveSource | None = None,
+    ) -> None:
         """``rough`` and ``profile`` not given (None) are NaN, (n, C) and (n, C, 1): a detector
         always finds arrays there."""
         self.context, self.channels = context, channels
-        self.pmi_idx, self.iteration, self.start_ms, self.end_ms, self.duration_ms = pmi_idx, iteration, start_ms, end_ms, duration_ms
+        self.pmi_idx, self.iteration, self.start_ms, self.end_ms, self.duration_ms = (
+            pmi_idx,
+            iteration,
+            start_ms,
+            end_ms,
+            duration_ms,
+        )
         self.n_warn, self.n_error, self.truncated = n_warn, n_error, truncated
         self.mean, self.std, self.count, self.minimum, self.maximum = mean, std, count, minimum, maximum
         n, c = mean.shape

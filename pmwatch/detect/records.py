@@ -28,8 +28,9 @@ def _num(x: Any) -> float | None:
     return None if np.isnan(x) or np.isinf(x) else x
 
 
-def settled_anomalies(engine: DetectionEngine, groups: set[int] | None = None,
-                      detectors: set[str] | None = None) -> list[tuple[dict[str, Any], list | None]]:
+def settled_anomalies(
+    engine: DetectionEngine, groups: set[int] | None = None, detectors: set[str] | None = None
+) -> list[tuple[dict[str, Any], list | None]]:
     """The anomalies settled groups left (of ``groups`` and ``detectors`` only, if given): each
     row of the ``anomalies`` table (times in ms) and, for a combined verdict's, its reasons."""
     table = engine.settled["anomalies"].table()
@@ -52,7 +53,9 @@ def settled_anomalies_of(table: pa.Table) -> list[tuple[dict[str, Any], list | N
 def settled_anomaly_table(engine: DetectionEngine, groups: list[int]) -> pa.Table:
     """What the anomalies of ``groups`` leave when they settle: their rows with, for a combined
     verdict's, its reasons as JSON (see :meth:`DetectionEngine.run`)."""
-    rows = [dict(row, reasons=None if (why := _why(engine, row)) is None else json.dumps(why)) for row in anomaly_rows(engine, groups)]
+    rows = [
+        dict(row, reasons=None if (why := _why(engine, row)) is None else json.dumps(why)) for row in anomaly_rows(engine, groups)
+    ]
     return rows_to_table("settled_anomalies", engine.device, rows)
 
 
@@ -85,7 +88,9 @@ def variance_texts(engine: DetectionEngine, stored: pa.Table, table: pa.Table) -
     return pa.chunked_array([*stored["json"].chunks, pa.nulls(table.num_rows - n, pa.string())], pa.string())
 
 
-def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None, detectors: set[str] | None = None) -> list[dict[str, Any]]:
+def anomaly_rows(
+    engine: DetectionEngine, groups: list[int] | None = None, detectors: set[str] | None = None
+) -> list[dict[str, Any]]:
     """Every current anomaly of the PM detectors (of ``detectors`` only, if given) as a row of
     the ``anomalies`` table (times in ms): of settled groups, then of the groups in memory (or
     only of ``groups``)."""
@@ -103,18 +108,32 @@ def anomaly_rows(engine: DetectionEngine, groups: list[int] | None = None, detec
             for i, c in hits:
                 i, c = int(i), int(c)
                 joint, parameter = engine.channels[c] if c >= 0 else (None, None)
-                details = {k: (_num(v[i, c]) if c >= 0 else _num(v[i])) for k, v in verdict.details.items() if k in _DETAIL_FIELDS}
+                details = {
+                    k: (_num(v[i, c]) if c >= 0 else _num(v[i])) for k, v in verdict.details.items() if k in _DETAIL_FIELDS
+                }
                 rep = details.get("rep_pmi_idx")
-                rows.append({
-                    "detector": det.name, "pmi_idx": int(pmi_idx[i]), "pm_idx": g, "pm_id": ctx.pm_id,
-                    "motion_id": ctx.motion_id, "program_id": ctx.program_id, "program_idx": ctx.program_idx,
-                    "boot_idx": ctx.boot_idx, "joint": joint, "parameter": parameter,
-                    "score": _num(verdict.score[i, c] if c >= 0 else verdict.score[i]),
-                    "e_pmi": details.get("e_pmi"), "e_rep": details.get("e_rep"),
-                    "rep_pmi_idx": int(rep) if rep is not None and rep >= 0 else None,
-                    "residual": details.get("residual"), "relative_residual": details.get("relative_residual"),
-                    "start_ms": int(start_ms[i]), "end_ms": int(end_ms[i]),
-                })
+                rows.append(
+                    {
+                        "detector": det.name,
+                        "pmi_idx": int(pmi_idx[i]),
+                        "pm_idx": g,
+                        "pm_id": ctx.pm_id,
+                        "motion_id": ctx.motion_id,
+                        "program_id": ctx.program_id,
+                        "program_idx": ctx.program_idx,
+                        "boot_idx": ctx.boot_idx,
+                        "joint": joint,
+                        "parameter": parameter,
+                        "score": _num(verdict.score[i, c] if c >= 0 else verdict.score[i]),
+                        "e_pmi": details.get("e_pmi"),
+                        "e_rep": details.get("e_rep"),
+                        "rep_pmi_idx": int(rep) if rep is not None and rep >= 0 else None,
+                        "residual": details.get("residual"),
+                        "relative_residual": details.get("relative_residual"),
+                        "start_ms": int(start_ms[i]),
+                        "end_ms": int(end_ms[i]),
+                    }
+                )
     return rows
 
 
@@ -130,21 +149,38 @@ def variance_rows(engine: DetectionEngine, groups: list[int] | None = None) -> l
         if len(verdict.score) == 0 or "sigma" not in verdict.details or (wanted is not None and g not in wanted):
             continue
         ctx = engine.context(g)
-        sigma, candidate = verdict.details["sigma"][0].tolist(), verdict.anomalous[0].tolist()  # Python numbers: a row is made at a time
+        sigma, candidate = (
+            verdict.details["sigma"][0].tolist(),
+            verdict.anomalous[0].tolist(),
+        )  # Python numbers: a row is made at a time
         for (joint, parameter), s, a in zip(engine.channels, sigma, candidate):
             if s != s:  # NaN
                 continue
-            rows.append({"pm_idx": g, "pm_id": ctx.pm_id, "program_idx": ctx.program_idx, "joint": joint, "parameter": parameter,
-                         "sigma": float(s), "candidate": bool(a), "n_pmis": len(verdict.score)})
+            rows.append(
+                {
+                    "pm_idx": g,
+                    "pm_id": ctx.pm_id,
+                    "program_idx": ctx.program_idx,
+                    "joint": joint,
+                    "parameter": parameter,
+                    "sigma": float(s),
+                    "candidate": bool(a),
+                    "n_pmis": len(verdict.score),
+                }
+            )
     return rows
 
 
-def events_near(engine: DetectionEngine, start_ms: int, end_ms: int, before_ms: int, after_ms: int, pmi_idx: int | None = None) -> list[dict[str, Any]]:
+def events_near(
+    engine: DetectionEngine, start_ms: int, end_ms: int, before_ms: int, after_ms: int, pmi_idx: int | None = None
+) -> list[dict[str, Any]]:
     """WARN/ERROR events inside the execution or within the fault window around it."""
     return events_near_each(engine, [(start_ms, end_ms, pmi_idx)], before_ms, after_ms)[0]
 
 
-def events_near_each(engine: DetectionEngine, spans: list[tuple[int, int, int | None]], before_ms: int, after_ms: int) -> list[list[dict[str, Any]]]:
+def events_near_each(
+    engine: DetectionEngine, spans: list[tuple[int, int, int | None]], before_ms: int, after_ms: int
+) -> list[list[dict[str, Any]]]:
     """:func:`events_near` of each (start_ms, end_ms, pmi_idx) of ``spans``, in the events' order,
     found by bisection in the events sorted by time (a report's thousands of anomalies each
     compared every event before)."""
@@ -167,8 +203,14 @@ def events_near_each(engine: DetectionEngine, spans: list[tuple[int, int, int | 
 
 
 def _event_record(e: dict[str, Any], time: str) -> dict[str, Any]:
-    return {"event_idx": e["event_idx"], "time": time, "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
-            "identifier": e["identifier"], "message": e["message"], "pmi_idx": e.get("pmi_idx")}
+    return {
+        "event_idx": e["event_idx"],
+        "time": time,
+        "level": LEVEL_NAMES.get(e["level"], str(e["level"])),
+        "identifier": e["identifier"],
+        "message": e["message"],
+        "pmi_idx": e.get("pmi_idx"),
+    }
 
 
 def default_detectors(engine: DetectionEngine) -> set[str] | None:
@@ -187,7 +229,11 @@ def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str
         v = engine.results[name].get(pm_idx)
         if v is None or not v.pmi_anomalous()[i]:
             continue
-        entry: dict[str, Any] = {"detector": name, "score": _num(v.pmi_score()[i]), "over_cut": _num(v.pmi_score()[i] / v.cut) if v.cut else None}
+        entry: dict[str, Any] = {
+            "detector": name,
+            "score": _num(v.pmi_score()[i]),
+            "over_cut": _num(v.pmi_score()[i] / v.cut) if v.cut else None,
+        }
         if v.per_channel:
             scores = np.where(v.anomalous[i], np.nan_to_num(v.score[i], nan=-np.inf), -np.inf)
             c = int(np.argmax(scores))
@@ -198,15 +244,18 @@ def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str
                     entry[k] = int(value) if k == "rep_pmi_idx" and value is not None else value
         else:
             entry.update({k: _num(arr[i]) for k, arr in v.details.items() if arr.ndim == 1 and k not in ("reason", "channel")})
-            c = int(v.details["channel"][i]) if "channel" in v.details else -1  # a whole-execution score may name its strongest channel
+            c = (
+                int(v.details["channel"][i]) if "channel" in v.details else -1
+            )  # a whole-execution score may name its strongest channel
             if c >= 0:
                 entry["joint"], entry["parameter"] = engine.channels[c]
         out.append(entry)
     return out
 
 
-def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, detectors: set[str] | None = None,
-                    groups: set[int] | None = None) -> list[dict[str, Any]]:
+def anomaly_records(
+    engine: DetectionEngine, before_ms: int, after_ms: int, detectors: set[str] | None = None, groups: set[int] | None = None
+) -> list[dict[str, Any]]:
     """Anomalies for JSON output: the table rows with names, ISO times, ticks and nearby events.
 
     ``detectors`` chooses whose (all when None); a combined verdict's anomalies list their
@@ -228,16 +277,44 @@ def anomaly_records(engine: DetectionEngine, before_ms: int, after_ms: int, dete
             per_channel = [r for r in why if "joint" in r]
             if per_channel:
                 top = max(per_channel, key=lambda r: r["over_cut"] or 0)
-                row.update({k: top.get(k) for k in ("joint", "parameter", "e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual")})
+                row.update(
+                    {
+                        k: top.get(k)
+                        for k in ("joint", "parameter", "e_pmi", "e_rep", "rep_pmi_idx", "residual", "relative_residual")
+                    }
+                )
         program, version = engine.programs.get(row["program_id"], ("", ""))
         motion, command = engine.motions.get(row["motion_id"], ("", ""))
-        record = {"device": engine.device, **row, "program": program, "version": version, "motion": motion, "command": command,
-                  "start": start, "end": end, "start_tick": row["start_ms"] // tick, "end_tick": row["end_ms"] // tick, "events": near}
+        record = {
+            "device": engine.device,
+            **row,
+            "program": program,
+            "version": version,
+            "motion": motion,
+            "command": command,
+            "start": start,
+            "end": end,
+            "start_tick": row["start_ms"] // tick,
+            "end_tick": row["end_ms"] // tick,
+            "events": near,
+        }
         out.append(record)
     for i in _intervals(engine, detectors) if groups is None else ():
-        out.append({"device": engine.device, "detector": i["detector"], "joint": i["joint"], "parameter": i["parameter"],
-                    "score": i["score"], "start": iso_utc(i["start_ms"]), "end": iso_utc(i["end_ms"]),
-                    "start_ms": i["start_ms"], "end_ms": i["end_ms"], "start_tick": i["start_ms"] // tick, "end_tick": i["end_ms"] // tick})
+        out.append(
+            {
+                "device": engine.device,
+                "detector": i["detector"],
+                "joint": i["joint"],
+                "parameter": i["parameter"],
+                "score": i["score"],
+                "start": iso_utc(i["start_ms"]),
+                "end": iso_utc(i["end_ms"]),
+                "start_ms": i["start_ms"],
+                "end_ms": i["end_ms"],
+                "start_tick": i["start_ms"] // tick,
+                "end_tick": i["end_ms"] // tick,
+            }
+        )
     return out
 
 
@@ -264,7 +341,15 @@ def score_records(engine: DetectionEngine) -> list[dict[str, Any]]:
     """Every judged PMI's score and verdict per detector (higher score: more anomalous)."""
     out = []
     for (detector, pmi), (anomalous, score) in sorted(engine.verdicts.items(), key=lambda kv: (kv[0][1], kv[0][0])):
-        out.append({"device": engine.device, "pmi_idx": pmi, "detector": detector, "score": None if score is None else _num(score), "anomalous": anomalous})
+        out.append(
+            {
+                "device": engine.device,
+                "pmi_idx": pmi,
+                "detector": detector,
+                "score": None if score is None else _num(score),
+                "anomalous": anomalous,
+            }
+        )
     return out
 
 
@@ -282,8 +367,13 @@ def trace(engine: DetectionEngine, pmi_idx: int, before_ms: int, after_ms: int) 
     for c, (joint, parameter) in enumerate(group.channels):
         if np.isnan(group.mean[i, c]):
             continue
-        entry: dict[str, Any] = {"joint": joint, "parameter": parameter, "e_pmi": _num(group.mean[i, c]), "samples": int(group.count[i, c]),
-                                 "flagged": False}
+        entry: dict[str, Any] = {
+            "joint": joint,
+            "parameter": parameter,
+            "e_pmi": _num(group.mean[i, c]),
+            "samples": int(group.count[i, c]),
+            "flagged": False,
+        }
         for name, verdict in group.results.items():
             if not verdict.per_channel:
                 continue
@@ -294,15 +384,34 @@ def trace(engine: DetectionEngine, pmi_idx: int, before_ms: int, after_ms: int) 
                     v = _num(verdict.details[k][i, c])
                     entry[k] = int(v) if k == "rep_pmi_idx" and v is not None else v
         channels.append(entry)
-    verdicts = {name: {"score": _num(v.pmi_score()[i]), "anomalous": bool(v.pmi_anomalous()[i])} for name, v in group.results.items()}
+    verdicts = {
+        name: {"score": _num(v.pmi_score()[i]), "anomalous": bool(v.pmi_anomalous()[i])} for name, v in group.results.items()
+    }
     start, end = int(group.start_ms[i]), int(group.end_ms[i])
     return {
-        "device": engine.device, "pmi_idx": pmi_idx, "pm_idx": g, "pm_id": ctx.pm_id, "motion_id": ctx.motion_id,
-        "motion": ctx.motion, "command": ctx.command, "program_id": ctx.program_id, "program": ctx.program,
-        "version": ctx.version, "program_idx": ctx.program_idx, "boot_idx": ctx.boot_idx,
-        "iteration": int(group.iteration[i]), "executions_in_pm_idx": len(group),
-        "start": iso_utc(start), "end": iso_utc(end), "start_tick": start // engine.tick_ms, "end_tick": end // engine.tick_ms,
-        "duration_ms": int(group.duration_ms[i]), "truncated": bool(group.truncated[i]),
-        "n_warn": int(group.n_warn[i]), "n_error": int(group.n_error[i]),
-        "verdicts": verdicts, "channels": channels, "events": events_near(engine, start, end, before_ms, after_ms, pmi_idx),
+        "device": engine.device,
+        "pmi_idx": pmi_idx,
+        "pm_idx": g,
+        "pm_id": ctx.pm_id,
+        "motion_id": ctx.motion_id,
+        "motion": ctx.motion,
+        "command": ctx.command,
+        "program_id": ctx.program_id,
+        "program": ctx.program,
+        "version": ctx.version,
+        "program_idx": ctx.program_idx,
+        "boot_idx": ctx.boot_idx,
+        "iteration": int(group.iteration[i]),
+        "executions_in_pm_idx": len(group),
+        "start": iso_utc(start),
+        "end": iso_utc(end),
+        "start_tick": start // engine.tick_ms,
+        "end_tick": end // engine.tick_ms,
+        "duration_ms": int(group.duration_ms[i]),
+        "truncated": bool(group.truncated[i]),
+        "n_warn": int(group.n_warn[i]),
+        "n_error": int(group.n_error[i]),
+        "verdicts": verdicts,
+        "channels": channels,
+        "events": events_near(engine, start, end, before_ms, after_ms, pmi_idx),
     }

@@ -34,7 +34,10 @@ def relative_threshold(detectors: Sequence[Detector | StreamDetector]) -> float 
     """The paper's relative threshold the run uses (``--threshold``): that of the last PM detector
     in dependency order that declares one (the one whose verdicts use it last), else a stream
     detector's."""
-    for d in [*reversed([d for d in detectors if isinstance(d, Detector)]), *[d for d in detectors if not isinstance(d, Detector)]]:
+    for d in [
+        *reversed([d for d in detectors if isinstance(d, Detector)]),
+        *[d for d in detectors if not isinstance(d, Detector)],
+    ]:
         if d.relative_threshold is not None:
             return float(getattr(d, d.relative_threshold))
     return None

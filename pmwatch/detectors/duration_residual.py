@@ -45,8 +45,12 @@ class DurationResidual(Detector):
             excess = np.maximum(np.abs(d - reference) - np.nan_to_num(period), 0.0)
             relative = excess / reference if reference and reference > 0 else np.full(len(d), np.nan)
         relative = np.where(group.truncated, np.nan, relative)  # a cut-off execution has no duration to judge
-        return Verdicts(relative, above(relative, self.threshold),
-                        {"duration_ms": d, "reference_ms": np.full(len(d), reference)}, cut=self.threshold)
+        return Verdicts(
+            relative,
+            above(relative, self.threshold),
+            {"duration_ms": d, "reference_ms": np.full(len(d), reference)},
+            cut=self.threshold,
+        )
 
 
 @hookimpl

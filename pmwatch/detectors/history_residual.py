@@ -21,8 +21,14 @@ class HistoryResidual(Detector):
     label = "history"
     description = "execution mean against the same motion in earlier program runs (median/MAD)"
 
-    def __init__(self, threshold: float = 6.0, min_spread: float = 0.02, min_history: int = 5,
-                 ignore: list[str] | tuple[str, ...] = ("temperature",), floors: dict[str, float] | None = None) -> None:
+    def __init__(
+        self,
+        threshold: float = 6.0,
+        min_spread: float = 0.02,
+        min_history: int = 5,
+        ignore: list[str] | tuple[str, ...] = ("temperature",),
+        floors: dict[str, float] | None = None,
+    ) -> None:
         check_number("threshold", threshold, above=0)
         check_number("min_spread", min_spread, above=0)
         check_number("min_history", min_history, at_least=1, integer=True)
@@ -43,8 +49,12 @@ class HistoryResidual(Detector):
             drift = (group.mean - median) / scale
         score = np.abs(drift)
         score[:, parameter_mask(self.ignore, group.channels)] = np.nan
-        return Verdicts(score, above(score, self.threshold),
-                        {"e_pmi": group.mean, "history_median": np.broadcast_to(median, (n, c)), "drift": drift}, cut=self.threshold)
+        return Verdicts(
+            score,
+            above(score, self.threshold),
+            {"e_pmi": group.mean, "history_median": np.broadcast_to(median, (n, c)), "drift": drift},
+            cut=self.threshold,
+        )
 
 
 @hookimpl

@@ -39,9 +39,16 @@ class ShapeResidual(Detector):
     label = "shape"
     description = "resampled curve and roughness against the representative execution's"
 
-    def __init__(self, threshold: float = 0.15, z_threshold: float = 4.0, rough_factor: float = 2.5,
-                 rough_ignore: list[str] | tuple[str, ...] = ("temperature",), min_rate_hz: float = 20.0,
-                 min_run: int = 3, floors: dict[str, float] | None = None) -> None:
+    def __init__(
+        self,
+        threshold: float = 0.15,
+        z_threshold: float = 4.0,
+        rough_factor: float = 2.5,
+        rough_ignore: list[str] | tuple[str, ...] = ("temperature",),
+        min_rate_hz: float = 20.0,
+        min_run: int = 3,
+        floors: dict[str, float] | None = None,
+    ) -> None:
         for name, value in (("threshold", threshold), ("z_threshold", z_threshold), ("min_rate_hz", min_rate_hz)):
             check_number(name, value, above=0)
         check_number("rough_factor", rough_factor, above=1)
@@ -57,8 +64,7 @@ class ShapeResidual(Detector):
         trusted = group.info_only
         with quiet_nan():
             if trusted.sum() >= self.min_run:
-                return (nan_median(profile[trusted]), nan_median(group.rough[trusted]),
-                        nan_median(group.count[trusted]))
+                return (nan_median(profile[trusted]), nan_median(group.rough[trusted]), nan_median(group.count[trusted]))
         h = group.history
         if h is not None and h.profile_median.shape == (c, profile.shape[2]):
             return h.profile_median, h.rough_median, np.full(c, np.nan)
@@ -79,7 +85,9 @@ class ShapeResidual(Detector):
             diff = profile - ref_profile[None]
             diff = diff - _nanmean_bins(diff)[..., None]
             rms = np.sqrt(_nanmean_bins(diff * diff))
-            scale = np.maximum(np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floors_of(self.floors, group.channels))
+            scale = np.maximum(
+                np.nanmax(ref_profile, axis=1) - np.nanmin(ref_profile, axis=1), floors_of(self.floors, group.channels)
+            )
             relative = rms / scale[None]
             sigma = np.sqrt(np.square(group.rough / WHITE_NOISE_ROUGHNESS) + np.square(ref_rough[None] / WHITE_NOISE_ROUGHNESS))
             per_bin = np.maximum(1.0, counts / bins)
@@ -90,8 +98,12 @@ class ShapeResidual(Detector):
             rough[:, ignored] = np.nan
             rough[rate_hz < self.min_rate_hz] = np.nan
             score = np.fmax(profile_score, rough / self.rough_factor)
-        return Verdicts(score, score > 1.0,  # np.nan_to_num(score) > 1: NaN is not anomalous
-                        {"profile_residual": relative, "profile_z": z, "rough_ratio": rough}, cut=1.0)
+        return Verdicts(
+            score,
+            score > 1.0,  # np.nan_to_num(score) > 1: NaN is not anomalous
+            {"profile_residual": relative, "profile_z": z, "rough_ratio": rough},
+            cut=1.0,
+        )
 
 
 def _nanmean_bins(x: np.ndarray) -> np.ndarray:

@@ -41,8 +41,14 @@ class SpreadResidual(Detector):
     label = "spread"
     description = "spread of each channel over the execution against the usual spread (RMS of robust z)"
 
-    def __init__(self, threshold: float = 3.0, min_spread: float = 0.10, min_run: int = 3, min_history: int = 5,
-                 ignore: list[str] | tuple[str, ...] = ("temperature",)) -> None:
+    def __init__(
+        self,
+        threshold: float = 3.0,
+        min_spread: float = 0.10,
+        min_run: int = 3,
+        min_history: int = 5,
+        ignore: list[str] | tuple[str, ...] = ("temperature",),
+    ) -> None:
         check_number("threshold", threshold, above=0)
         check_number("min_spread", min_spread, above=0)
         check_number("min_run", min_run, at_least=1, integer=True)
@@ -66,8 +72,12 @@ class SpreadResidual(Detector):
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
         if not group.channels:  # no sensing log (yet): no spread to judge
             nothing = np.full(len(group), np.nan)
-            return Verdicts(nothing, np.zeros(len(group), bool), {"channel": nothing, "spread_ratio": nothing, "spread_z": nothing},
-                            cut=self.threshold)
+            return Verdicts(
+                nothing,
+                np.zeros(len(group), bool),
+                {"channel": nothing, "spread_ratio": nothing, "spread_z": nothing},
+                cut=self.threshold,
+            )
         counted = group.count >= 2  # a spread needs two samples
         spreads = np.where(counted, log_spread(np.nan_to_num(group.std)), np.nan)
         median, mad = self._reference(group, spreads)
@@ -79,7 +89,11 @@ class SpreadResidual(Detector):
             strongest = np.where(judged, np.argmax(np.nan_to_num(z, nan=-1.0), axis=1), -1)
             rows = np.arange(len(z))
             ratio = np.where(judged, np.exp(spreads[rows, strongest] - median[strongest]), np.nan)
-        details = {"channel": strongest.astype(float), "spread_ratio": ratio, "spread_z": np.where(judged, z[rows, strongest], np.nan)}
+        details = {
+            "channel": strongest.astype(float),
+            "spread_ratio": ratio,
+            "spread_z": np.where(judged, z[rows, strongest], np.nan),
+        }
         return Verdicts(score, above(score, self.threshold), details, cut=self.threshold)
 
 

@@ -74,8 +74,9 @@ class StaticWindow(StreamDetector):
         return out
 
 
-def _runs(done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, run: list[float] | None, joint: int,
-          parameter: str) -> tuple[list[Interval], list[float] | None]:
+def _runs(
+    done: np.ndarray, score: np.ndarray, flagged: np.ndarray, width: int, run: list[float] | None, joint: int, parameter: str
+) -> tuple[list[Interval], list[float] | None]:
     """Consecutive flagged windows of ``done`` as intervals; the run still open after the last
     window is returned, not emitted. ``run`` is the run left open by the previous call. A
     flagged window always follows its previous window (the score of one after a gap is 0), so

@@ -31,8 +31,13 @@ class Verdict(Detector):
     description = "one verdict per execution, combining the detectors' (any, or calibrated on normal executions)"
     population = True
 
-    def __init__(self, components: list[str] | tuple[str, ...] = DEFAULT_COMPONENTS, mode: str = "any",
-                 quantile: float = 0.995, margin: float = 1.0) -> None:
+    def __init__(
+        self,
+        components: list[str] | tuple[str, ...] = DEFAULT_COMPONENTS,
+        mode: str = "any",
+        quantile: float = 0.995,
+        margin: float = 1.0,
+    ) -> None:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
         check_number("quantile", quantile, above=0, below=1)

@@ -54,18 +54,36 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "SensingData.xml and truth.json with the data set's labels (never written into the logs). See docs/importers.md.",
     )
     sources = p.add_subparsers(dest="source", required=True, metavar="SOURCE")
-    ur3 = sources.add_parser("ur3-cobotops", help="UR3 CobotOps (UCI 963): one pick-and-place program, one execution per cycle",
-                             description="Convert the UR3 CobotOps CSV (';'-separated, decimal comma) into pmwatch logs.")
+    ur3 = sources.add_parser(
+        "ur3-cobotops",
+        help="UR3 CobotOps (UCI 963): one pick-and-place program, one execution per cycle",
+        description="Convert the UR3 CobotOps CSV (';'-separated, decimal comma) into pmwatch logs.",
+    )
     _common(ur3)
     ur3.add_argument("--gap-minutes", type=_positive_int, help="a pause longer than this starts a new boot (default 10)")
     ur3.set_defaults(run=run_ur3_cobotops)
-    rad = sources.add_parser("rad", help="RAD UR3e current traces: one execution per column group",
-                             description="Convert one RAD file (ITERATION-PLOTS, WEIGHTS-PLOT or VELOCITY-PLOT) into pmwatch logs.")
-    rad.add_argument("kind", type=str.lower, choices=RAD_KINDS, metavar="KIND", help=f"which RAD file: {', '.join(k.upper() for k in RAD_KINDS)}")
+    rad = sources.add_parser(
+        "rad",
+        help="RAD UR3e current traces: one execution per column group",
+        description="Convert one RAD file (ITERATION-PLOTS, WEIGHTS-PLOT or VELOCITY-PLOT) into pmwatch logs.",
+    )
+    rad.add_argument(
+        "kind",
+        type=str.lower,
+        choices=RAD_KINDS,
+        metavar="KIND",
+        help=f"which RAD file: {', '.join(k.upper() for k in RAD_KINDS)}",
+    )
     _common(rad)
-    rad.add_argument("--nominal", help="the nominal column group (default W1 for weights, V100 for velocity, none for iterations)")
-    rad.add_argument("--nominal-copies", type=_positive_int, help="executions of the nominal group (default: one more than the other groups)")
-    rad.add_argument("--period-ms", type=_positive_int, help="time between samples (default 10, i.e. 100 Hz; the data set does not say)")
+    rad.add_argument(
+        "--nominal", help="the nominal column group (default W1 for weights, V100 for velocity, none for iterations)"
+    )
+    rad.add_argument(
+        "--nominal-copies", type=_positive_int, help="executions of the nominal group (default: one more than the other groups)"
+    )
+    rad.add_argument(
+        "--period-ms", type=_positive_int, help="time between samples (default 10, i.e. 100 Hz; the data set does not say)"
+    )
     rad.add_argument("--pause-ms", type=_non_negative_int, help="idle time between executions (default 1000)")
     rad.add_argument("--start", help="time of the first sample, ISO 8601 (default 2022-06-27T08:00:00Z)")
     rad.set_defaults(run=run_rad)
@@ -78,10 +96,15 @@ def _given(args: argparse.Namespace, *names: str) -> dict[str, Any]:
 def _report(result: ImportResult) -> int:
     device = result.truth["devices"][0]
     c, report = device["counts"], result.report
-    output.write(f"wrote {result.outdir}: {c['boot_idx']} boots, {c['program_idx']} program runs, {c['pmi_idx']} motion executions, "
-                 f"{len(device['faults'])} labelled faulty (truth.json)")
+    output.write(
+        f"wrote {result.outdir}: {c['boot_idx']} boots, {c['program_idx']} program runs, {c['pmi_idx']} motion executions, "
+        f"{len(device['faults'])} labelled faulty (truth.json)"
+    )
     if report.counts:
-        print(f"{report.rows} rows read; irregular rows: " + ", ".join(f"{k} {v}" for k, v in sorted(report.counts.items())), file=sys.stderr)
+        print(
+            f"{report.rows} rows read; irregular rows: " + ", ".join(f"{k} {v}" for k, v in sorted(report.counts.items())),
+            file=sys.stderr,
+        )
         for messages in report.messages.values():
             for message in messages[:MESSAGES_SHOWN]:
                 print(f"  {message}", file=sys.stderr)

@@ -175,7 +175,9 @@ def read_csv(path: Path, source: CsvSource, report: ImportReport) -> Recording:
         if present == 0:
             report.count("empty_row", line, "no values (a gap); time and segment kept")
         elif present < source.min_fraction * len(values):
-            report.count("incomplete_row", line, f"only {present} of {len(values)} values; values left out, time and segment kept")
+            report.count(
+                "incomplete_row", line, f"only {present} of {len(values)} values; values left out, time and segment kept"
+            )
             values = [math.nan] * len(values)
         builder.add(t_ms, values, segment, line, labels)
     return builder.build()

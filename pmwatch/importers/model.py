@@ -30,8 +30,13 @@ class ImportReport:
             kept.append(f"{self.source}:{line}: {message}")
 
     def as_dict(self) -> dict[str, Any]:
-        return {"source": self.source, "rows": self.rows, "irregular_rows": dict(sorted(self.counts.items())),
-                "messages": {k: list(v) for k, v in sorted(self.messages.items())}, "notes": list(self.notes)}
+        return {
+            "source": self.source,
+            "rows": self.rows,
+            "irregular_rows": dict(sorted(self.counts.items())),
+            "messages": {k: list(v) for k, v in sorted(self.messages.items())},
+            "notes": list(self.notes),
+        }
 
 
 @dataclass

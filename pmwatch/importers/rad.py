@@ -33,8 +33,10 @@ PAUSE_MS = 1000
 GAP_MS = 10 * 60 * 1000
 SAMPLE_COLUMN = "TimeStamp"
 DATASET = {
-    "name": "RAD: Robotic Arm Dataset (UR3e power traces)", "paper": "Arming IDS Researchers with a Robotic Arm Dataset, DSN 2022",
-    "origin": "University of British Columbia", "license": "MIT",
+    "name": "RAD: Robotic Arm Dataset (UR3e power traces)",
+    "paper": "Arming IDS Researchers with a Robotic Arm Dataset, DSN 2022",
+    "origin": "University of British Columbia",
+    "license": "MIT",
 }
 _GROUP_COLUMN = re.compile(r"(?P<group>[A-Za-z]+\d+)_(?P<joint>\d)")
 
@@ -120,8 +122,16 @@ def _value(row: dict[str, str], column: str | None) -> float:
         raise ValueError(f"column {column!r}: expected a number, got {text.strip()[:20]!r}") from None
 
 
-def _lay_out(groups: dict[str, Rows], plan: list[tuple[str, int]], nominal: str | None, fault: str | None, t: int,
-             period_ms: int, pause_ms: int, report: ImportReport) -> Recording:
+def _lay_out(
+    groups: dict[str, Rows],
+    plan: list[tuple[str, int]],
+    nominal: str | None,
+    fault: str | None,
+    t: int,
+    period_ms: int,
+    pause_ms: int,
+    report: ImportReport,
+) -> Recording:
     """The executions of ``plan`` ((group, copy) pairs) one after the other from ``t``: samples
     ``period_ms`` apart by sample number, ``pause_ms`` between executions; every group but the
     nominal one labelled ``fault`` (none when there is no nominal group or no fault)."""
@@ -142,8 +152,18 @@ def _lay_out(groups: dict[str, Rows], plan: list[tuple[str, int]], nominal: str 
     return builder.build()
 
 
-def import_rad(kind_name: str, csv_path: Path, outdir: Path, *, nominal: str | None = None, nominal_copies: int | None = None,
-               period_ms: int = PERIOD_MS, pause_ms: int = PAUSE_MS, start: str = START, device: str = "1") -> ImportResult:
+def import_rad(
+    kind_name: str,
+    csv_path: Path,
+    outdir: Path,
+    *,
+    nominal: str | None = None,
+    nominal_copies: int | None = None,
+    period_ms: int = PERIOD_MS,
+    pause_ms: int = PAUSE_MS,
+    start: str = START,
+    device: str = "1",
+) -> ImportResult:
     """Convert one RAD file (``iterations``, ``weights`` or ``velocity``) into a pmwatch log
     directory with truth.json. Raises :class:`~pmwatch.errors.PmwatchError` for user errors."""
     kind = KINDS.get(kind_name.lower())
@@ -171,7 +191,15 @@ def import_rad(kind_name: str, csv_path: Path, outdir: Path, *, nominal: str | N
     recording = _lay_out(groups, plan, nominal, kind.fault, t, period_ms, pause_ms, report)
     tick = 10 if period_ms % 10 == 0 and pause_ms % 10 == 0 and t % 10 == 0 else 1
     layout = Layout(program=kind.program, version="1.0.0", command="repeatMotion()", device=device, tick_ms=tick)
-    options = {"source": Path(csv_path).name, "kind": kind_name.lower(), "nominal": nominal, "nominal_copies": copies,
-               "period_ms": period_ms, "pause_ms": pause_ms, "start": start, "device": device}
+    options = {
+        "source": Path(csv_path).name,
+        "kind": kind_name.lower(),
+        "nominal": nominal,
+        "nominal_copies": copies,
+        "period_ms": period_ms,
+        "pause_ms": pause_ms,
+        "start": start,
+        "device": device,
+    }
     generator = {"name": f"pmwatch import rad {kind_name.lower()}", "options": options, "dataset": DATASET}
     return convert(recording, report, outdir, layout, GAP_MS, period_ms, generator)

@@ -20,8 +20,11 @@ from pmwatch.importers.writer import Layout, check_outdir, convert
 
 GAP_MS = 10 * 60 * 1000
 DATASET = {
-    "name": "UR3 CobotOps", "repository": "UCI Machine Learning Repository, dataset 963", "doi": "10.24432/C5J891",
-    "authors": "M. Tyrovolas, K. Aliev, D. Antonelli, C. Stylios", "license": "CC BY 4.0",
+    "name": "UR3 CobotOps",
+    "repository": "UCI Machine Learning Repository, dataset 963",
+    "doi": "10.24432/C5J891",
+    "authors": "M. Tyrovolas, K. Aliev, D. Antonelli, C. Stylios",
+    "license": "CC BY 4.0",
 }
 
 
@@ -57,6 +60,9 @@ def import_ur3_cobotops(csv_path: Path, outdir: Path, device: str = "1", gap_ms:
     report = ImportReport(str(csv_path))
     recording = read_csv(csv_path, SOURCE, report)
     layout = Layout(program="PickAndPlace", version="1.0.0", command="pickAndPlace()", device=device, tick_ms=1)
-    generator = {"name": "pmwatch import ur3-cobotops", "options": {"source": Path(csv_path).name, "gap_ms": gap_ms, "device": device},
-                 "dataset": DATASET}
+    generator = {
+        "name": "pmwatch import ur3-cobotops",
+        "options": {"source": Path(csv_path).name, "gap_ms": gap_ms, "device": device},
+        "dataset": DATASET,
+    }
     return convert(recording, report, outdir, layout, gap_ms, recording.sample_period_ms(), generator)

@@ -45,8 +45,12 @@ class Layout:
     tick_ms: int = 1
 
     def __post_init__(self) -> None:
-        for what, value, pattern in (("program", self.program, _NAME), ("version", self.version, _NAME), ("motion", self.motion, _NAME),
-                                     ("command", self.command, _COMMAND)):
+        for what, value, pattern in (
+            ("program", self.program, _NAME),
+            ("version", self.version, _NAME),
+            ("motion", self.motion, _NAME),
+            ("command", self.command, _COMMAND),
+        ):
             if not pattern.fullmatch(value):
                 raise PmwatchError(f"{what} {value!r} cannot be written in style A messages (expected {pattern.pattern})")
         if self.tick_ms not in (1, 10):
@@ -85,7 +89,9 @@ def _elements(channels: list[tuple[int, str]]) -> list[tuple[str, list[tuple[int
         else:
             prefix, _, parameter = parameter.rpartition(".")
             if not prefix:
-                raise ValueError(f"joint 0 parameter {parameter!r}: expected a pose parameter or 'element.name' (e.g. tool.current)")
+                raise ValueError(
+                    f"joint 0 parameter {parameter!r}: expected a pose parameter or 'element.name' (e.g. tool.current)"
+                )
             key = (101, prefix.capitalize())
         groups.setdefault(key, []).append((k, parameter))
     return [(tag, attrs) for (_, tag), attrs in sorted(groups.items())]
@@ -121,8 +127,9 @@ def write_logs(outdir: Path, recording: Recording, boots: list[list[Execution]],
     (outdir / TRUTH_FILE).write_text(json.dumps(truth, indent=1) + "\n", encoding="utf-8")
 
 
-def truth_document(recording: Recording, boots: list[list[Execution]], layout: Layout, generator: dict[str, Any],
-                   report: ImportReport) -> dict[str, Any]:
+def truth_document(
+    recording: Recording, boots: list[list[Execution]], layout: Layout, generator: dict[str, Any], report: ImportReport
+) -> dict[str, Any]:
     """The truth file (docs/truth.md) of the logs :func:`write_logs` writes.
 
     Faults come from the recording's labels: an execution with a labelled row is faulty, named by
@@ -137,36 +144,91 @@ def truth_document(recording: Recording, boots: list[list[Execution]], layout: L
             pmi += 1
             info = recording.segment_info.get(e.segment, {})
             place = {"pmi_idx": pmi, "pm_idx": boot_idx, "program_idx": boot_idx, "boot_idx": boot_idx}
-            executions.append({**place, "iteration": iteration, "segment": e.segment, "start": iso_utc(e.start_ms), "end": iso_utc(e.end_ms),
-                               "samples": int(has_values[e.first:e.stop].sum()),
-                               "lines": [int(recording.lines[e.first]), int(recording.lines[e.stop - 1])], **info})
-            counts = recording.labels[e.first:e.stop].sum(axis=0).tolist()
+            executions.append(
+                {
+                    **place,
+                    "iteration": iteration,
+                    "segment": e.segment,
+                    "start": iso_utc(e.start_ms),
+                    "end": iso_utc(e.end_ms),
+                    "samples": int(has_values[e.first : e.stop].sum()),
+                    "lines": [int(recording.lines[e.first]), int(recording.lines[e.stop - 1])],
+                    **info,
+                }
+            )
+            counts = recording.labels[e.first : e.stop].sum(axis=0).tolist()
             kinds = {k: n for k, n in zip(recording.label_kinds, counts) if n}
             if not kinds:
                 continue
             faulty = True
-            faults.append({**place, "pm_id": 1, "motion_id": 1, "program_id": 1, "program": layout.program, "version": layout.version,
-                           "motion": layout.motion, "command": layout.command, "iteration": iteration,
-                           "start": iso_utc(e.start_ms), "end": iso_utc(e.end_ms), "fault": next(iter(kinds)), "joints": None,
-                           "params": {"segment": e.segment, "labelled_rows": kinds, **info}, "logged": None, "cause": None})
-        runs.append({"program_idx": boot_idx, "boot_idx": boot_idx, "program": layout.program, "version": layout.version,
-                     "program_id": 1, "pmis": len(boot), "faulty": faulty, "overloaded": any(f["boot_idx"] == boot_idx and f["fault"] == "overload" for f in faults)})
+            faults.append(
+                {
+                    **place,
+                    "pm_id": 1,
+                    "motion_id": 1,
+                    "program_id": 1,
+                    "program": layout.program,
+                    "version": layout.version,
+                    "motion": layout.motion,
+                    "command": layout.command,
+                    "iteration": iteration,
+                    "start": iso_utc(e.start_ms),
+                    "end": iso_utc(e.end_ms),
+                    "fault": next(iter(kinds)),
+                    "joints": None,
+                    "params": {"segment": e.segment, "labelled_rows": kinds, **info},
+                    "logged": None,
+                    "cause": None,
+                }
+            )
+        runs.append(
+            {
+                "program_idx": boot_idx,
+                "boot_idx": boot_idx,
+                "program": layout.program,
+                "version": layout.version,
+                "program_id": 1,
+                "pmis": len(boot),
+                "faulty": faulty,
+                "overloaded": any(f["boot_idx"] == boot_idx and f["fault"] == "overload" for f in faults),
+            }
+        )
     n_boots, one = len(boots), int(bool(boots))
     device = {
-        "device": layout.device, "style": "A", "shape": "frame", "tick_unit_ms": layout.tick_ms, "timezone": "UTC",
-        "counts": {"boot_idx": n_boots, "program_id": one, "program_idx": n_boots, "motion_id": one,
-                   "motion_idx": pmi, "pm_id": one, "pm_idx": n_boots, "pmi_idx": pmi},
+        "device": layout.device,
+        "style": "A",
+        "shape": "frame",
+        "tick_unit_ms": layout.tick_ms,
+        "timezone": "UTC",
+        "counts": {
+            "boot_idx": n_boots,
+            "program_id": one,
+            "program_idx": n_boots,
+            "motion_id": one,
+            "motion_idx": pmi,
+            "pm_id": one,
+            "pm_idx": n_boots,
+            "pmi_idx": pmi,
+        },
         "problems": {"orphan_end": 0, "truncated_boot": 0, "truncated_program": 0, "truncated_motion": 0},
-        "program_runs": runs, "faults": faults, "executions": executions,
+        "program_runs": runs,
+        "faults": faults,
+        "executions": executions,
     }
-    return {"schema": TRUTH_SCHEMA, "generator": {**generator, "version": __version__, "import": report.as_dict()}, "devices": [device]}
+    return {
+        "schema": TRUTH_SCHEMA,
+        "generator": {**generator, "version": __version__, "import": report.as_dict()},
+        "devices": [device],
+    }
 
 
 def _notes(recording: Recording, boots: list[list[Execution]], report: ImportReport) -> None:
     """Note every new boot (a long pause) and every segment value seen again (a counter that went back)."""
     for b, (previous, boot) in enumerate(zip(boots, boots[1:]), start=2):
         pause = boot[0].start_ms - previous[-1].end_ms
-        report.notes.append(f"line {recording.lines[boot[0].first]}: a pause of {pause / 60000:.1f} min in the recording; boot {b} starts")
+        report.notes.append(
+            f"line {recording.lines[boot[0].first]}: a pause of {pause / 60000:.1f} min in the recording; boot {b} starts"
+        )
     for b, boot in enumerate(boots, start=1):
         seen: set[str] = set()
         repeats = []
@@ -175,12 +237,21 @@ def _notes(recording: Recording, boots: list[list[Execution]], report: ImportRep
                 repeats.append(e)
             seen.add(e.segment)
         if repeats:
-            report.notes.append(f"boot {b}: {len(repeats)} executions repeat a segment value seen earlier in the boot (the counter went back; "
-                                f"first at line {recording.lines[repeats[0].first]}, {repeats[0].segment!r}); each is an execution of its own")
+            report.notes.append(
+                f"boot {b}: {len(repeats)} executions repeat a segment value seen earlier in the boot (the counter went back; "
+                f"first at line {recording.lines[repeats[0].first]}, {repeats[0].segment!r}); each is an execution of its own"
+            )
 
 
-def convert(recording: Recording, report: ImportReport, outdir: Path, layout: Layout, gap_ms: int, period_ms: int,
-            generator: dict[str, Any]) -> ImportResult:
+def convert(
+    recording: Recording,
+    report: ImportReport,
+    outdir: Path,
+    layout: Layout,
+    gap_ms: int,
+    period_ms: int,
+    generator: dict[str, Any],
+) -> ImportResult:
     """Cut ``recording`` into boots of executions, write the logs and truth file into ``outdir``."""
     if len(recording) == 0:
         raise PmwatchError(f"{report.source}: no usable rows")

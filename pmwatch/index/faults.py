@@ -45,8 +45,16 @@ class FaultCollector:
             start, end = event.t_ms - self.before_ms, event.t_ms + self.after_ms
             earlier = [r for r in self._recent_ops if start <= r["time"] < end]
             samples = [s.take((s.t >= start) & (s.t < end)) for s in self._recent_samples]
-            row = {"fault_id": event_idx, "t_ms": event.t_ms, "level": event.level, "identifier": event.identifier,
-                   "message": event.message, "pmi_idx": pmi_idx, "window_start": start, "window_end": end}
+            row = {
+                "fault_id": event_idx,
+                "t_ms": event.t_ms,
+                "level": event.level,
+                "identifier": event.identifier,
+                "message": event.message,
+                "pmi_idx": pmi_idx,
+                "window_start": start,
+                "window_end": end,
+            }
             self.pending.append(_Pending(row, earlier + [record], [s for s in samples if len(s)]))
         self._recent_ops.append(record)
         while self._recent_ops and self._recent_ops[0]["time"] < event.t_ms - self.before_ms:
@@ -91,9 +99,15 @@ class FaultCollector:
         """JSON-able state and the samples it holds (per open record, and the recent ones)."""
         held = {f"fault{i}": Samples.concat(p.samples) for i, p in enumerate(self.pending)}
         held["fault_recent"] = Samples.concat(self._recent_samples)
-        return {"pending": [{"row": p.row, "records": p.records} for p in self.pending], "recent_ops": list(self._recent_ops)}, held
+        return {
+            "pending": [{"row": p.row, "records": p.records} for p in self.pending],
+            "recent_ops": list(self._recent_ops),
+        }, held
 
     def restore(self, state: dict[str, Any], held: dict[str, Samples]) -> None:
         self._recent_ops = deque(state.get("recent_ops", []))
-        self.pending = [_Pending(d["row"], d["records"], [held.get(f"fault{i}", Samples.empty())]) for i, d in enumerate(state.get("pending", []))]
+        self.pending = [
+            _Pending(d["row"], d["records"], [held.get(f"fault{i}", Samples.empty())])
+            for i, d in enumerate(state.get("pending", []))
+        ]
         self._recent_samples = [held.get("fault_recent", Samples.empty())]

@@ -81,7 +81,9 @@ class TimeGuard:
     def state(self) -> tuple[dict, Samples]:
         """The guard's part of a checkpoint: JSON-able fields and the held piece's values."""
         held = self.held
-        fields = None if held is None else {"first_t": held.first_t, "last_t": held.last_t, "file": held.file, "offset": held.offset}
+        fields = (
+            None if held is None else {"first_t": held.first_t, "last_t": held.last_t, "file": held.file, "offset": held.offset}
+        )
         return {"last_t": self.last_t, "held": fields}, held.samples if held is not None else Samples.empty()
 
     def restore(self, state: dict | None, samples: Samples) -> None:

@@ -161,8 +161,12 @@ class DeviceIndexer:
             self.held = None
             if event.t_ms < held.t_ms - self.max_jump_ms:
                 moved = max(event.t_ms, self.applied_ms)
-                self._problem("bad_time", held, f"time {held.t_ms} jumps {(held.t_ms - self.applied_ms) / 3_600_000:.1f} h ahead of the "
-                                                f"records before and after it; taken as {moved}, the next record's")
+                self._problem(
+                    "bad_time",
+                    held,
+                    f"time {held.t_ms} jumps {(held.t_ms - self.applied_ms) / 3_600_000:.1f} h ahead of the "
+                    f"records before and after it; taken as {moved}, the next record's",
+                )
                 held = OpEvent(moved, held.level, held.identifier, held.message, held.file, held.offset)
             done.append((held, self.apply(held, held_action)))
         if self.applied_ms != NEVER and event.t_ms > self.applied_ms + self.max_jump_ms:
@@ -203,7 +207,9 @@ class DeviceIndexer:
         """The event's time, moved forward to the latest boundary if it went back in time."""
         t = event.t_ms
         if t < self.boundary_ms:
-            self._problem("non_monotonic_time", event, f"time {t} is before the previous section boundary; using {self.boundary_ms}")
+            self._problem(
+                "non_monotonic_time", event, f"time {t} is before the previous section boundary; using {self.boundary_ms}"
+            )
             t = self.boundary_ms
         self.boundary_ms = t
         return t
@@ -266,11 +272,20 @@ class DeviceIndexer:
         assert self.boot is not None
         end = self.before_ms if truncated else at
         if truncated:
-            self._problem("truncated_boot", event, f"boot {self.boot.boot_idx} had no Boot:OFF; closed at the last record before this one")
+            self._problem(
+                "truncated_boot", event, f"boot {self.boot.boot_idx} had no Boot:OFF; closed at the last record before this one"
+            )
         b = self.boot
         self.out.boots.append(
-            {"boot_idx": b.boot_idx, "start_ms": b.start_ms, "end_ms": max(end, b.start_ms), "truncated": truncated,
-             "implicit": b.implicit, "file": b.file, "offset": b.offset}
+            {
+                "boot_idx": b.boot_idx,
+                "start_ms": b.start_ms,
+                "end_ms": max(end, b.start_ms),
+                "truncated": truncated,
+                "implicit": b.implicit,
+                "file": b.file,
+                "offset": b.offset,
+            }
         )
         self.boot = None
 
@@ -286,7 +301,17 @@ class DeviceIndexer:
         assert self.boot is not None
         self.counters["program_idx"] += 1
         name = action.name or ""
-        self.run = OpenRun(self.counters["program_idx"], self.boot.boot_idx, name, action.version, action.run, at, event.file, event.offset, on_name=name)
+        self.run = OpenRun(
+            self.counters["program_idx"],
+            self.boot.boot_idx,
+            name,
+            action.version,
+            action.run,
+            at,
+            event.file,
+            event.offset,
+            on_name=name,
+        )
 
     def _program_info(self, event: OpEvent, action: Action) -> None:
         run = self.run
@@ -315,7 +340,15 @@ class DeviceIndexer:
             pid = self.program_ids.get(key)
             if pid is None:
                 pid = self.program_ids[key] = len(self.program_ids) + 1
-                self.out.programs.append({"program_id": pid, "name": run.name, "version": run.version or "", "first_program_idx": run.program_idx, "first_seen_ms": run.start_ms})
+                self.out.programs.append(
+                    {
+                        "program_id": pid,
+                        "name": run.name,
+                        "version": run.version or "",
+                        "first_program_idx": run.program_idx,
+                        "first_seen_ms": run.start_ms,
+                    }
+                )
             run.program_id = pid
         return run.program_id
 
@@ -326,14 +359,25 @@ class DeviceIndexer:
             self._close_motion(event, at, truncated=True)
         pid = self._program_id(run)
         if truncated:
-            self._problem("truncated_program", event, f"program run {run.program_idx} had no OFF; closed at the last record before this one")
+            self._problem(
+                "truncated_program", event, f"program run {run.program_idx} had no OFF; closed at the last record before this one"
+            )
         # a run cut short ends at the last record before the one that cut it: a time of the operation
         # log alone, not of how far the sensing log happened to be read (the motion in it ends at its
         # own last sample, once its samples are in)
         self.out.program_runs.append(
-            {"program_idx": run.program_idx, "program_id": pid, "boot_idx": run.boot_idx, "start_ms": run.start_ms,
-             "end_ms": max(self.before_ms if truncated else at, run.start_ms), "truncated": truncated,
-             "run_tag": run.run_tag or "", "pm_idx_count": len(run.pm_of_motion), "file": run.file, "offset": run.offset}
+            {
+                "program_idx": run.program_idx,
+                "program_id": pid,
+                "boot_idx": run.boot_idx,
+                "start_ms": run.start_ms,
+                "end_ms": max(self.before_ms if truncated else at, run.start_ms),
+                "truncated": truncated,
+                "run_tag": run.run_tag or "",
+                "pm_idx_count": len(run.pm_of_motion),
+                "file": run.file,
+                "offset": run.offset,
+            }
         )
         self.run = None
 
@@ -349,8 +393,17 @@ class DeviceIndexer:
         self.ignored_motion = None
         assert self.boot is not None
         self.counters["motion_idx"] += 1
-        m = OpenMotion(self.counters["motion_idx"], self.run.program_idx, self.boot.boot_idx, action.name or "", action.command,
-                       at, event.file, event.offset, event.t_ms)
+        m = OpenMotion(
+            self.counters["motion_idx"],
+            self.run.program_idx,
+            self.boot.boot_idx,
+            action.name or "",
+            action.command,
+            at,
+            event.file,
+            event.offset,
+            event.t_ms,
+        )
         self._touch(m, event)
         info = self.pending_info
         self.pending_info = None
@@ -409,12 +462,31 @@ class DeviceIndexer:
         mid = self.motion_ids.get(key)
         if mid is None:
             mid = self.motion_ids[key] = len(self.motion_ids) + 1
-            self.out.motions.append({"motion_id": mid, "pm_id": mid, "program_id": pid, "name": m.name, "command": m.command or "", "first_seen_ms": m.start_ms})
+            self.out.motions.append(
+                {
+                    "motion_id": mid,
+                    "pm_id": mid,
+                    "program_id": pid,
+                    "name": m.name,
+                    "command": m.command or "",
+                    "first_seen_ms": m.start_ms,
+                }
+            )
         pm_idx = run.pm_of_motion.get(mid)
         if pm_idx is None:
             self.counters["pm_idx"] += 1
             pm_idx = run.pm_of_motion[mid] = self.counters["pm_idx"]
-            self.out.pm_idx.append({"pm_idx": pm_idx, "program_idx": run.program_idx, "motion_id": mid, "pm_id": mid, "program_id": pid, "boot_idx": run.boot_idx, "first_pmi_idx": m.pmi_idx})
+            self.out.pm_idx.append(
+                {
+                    "pm_idx": pm_idx,
+                    "program_idx": run.program_idx,
+                    "motion_id": mid,
+                    "pm_id": mid,
+                    "program_id": pid,
+                    "boot_idx": run.boot_idx,
+                    "first_pmi_idx": m.pmi_idx,
+                }
+            )
         run.executions[pm_idx] = run.executions.get(pm_idx, 0) + 1
         m.motion_id, m.pm_id, m.pm_idx, m.program_id, m.iteration = mid, mid, pm_idx, pid, run.executions[pm_idx]
 
@@ -423,7 +495,9 @@ class DeviceIndexer:
         assert m is not None
         self._resolve(m)
         if truncated:
-            self._problem("truncated_motion", event, f"motion execution {m.pmi_idx} ({m.name}) had no END; closed at the last time seen")
+            self._problem(
+                "truncated_motion", event, f"motion execution {m.pmi_idx} ({m.name}) had no END; closed at the last time seen"
+            )
         self.awaiting.append(ClosedMotion(m, max(at, m.start_ms), truncated))
         self.motion = None
 
@@ -435,8 +509,15 @@ class DeviceIndexer:
         late, dropped = self.guard.add(pieces)
         for p, neighbour in dropped:
             hours = (p.first_t - neighbour) / 3_600_000
-            self.problems.add(Problem("bad_time", p.file, p.offset, f"time {p.first_t} jumps {abs(hours):.1f} h {'ahead of' if hours > 0 else 'behind'} "
-                                                                    f"the values before and after it; its {len(p.samples)} values are dropped"))
+            self.problems.add(
+                Problem(
+                    "bad_time",
+                    p.file,
+                    p.offset,
+                    f"time {p.first_t} jumps {abs(hours):.1f} h {'ahead of' if hours > 0 else 'behind'} "
+                    f"the values before and after it; its {len(p.samples)} values are dropped",
+                )
+            )
         return late
 
     @property
@@ -454,11 +535,21 @@ class DeviceIndexer:
             held = self.guard.held
             late = self.guard.flush()
             if late:
-                self.problems.add(Problem("late_sample", held.file, held.offset, f"{late} values arrived more than {self.join.reorder_ms} ms out of order and were dropped"), late)
+                self.problems.add(
+                    Problem(
+                        "late_sample",
+                        held.file,
+                        held.offset,
+                        f"{late} values arrived more than {self.join.reorder_ms} ms out of order and were dropped",
+                    ),
+                    late,
+                )
         self.out.raw.extend(self.join.release(self.join.sense_wm if sensing_ended else None))
         # Once the sensing log has ended, no sample can still come for a closed execution.
         done = 0
-        while done < len(self.awaiting) and (not self.expects_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)):
+        while done < len(self.awaiting) and (
+            not self.expects_sensing or sensing_ended or self.join.ready(self.awaiting[done].end_ms)
+        ):
             done += 1
         if done:
             self._finish(self.awaiting[:done])
@@ -483,12 +574,26 @@ class DeviceIndexer:
             end = max(m.start_ms, m.last_op_ms, feats.last_t)
         self.out.pmis.append(
             {
-                "pmi_idx": m.pmi_idx, "motion_idx": m.pmi_idx, "pm_idx": m.pm_idx, "pm_id": m.pm_id,
-                "motion_id": m.motion_id, "program_id": m.program_id, "program_idx": m.program_idx,
-                "boot_idx": m.boot_idx, "iteration": m.iteration, "start_ms": m.start_ms, "end_ms": end,
-                "duration_ms": end - m.start_ms, "truncated": closed.truncated, "n_warn": m.n_warn,
-                "n_error": m.n_error, "n_samples": int(len(samples)), "file": m.file, "offset": m.offset,
-                "start_pos": m.start_pos or "", "target_pos": m.target_pos or "",
+                "pmi_idx": m.pmi_idx,
+                "motion_idx": m.pmi_idx,
+                "pm_idx": m.pm_idx,
+                "pm_id": m.pm_id,
+                "motion_id": m.motion_id,
+                "program_id": m.program_id,
+                "program_idx": m.program_idx,
+                "boot_idx": m.boot_idx,
+                "iteration": m.iteration,
+                "start_ms": m.start_ms,
+                "end_ms": end,
+                "duration_ms": end - m.start_ms,
+                "truncated": closed.truncated,
+                "n_warn": m.n_warn,
+                "n_error": m.n_error,
+                "n_samples": int(len(samples)),
+                "file": m.file,
+                "offset": m.offset,
+                "start_pos": m.start_pos or "",
+                "target_pos": m.target_pos or "",
             }
         )
         self.out.features.append((m.pmi_idx, feats))
@@ -515,8 +620,14 @@ class DeviceIndexer:
             "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
             "applied_ms": self.applied_ms,
             "before_ms": self.before_ms,
-            "join": {"sense_wm": self.join.sense_wm, "released_upto": self.join.released_upto, "released": sum(len(p) for p in self.join.released),
-                     "pending": sum(len(p) for p in self.join.pending), "late": self.join.late, "guard": guard},
+            "join": {
+                "sense_wm": self.join.sense_wm,
+                "released_upto": self.join.released_upto,
+                "released": sum(len(p) for p in self.join.released),
+                "pending": sum(len(p) for p in self.join.pending),
+                "late": self.join.late,
+                "guard": guard,
+            },
         }
         return state, held
 
@@ -547,7 +658,14 @@ class DeviceIndexer:
 
 def _event_state(e: OpEvent) -> dict[str, Any]:
     """A held record as the checkpoint keeps it (its problem, if any, was counted when it was read)."""
-    return {"t_ms": e.t_ms, "level": e.level, "identifier": e.identifier, "message": e.message, "file": e.file, "offset": e.offset}
+    return {
+        "t_ms": e.t_ms,
+        "level": e.level,
+        "identifier": e.identifier,
+        "message": e.message,
+        "file": e.file,
+        "offset": e.offset,
+    }
 
 
 def _flat(motion: OpenMotion) -> dict[str, Any]:
@@ -572,4 +690,3 @@ def _run_from_state(d: dict[str, Any] | None) -> OpenRun | None:
     d["pm_of_motion"] = {k: v for k, v in d["pm_of_motion"]}
     d["executions"] = {k: v for k, v in d["executions"]}
     return OpenRun(**d)
-

@@ -63,7 +63,9 @@ def features(windows: list[tuple[Samples, int, int]], bins: int = PROFILE_BINS) 
 def _no_features(bins: int) -> Features:
     """The features of a PMI without samples."""
     empty = np.empty(0)
-    return Features(np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins), np.float32), NEVER)
+    return Features(
+        np.empty(0, np.int32), np.empty(0, np.int64), empty, empty, empty, empty, empty, np.empty((0, bins), np.float32), NEVER
+    )
 
 
 def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Features]:
@@ -87,16 +89,34 @@ def _features_of(windows: list[tuple[Samples, int, int]], bins: int) -> list[Fea
     out = []
     for i, (s, _, _) in enumerate(windows):
         present = np.flatnonzero(count[i])
-        out.append(Features(present.astype(np.int32), count[i, present], total[i, present], squares[i, present], lo[i, present],
-                            hi[i, present], rough[i, present], profile[i, present], int(s.t[-1])))
+        out.append(
+            Features(
+                present.astype(np.int32),
+                count[i, present],
+                total[i, present],
+                squares[i, present],
+                lo[i, present],
+                hi[i, present],
+                rough[i, present],
+                profile[i, present],
+                int(s.t[-1]),
+            )
+        )
     return out
 
 
 _Sums = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
-def _accumulated(windows: list[tuple[Samples, int, int]], lengths: np.ndarray, ch: np.ndarray, val: np.ndarray,
-                 edges: np.ndarray, size: int, bins: int) -> _Sums:
+def _accumulated(
+    windows: list[tuple[Samples, int, int]],
+    lengths: np.ndarray,
+    ch: np.ndarray,
+    val: np.ndarray,
+    edges: np.ndarray,
+    size: int,
+    bins: int,
+) -> _Sums:
     """Per (PMI, channel): count, sum, sum of squares, minimum, maximum and the sum of absolute
     second differences, (n, size); per profile cell its count and sum, (n, size, bins): one
     pass of the C module over the samples."""
@@ -107,13 +127,35 @@ def _accumulated(windows: list[tuple[Samples, int, int]], lengths: np.ndarray, c
     lo, hi = np.full((n, size), np.inf), np.full((n, size), -np.inf)
     offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
     t = np.concatenate([s.t for s, _, _ in windows]).astype(np.int64, copy=False)
-    _features.accumulate(ch.astype(np.int32, copy=False), t, val.astype(np.float64, copy=False), offsets, np.ascontiguousarray(edges),
-                         size, bins, count, total, squares, lo, hi, s_rough, n_cell, s_cell)
+    _features.accumulate(
+        ch.astype(np.int32, copy=False),
+        t,
+        val.astype(np.float64, copy=False),
+        offsets,
+        np.ascontiguousarray(edges),
+        size,
+        bins,
+        count,
+        total,
+        squares,
+        lo,
+        hi,
+        s_rough,
+        n_cell,
+        s_cell,
+    )
     return count, total, squares, lo, hi, s_rough, n_cell, s_cell
 
 
-def _sorted_sums(windows: list[tuple[Samples, int, int]], lengths: np.ndarray, ch: np.ndarray, val: np.ndarray,
-                 edges: np.ndarray, size: int, bins: int) -> _Sums:
+def _sorted_sums(
+    windows: list[tuple[Samples, int, int]],
+    lengths: np.ndarray,
+    ch: np.ndarray,
+    val: np.ndarray,
+    edges: np.ndarray,
+    size: int,
+    bins: int,
+) -> _Sums:
     """:func:`_accumulated` in numpy passes (pmwatch built without its C modules): the samples
     sorted stably by (PMI, channel), every sum a bincount in their time order."""
     n = len(windows)

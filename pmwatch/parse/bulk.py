@@ -183,10 +183,17 @@ class BulkReader:
             deleted += len(m.group())
         self.marker = marker
         self._index[key] = len(self.templates)
-        self.templates.append(Template(
-            key, layout, len(key) + len(marker), len(sep), np.array(place, np.int64), np.array(layout.kinds, np.int8),
-            tuple((i, runs[i].group()) for i, k in enumerate(layout.kinds) if k == Kind.FIXED),
-        ))
+        self.templates.append(
+            Template(
+                key,
+                layout,
+                len(key) + len(marker),
+                len(sep),
+                np.array(place, np.int64),
+                np.array(layout.kinds, np.int8),
+                tuple((i, runs[i].group()) for i, k in enumerate(layout.kinds) if k == Kind.FIXED),
+            )
+        )
         ts = self.templates
         self._size = np.array([t.size for t in ts], np.int64)
         self._sep = np.array([t.sep for t in ts], np.int64)
@@ -242,14 +249,21 @@ class BulkReader:
         size = np.abs(value)
         digits = np.searchsorted(_POWERS, size, side="right") + 1 + np.signbit(value)
         joint, tick = kinds[ints] == Kind.JOINT, kinds[ints] == Kind.INT
-        bad[ints] |= (size != np.floor(size)) | (size >= _POWERS[-1]) | (lens[ints] != digits) | (joint & ((value < -128) | (value > 127))) \
+        bad[ints] |= (
+            (size != np.floor(size))
+            | (size >= _POWERS[-1])
+            | (lens[ints] != digits)
+            | (joint & ((value < -128) | (value > 127)))
             | (tick & ((value < 0) | (value > self.max_tick)))
+        )
         for t in present(tid[:n]):
             self._check_fixed(t, t_start[:n][tid[:n] == t], text, at, lens, bad)
         n = _first_bad(~bad, t_end, n)
         if n == 0:
             return None
-        return Block(self.templates, tid[:n], t_start[:n], numbers, base + int(start[0]), base + int(start[n - 1]), base + int(end[n - 1]))
+        return Block(
+            self.templates, tid[:n], t_start[:n], numbers, base + int(start[0]), base + int(start[n - 1]), base + int(end[n - 1])
+        )
 
     def _templates_of(self, skeleton: bytes) -> np.ndarray:
         """The template of each complete record of ``skeleton`` (the window's bytes without their
@@ -333,8 +347,13 @@ def runs_of(data: bytes) -> Runs:
     :func:`_numbers`, for the records that need them)."""
     if _scan is not None:
         skeleton, start, length, value, bad = _scan.scan(data)
-        return Runs(skeleton, np.frombuffer(start, np.int64), np.frombuffer(length, np.int64),
-                    np.frombuffer(value, np.float64), np.frombuffer(bad, np.bool_))
+        return Runs(
+            skeleton,
+            np.frombuffer(start, np.int64),
+            np.frombuffer(length, np.int64),
+            np.frombuffer(value, np.float64),
+            np.frombuffer(bad, np.bool_),
+        )
     flags = np.frombuffer(data.translate(_NUMERIC_FLAGS), np.bool_)
     edges = np.flatnonzero(flags[1:] ^ flags[:-1]) + 1  # starts and ends of runs, alternately
     if flags[0]:

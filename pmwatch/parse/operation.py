@@ -47,7 +47,9 @@ def _time(fields: dict[str, str], file: str, offset: int, tz: tzinfo, tick_ms: i
     except ValueError as exc:
         return None, problem or Problem("bad_time", file, offset, str(exc))
     if not sane_ms(t_ms):
-        return None, problem or Problem("bad_time", file, offset, f"DateTime {stamp.strip()[:40]!r} is outside the times pmwatch accepts (1970 to 2200)")
+        return None, problem or Problem(
+            "bad_time", file, offset, f"DateTime {stamp.strip()[:40]!r} is outside the times pmwatch accepts (1970 to 2200)"
+        )
     if problem is not None:
         problem = Problem(problem.kind, file, offset, problem.message + "; its DateTime is used")
     return t_ms, problem

@@ -63,9 +63,13 @@ def start() -> Started:
     requests, inbox = socket.socketpair()
     results, outbox = socket.socketpair()
     try:
-        process = subprocess.Popen([sys.executable, "-m", "pmwatch.parse.readers", str(inbox.fileno()), str(outbox.fileno())],
-                                   pass_fds=(inbox.fileno(), outbox.fileno()), stdin=subprocess.DEVNULL, env=_same_pmwatch(),
-                                   start_new_session=True)  # Ctrl-C is the parent's
+        process = subprocess.Popen(
+            [sys.executable, "-m", "pmwatch.parse.readers", str(inbox.fileno()), str(outbox.fileno())],
+            pass_fds=(inbox.fileno(), outbox.fileno()),
+            stdin=subprocess.DEVNULL,
+            env=_same_pmwatch(),
+            start_new_session=True,
+        )  # Ctrl-C is the parent's
     except OSError:
         requests.close()
         results.close()

@@ -50,7 +50,9 @@ class Samples:
             return cls.empty()
         if len(parts) == 1:
             return parts[0]
-        return cls(np.concatenate([p.t for p in parts]), np.concatenate([p.ch for p in parts]), np.concatenate([p.val for p in parts]))
+        return cls(
+            np.concatenate([p.t for p in parts]), np.concatenate([p.ch for p in parts]), np.concatenate([p.val for p in parts])
+        )
 
     def __len__(self) -> int:
         return len(self.t)
@@ -133,7 +135,8 @@ class SensingDecoder:
             known = self._channel_rows.get(key)
             if known is None:
                 known = self._channel_rows[key] = [
-                    self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)]
+                    self.channels.id(int(j), s[3]) for j, s in zip(joints.tolist(), templates[t].layout.samples)
+                ]
             parts[t][4][d] = known
         if alone and used:
             _, ms, values, inverse, channels = parts[used[0]]
@@ -148,7 +151,12 @@ class SensingDecoder:
         found = self._tokens.get(key)
         if found is None:
             value_tok, joint_tok, fixed_joint = (np.array(c, np.int64) for c in list(zip(*lay.samples))[:3])
-            found = self._tokens[key] = (value_tok, joint_tok, fixed_joint, np.unique(joint_tok[joint_tok >= 0]))  # the joint ids the samples refer to
+            found = self._tokens[key] = (
+                value_tok,
+                joint_tok,
+                fixed_joint,
+                np.unique(joint_tok[joint_tok >= 0]),
+            )  # the joint ids the samples refer to
         return found
 
     def _ms(self, tick: str, name: str, rec: Record, problems: list) -> int | None:
@@ -160,7 +168,9 @@ class SensingDecoder:
             problems.append(Problem("bad_time", self.file, rec.start, f"expected an integer {name}, got {tick[:40]!r}"))
             return None
         if not sane_ms(t):
-            problems.append(Problem("bad_time", self.file, rec.start, f"tick {tick[:40]} is outside the times pmwatch accepts (1970 to 2200)"))
+            problems.append(
+                Problem("bad_time", self.file, rec.start, f"tick {tick[:40]} is outside the times pmwatch accepts (1970 to 2200)")
+            )
             return None
         return t
 
@@ -187,7 +197,9 @@ class SensingDecoder:
                 try:
                     value = float(text)
                 except ValueError:
-                    problems.append(Problem("bad_number", self.file, rec.start, f"{tag} {key}: expected a number, got {text[:20]!r}"))
+                    problems.append(
+                        Problem("bad_number", self.file, rec.start, f"{tag} {key}: expected a number, got {text[:20]!r}")
+                    )
                     continue
                 ch = channel(joint, prefix + key)
                 if ch < 0:
@@ -201,7 +213,11 @@ class SensingDecoder:
         fields = {tag.lower(): text.strip() for tag, _, text in rec.children}
         device = fields.get("deviceid")
         if device is not None and device != self.device:
-            problems.append(Problem("device_mismatch", self.file, rec.start, f"value for device {device!r} in a file of device {self.device!r}"))
+            problems.append(
+                Problem(
+                    "device_mismatch", self.file, rec.start, f"value for device {device!r} in a file of device {self.device!r}"
+                )
+            )
             return
         t = self._ms(fields.get("tickcount", ""), "tickCount", rec, problems)
         if t is None:
@@ -211,7 +227,14 @@ class SensingDecoder:
             joint = POSE_JOINT if joint_text.lower() in _POSE_JOINT_IDS else _joint(joint_text)
             value = float(fields.get("sensingvalue", ""))
         except ValueError:
-            problems.append(Problem("bad_number", self.file, rec.start, f"expected a jointId and a sensingValue, got {joint_text[:20]!r}, {fields.get('sensingvalue', '')[:20]!r}"))
+            problems.append(
+                Problem(
+                    "bad_number",
+                    self.file,
+                    rec.start,
+                    f"expected a jointId and a sensingValue, got {joint_text[:20]!r}, {fields.get('sensingvalue', '')[:20]!r}",
+                )
+            )
             return
         sensor = fields.get("sensorid", "")
         if not sensor:
@@ -321,7 +344,12 @@ def layout(rec: Record, device: str) -> Layout | None:
     if "tickcount" not in fields or "sensingvalue" not in fields or "sensorid" not in last:
         return None
     sensor = rec.children[last["sensorid"]][2].strip()
-    return Layout(tuple(tokens), tuple(kinds), fields["tickcount"], ((fields["sensingvalue"], fields.get("jointid", -1), POSE_JOINT, sensor),))
+    return Layout(
+        tuple(tokens),
+        tuple(kinds),
+        fields["tickcount"],
+        ((fields["sensingvalue"], fields.get("jointid", -1), POSE_JOINT, sensor),),
+    )
 
 
 def _distinct_rows(rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -89,8 +89,15 @@ class SensingReader:
             channels.id(*key)
         self.channels = channels
         bulk = BulkReader(partial(layout, device=start.device), start.max_record, latest_tick(start.tick_ms))
-        self.stream = RecordStream(start.rel, RECORD_TAGS, header=start.header, offset=start.offset,
-                                   max_record_bytes=start.max_record, damaged=start.damaged, bulk=bulk)
+        self.stream = RecordStream(
+            start.rel,
+            RECORD_TAGS,
+            header=start.header,
+            offset=start.offset,
+            max_record_bytes=start.max_record,
+            damaged=start.damaged,
+            bulk=bulk,
+        )
         self.decoder = SensingDecoder(start.rel, start.device, start.tick_ms, self.channels)
         self.rel = start.rel
         self.reorder_ms, self.max_jump_ms, self.tick_ms = start.reorder_ms, start.max_jump_ms, start.tick_ms
@@ -110,16 +117,30 @@ class SensingReader:
             except HostileDocument as exc:
                 self.refused = str(exc)
         if self.refused:
-            return Parsed(len(data), stream.received, [], [], 0, -1, stream.committed, stream.broken, stream.finished,
-                          refused=self.refused)
+            return Parsed(
+                len(data), stream.received, [], [], 0, -1, stream.committed, stream.broken, stream.finished, refused=self.refused
+            )
         problems = [skipped_record(self.rel, k.start, k.end, k.reason) for k in skipped]
         samples, found = self.decoder.decode(items)
         last = items[-1] if items else None
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
         start = stream.received - len(data)
-        pieces, late = cut(samples, self.reorder_ms, self.max_jump_ms, self.rel, lambda t_ms: self._record_of(t_ms, data, start, last_start))
-        return Parsed(len(data), stream.received, pieces, problems + found, record_count(items), last_start, stream.committed, stream.broken,
-                      stream.finished, self.channels.keys[known:], late=late)
+        pieces, late = cut(
+            samples, self.reorder_ms, self.max_jump_ms, self.rel, lambda t_ms: self._record_of(t_ms, data, start, last_start)
+        )
+        return Parsed(
+            len(data),
+            stream.received,
+            pieces,
+            problems + found,
+            record_count(items),
+            last_start,
+            stream.committed,
+            stream.broken,
+            stream.finished,
+            self.channels.keys[known:],
+            late=late,
+        )
 
     def _record_of(self, t_ms: int, data: bytes, start: int, fallback: int) -> int:
         """File offset of the first record of the chunk ``data`` (which begins at ``start``)
@@ -131,7 +152,9 @@ class SensingReader:
         return start + tag if tag >= 0 else fallback
 
 
-def cut(samples: Samples, reorder_ms: int, max_jump_ms: int, file: str, record_of: Callable[[int], int]) -> tuple[list[Piece], int]:
+def cut(
+    samples: Samples, reorder_ms: int, max_jump_ms: int, file: str, record_of: Callable[[int], int]
+) -> tuple[list[Piece], int]:
     """A chunk's values (in file order) as pieces, cut at each step of time over ``max_jump_ms``;
     in each piece, those more than ``reorder_ms`` older than a value before them in it dropped
     (the join checks each piece against the pieces and chunks before it, so that no chunking keeps

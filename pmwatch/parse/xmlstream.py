@@ -315,7 +315,9 @@ class RecordStream:
             rec = self._rec
             if self._fed - (rec.start if rec is not None else self.committed) > self.max_record_bytes:
                 tag = self._buf.find(b"<", self.committed - self._buf_start) if rec is None else -1
-                self._damaged(_Damage(f"record larger than {self.max_record_bytes} bytes"), None if tag < 0 else self._buf_start + tag)
+                self._damaged(
+                    _Damage(f"record larger than {self.max_record_bytes} bytes"), None if tag < 0 else self._buf_start + tag
+                )
                 return False
         return False
 

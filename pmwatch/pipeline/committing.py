@@ -34,6 +34,7 @@ def _channels_now(p: DevicePipeline) -> Channels:
     thread may add more meanwhile)."""
     return Channels(list(p.channels.keys))
 
+
 def stage_raw(p: DevicePipeline) -> None:
     out = p.indexer.out
     if not out.raw:
@@ -44,8 +45,14 @@ def stage_raw(p: DevicePipeline) -> None:
     p._raw_pending = 0
     channels = _channels_now(p)
     for day, parts in days:
-        p.store.stage_soon("raw", partial(raw_table, p.device, channels, parts), f"date={day}",
-                              min_ms=int(parts[0].t[0]), max_ms=int(parts[-1].t[-1]))
+        p.store.stage_soon(
+            "raw",
+            partial(raw_table, p.device, channels, parts),
+            f"date={day}",
+            min_ms=int(parts[0].t[0]),
+            max_ms=int(parts[-1].t[-1]),
+        )
+
 
 def commit(p: DevicePipeline, follower: Follower, raw_days: int, snapshots: bool = True, read_ahead: int = 0) -> None:
     """Seal everything indexed since the last commit, then the checkpoint (nothing, when the
@@ -73,8 +80,12 @@ def commit(p: DevicePipeline, follower: Follower, raw_days: int, snapshots: bool
         if rows:
             p.store.stage(name, rows_to_table(name, p.device, rows))
     if out.features:
-        p.store.stage("features", features_table(p.device, p.channels, out.features),
-                         min_pmi=min(pmi for pmi, _ in out.features), max_pmi=max(pmi for pmi, _ in out.features))
+        p.store.stage(
+            "features",
+            features_table(p.device, p.channels, out.features),
+            min_pmi=min(pmi for pmi, _ in out.features),
+            max_pmi=max(pmi for pmi, _ in out.features),
+        )
     new_problems = p.problems.take_new()
     if new_problems:
         rows = [{"kind": p.kind, "file": p.file, "offset": p.offset, "message": p.message} for p in new_problems]
@@ -85,11 +96,14 @@ def commit(p: DevicePipeline, follower: Follower, raw_days: int, snapshots: bool
     checkpoint, held = _checkpoint(p, streams)
     p.store.commit(checkpoint, held)
     if p.engine is not None and (not snapshots or p.settled_view is not None):
-        restoring.leave_stored_rows(p, live=p.settled_view is not None)  # (a backlog's report reads them back after its last commit)
+        restoring.leave_stored_rows(
+            p, live=p.settled_view is not None
+        )  # (a backlog's report reads them back after its last commit)
     p.indexer.out = Outbox()
     p._fed = {}
     p.bytes_since_commit = 0
     release_freed_memory()
+
 
 def _checkpoint(p: DevicePipeline, streams: list[dict[str, Any]] | None = None) -> tuple[dict[str, Any], dict[str, Samples]]:
     """The checkpoint of the state now (without its segments; ``streams``: the streams'
@@ -104,11 +118,18 @@ def _checkpoint(p: DevicePipeline, streams: list[dict[str, Any]] | None = None) 
         "streams": streams if streams is not None else [s.persisted() for s in p.streams],
         "problem_counts": dict(p.problems.counts),
         "faults": fault_state,
-        "detection": {"stream_state": {n: {str(c): st for c, st in per.items()} for n, per in p.engine.stream_state.items()},
-                      "settled_runs": sorted(p.engine.settled_runs), "superseded": sorted(p.engine.superseded),
-                      "judged": p._judged_settings, "snapshot_settled": p._snapshot_settled} if p.engine else {},
+        "detection": {
+            "stream_state": {n: {str(c): st for c, st in per.items()} for n, per in p.engine.stream_state.items()},
+            "settled_runs": sorted(p.engine.settled_runs),
+            "superseded": sorted(p.engine.superseded),
+            "judged": p._judged_settings,
+            "snapshot_settled": p._snapshot_settled,
+        }
+        if p.engine
+        else {},
     }
     return checkpoint, {"join": held, **fault_held}
+
 
 def _unchanged(p: DevicePipeline) -> bool:
     """Would a commit write nothing new? Nothing read, found or staged since the one in force
@@ -121,7 +142,10 @@ def _unchanged(p: DevicePipeline) -> bool:
         return False
     checkpoint, _ = _checkpoint(p)  # held samples change only with what is read
     in_force = p.store.extra
-    return bool(in_force) and json.loads(json.dumps(checkpoint)) == json.loads(json.dumps({k: in_force.get(k) for k in checkpoint}))
+    return bool(in_force) and json.loads(json.dumps(checkpoint)) == json.loads(
+        json.dumps({k: in_force.get(k) for k in checkpoint})
+    )
+
 
 def _stage_detection(p: DevicePipeline, snapshots: bool) -> None:
     """Seal detection output: the intervals and fault records found since the last commit,
@@ -130,10 +154,22 @@ def _stage_detection(p: DevicePipeline, snapshots: bool) -> None:
     d = p._detected
     if d["faults"]:
         p.store.stage("faults", rows_to_table("faults", p.device, d["faults"]))
-        p.store.stage("fault_records", rows_to_table("fault_records", p.device, [dict(r, t_ms=r.pop("time")) for r in d["fault_records"]]))
+        p.store.stage(
+            "fault_records", rows_to_table("fault_records", p.device, [dict(r, t_ms=r.pop("time")) for r in d["fault_records"]])
+        )
     stage_fault_samples(p)
     if d["intervals"]:
-        rows = [{"detector": name, "joint": i.joint, "parameter": i.parameter, "start_ms": i.start_ms, "end_ms": i.end_ms, "score": i.score} for name, i in d["intervals"]]
+        rows = [
+            {
+                "detector": name,
+                "joint": i.joint,
+                "parameter": i.parameter,
+                "start_ms": i.start_ms,
+                "end_ms": i.end_ms,
+                "score": i.score,
+            }
+            for name, i in d["intervals"]
+        ]
         p.store.stage("intervals", rows_to_table("intervals", p.device, rows))
     p._detected = {k: [] for k in d}
     if p._settled_rows:
@@ -152,6 +188,7 @@ def _stage_detection(p: DevicePipeline, snapshots: bool) -> None:
         p.store.stage("judged", judged_table(engine), replace=True)
         p._judged_settings, p._staged_revision = restoring.settings_now(p), engine.revision
 
+
 def _stage_snapshot(p: DevicePipeline, name: str, live: pa.Table) -> None:
     """Stage a detection snapshot (``anomalies``, ``pm_variance``): the rows settled groups
     left since the last one, appended (they do not change), then the rows of the groups in
@@ -168,14 +205,20 @@ def _stage_snapshot(p: DevicePipeline, name: str, live: pa.Table) -> None:
     p.store.stage(name, live, current=True)
     p._snapshot_settled[name] = len(settled)
 
+
 def stage_fault_samples(p: DevicePipeline) -> None:
     """Seal the fault samples gathered so far as one segment, on the writer thread (a segment
     per fault cost a file, an fsync and a later merge each)."""
     gathered, p._detected["fault_samples"] = p._detected["fault_samples"], []
     if gathered:
         channels = _channels_now(p)
-        p.store.stage_soon("fault_samples", lambda: pa.concat_tables(
-            [samples_table("fault_samples", p.device, channels, samples, fault_id=fault_id) for fault_id, samples in gathered]))
+        p.store.stage_soon(
+            "fault_samples",
+            lambda: pa.concat_tables(
+                [samples_table("fault_samples", p.device, channels, samples, fault_id=fault_id) for fault_id, samples in gathered]
+            ),
+        )
+
 
 def _retention(p: DevicePipeline, raw_days: int) -> None:
     days = sorted({e["name"].split("/", 1)[0][5:] for e in p.store.segments("raw")})
@@ -184,15 +227,22 @@ def _retention(p: DevicePipeline, raw_days: int) -> None:
         cutoff = datetime.fromordinal(newest.toordinal() - raw_days + 1).strftime("%Y-%m-%d")
         p.store.drop_raw_before(cutoff)
 
+
 def files(p: DevicePipeline, follower: Follower) -> list[dict[str, Any]]:
     """Per stream of the device: its file, kind, and how far it is read and committed."""
     out = []
     for s in sorted(p.streams, key=lambda s: (s.kind, p._order(s))):
-        out.append({
-            "path": s.rel, "kind": s.kind, "committed_bytes": s.committed, "size": s.size if not s.compressed else None,
-            "compressed": s.compressed, "complete": s.finished, "refused": s.refused or None, "present": s.attached,
-            "pending_bytes": max(0, s.read_pos - s.committed) if not s.refused else 0,
-        })
+        out.append(
+            {
+                "path": s.rel,
+                "kind": s.kind,
+                "committed_bytes": s.committed,
+                "size": s.size if not s.compressed else None,
+                "compressed": s.compressed,
+                "complete": s.finished,
+                "refused": s.refused or None,
+                "present": s.attached,
+                "pending_bytes": max(0, s.read_pos - s.committed) if not s.refused else 0,
+            }
+        )
     return out
-
-

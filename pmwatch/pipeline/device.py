@@ -47,7 +47,6 @@ FAULT_FLUSH_SAMPLES = 250_000
 _UNSUPPORTED_ENCODING = re.compile(rb"""encoding\s*=\s*["'](utf-?16|utf-?32|ucs-?2|ucs-?4)""", re.IGNORECASE)
 
 
-
 @dataclass
 class DevicePipeline:
     """Parsing, indexing and storing of one device's logs."""
@@ -72,7 +71,9 @@ class DevicePipeline:
         self.max_lead_ms = int(self.config.get("ingest.max_lead_ms"))
         self.max_record = int(self.config.get("ingest.max_record_bytes"))
         self.channels = Channels()
-        self.indexer = DeviceIndexer(self.device, self.reorder_ms, self.problems, int(float(self.config.get("ingest.max_time_jump_s")) * 1000))
+        self.indexer = DeviceIndexer(
+            self.device, self.reorder_ms, self.problems, int(float(self.config.get("ingest.max_time_jump_s")) * 1000)
+        )
         self.streams: list[Stream] = []
         self._first_ms: dict[tuple[str, int], int] = {}  # (stream, tick_ms) -> its first record's time: streams are ordered often
         self.tick_ms = 10
@@ -89,9 +90,21 @@ class DevicePipeline:
         self.faults = FaultCollector(int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms")))
         self.engine: DetectionEngine | None = None
         if self.detectors is not None:
-            settle = self.settle_after_runs if self.settle_after_runs is not None else int(self.config.get("detection.settle_after_runs"))
-            self.engine = DetectionEngine(self.device, list(self.detectors.pm), list(self.detectors.stream), self.tick_ms, self.curve,
-                                          settle_after=settle, on_settle=self._settled, level_runs=int(self.config.get("drift.window")))
+            settle = (
+                self.settle_after_runs
+                if self.settle_after_runs is not None
+                else int(self.config.get("detection.settle_after_runs"))
+            )
+            self.engine = DetectionEngine(
+                self.device,
+                list(self.detectors.pm),
+                list(self.detectors.stream),
+                self.tick_ms,
+                self.curve,
+                settle_after=settle,
+                on_settle=self._settled,
+                level_runs=int(self.config.get("drift.window")),
+            )
         self._runs_waiting: list[dict[str, Any]] = []  # ended runs whose executions are not all released yet
         self._settled_rows: list[dict[str, Any]] = []  # rows of the settled table not yet staged
         self._settled_tables: dict[str, list[pa.Table]] = {}  # settled anomalies and variances not yet staged
@@ -112,10 +125,16 @@ class DevicePipeline:
             if s.kind == SENSING and not self.indexer.has_sensing:
                 unjoined = self.indexer.counts()["pmi_idx"] - len(self.indexer.awaiting) - (self.indexer.motion is not None)
                 if unjoined:  # a device's first sensing log, after executions that did not wait for it
-                    self.problems.add(Problem("sensing_after_operation", s.rel, 0,
-                                              f"the device's first sensing log appeared after {unjoined} executions were indexed "
-                                              "without samples; their samples are kept in the raw table, those executions stay "
-                                              "judged by their duration only"))
+                    self.problems.add(
+                        Problem(
+                            "sensing_after_operation",
+                            s.rel,
+                            0,
+                            f"the device's first sensing log appeared after {unjoined} executions were indexed "
+                            "without samples; their samples are kept in the raw table, those executions stay "
+                            "judged by their duration only",
+                        )
+                    )
                 self.indexer.has_sensing = True
                 self.indexer.hold_for_sensing = False
             if s.kind == SENSING and s.tick_unit:
@@ -215,7 +234,9 @@ class DevicePipeline:
                 reader.close()
             s.moved = False
             header = s.header if s.committed > 0 else None
-            reader = RecordStream(s.rel, ("DataFrame",), header=header, offset=s.committed, max_record_bytes=self.max_record, damaged=s.damaged)
+            reader = RecordStream(
+                s.rel, ("DataFrame",), header=header, offset=s.committed, max_record_bytes=self.max_record, damaged=s.damaged
+            )
             self._readers[s.key] = reader
             s.rewind()
         data = follower.read(s, chunk)
@@ -253,8 +274,18 @@ class DevicePipeline:
             if s.moved or not readers.is_open(s.key):
                 s.moved = False
                 header = s.header if s.committed > 0 else None
-                start = SensingFile(s.rel, self.device, header, s.committed, s.damaged, self._tick_of(s), self.max_record, tuple(self.channels.keys),
-                                    self.reorder_ms, self.indexer.max_jump_ms)
+                start = SensingFile(
+                    s.rel,
+                    self.device,
+                    header,
+                    s.committed,
+                    s.damaged,
+                    self._tick_of(s),
+                    self.max_record,
+                    tuple(self.channels.keys),
+                    self.reorder_ms,
+                    self.indexer.max_jump_ms,
+                )
                 readers.open(s.key, self.device, start)
                 s.rewind()
             if self._refused_encoding(s):
@@ -322,8 +353,15 @@ class DevicePipeline:
         self.samples_read += sum(len(p.samples) for p in parsed.pieces)
         late = parsed.late + self.indexer.add_pieces(parsed.pieces)
         if late:
-            self.problems.add(Problem("late_sample", s.rel, max(parsed.last_start, 0),
-                                      f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped"), late)
+            self.problems.add(
+                Problem(
+                    "late_sample",
+                    s.rel,
+                    max(parsed.last_start, 0),
+                    f"{late} values arrived more than {self.reorder_ms} ms out of order and were dropped",
+                ),
+                late,
+            )
         s.committed, s.damaged, s.finished = parsed.committed, parsed.broken, parsed.finished
         if s.finished and not self.sensing.pending(s.key):
             # a complete document: its reader (parser, templates, buffers) goes, as an
@@ -403,7 +441,9 @@ class DevicePipeline:
         """Give the engine, in order, the ended runs whose executions are all released."""
         assert self.engine is not None
         ready = 0
-        while ready < len(self._runs_waiting) and (not self.indexer.expects_sensing or self._runs_waiting[ready]["end_ms"] <= sense_upto):
+        while ready < len(self._runs_waiting) and (
+            not self.indexer.expects_sensing or self._runs_waiting[ready]["end_ms"] <= sense_upto
+        ):
             ready += 1
         self.engine.add_runs(self._runs_waiting[:ready])
         del self._runs_waiting[:ready]
@@ -426,7 +466,10 @@ class DevicePipeline:
 
         engine = self.engine
         assert engine is not None
-        left = {"anomalies": settled_anomaly_table(engine, groups), "variance": settled_variance_table(self.device, variance_rows(engine, groups=groups))}
+        left = {
+            "anomalies": settled_anomaly_table(engine, groups),
+            "variance": settled_variance_table(self.device, variance_rows(engine, groups=groups)),
+        }
         if self.settled_view is not None:
             self.settled_view.add(left["anomalies"])
         if self.keep_changes:  # their records, for the changes their last judging made: the rows leave memory at the next commit
@@ -435,19 +478,32 @@ class DevicePipeline:
             before, after = int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms"))
             self.settled_records.extend(anomaly_records(engine, before, after, groups=set(groups)))
         for kind, table in left.items():
-            engine.settled[kind].add_table(table.drop_columns(["json"]) if kind == "variance" else table)  # the texts stay in the store
+            engine.settled[kind].add_table(
+                table.drop_columns(["json"]) if kind == "variance" else table
+            )  # the texts stay in the store
             self._settled_tables.setdefault(f"settled_{kind}", []).append(table)
         for g in groups:
             row = engine.pm_rows[g]
             base = {"pm_idx": g, "pm_id": row["pm_id"], "program_idx": row["program_idx"], "time_ms": 0, "width": 0, "values": []}
             for name, measures in engine.measures.items():
                 m = np.asarray(measures[g], dtype=np.float64)
-                self._settled_rows.append(dict(base, kind=f"measure:{name}", width=m.shape[-1] if m.ndim == 2 else -1, values=m.ravel().tolist()))
+                self._settled_rows.append(
+                    dict(base, kind=f"measure:{name}", width=m.shape[-1] if m.ndim == 2 else -1, values=m.ravel().tolist())
+                )
         for pm_id in {engine.pm_rows[g]["pm_id"] for g in groups}:
             run, t_ms, level = engine.levels.get(pm_id, [(None, 0, None)])[-1]
             if run == engine.pm_rows[groups[0]]["program_idx"] and level is not None:
-                self._settled_rows.append({"pm_idx": -1, "pm_id": pm_id, "program_idx": run, "time_ms": t_ms, "width": -1,
-                                           "values": level.tolist(), "kind": "level"})
+                self._settled_rows.append(
+                    {
+                        "pm_idx": -1,
+                        "pm_id": pm_id,
+                        "program_idx": run,
+                        "time_ms": t_ms,
+                        "width": -1,
+                        "values": level.tolist(),
+                        "kind": "level",
+                    }
+                )
 
     def curve(self, start_ms: int, end_ms: int, channel: int, joint: int) -> tuple[np.ndarray, np.ndarray]:
         """Raw samples of one channel in [start_ms, end_ms), from the store and from memory."""
@@ -455,7 +511,12 @@ class DevicePipeline:
         ts, vs = [], []
         for t in self.store.read_raw_between(start_ms, end_ms):
             times = t["time"].cast(pa.int64()).to_numpy()
-            sel = (times >= start_ms) & (times < end_ms) & (t["joint"].to_numpy() == joint) & (t["parameter"].cast(pa.string()).to_numpy(zero_copy_only=False) == parameter)
+            sel = (
+                (times >= start_ms)
+                & (times < end_ms)
+                & (t["joint"].to_numpy() == joint)
+                & (t["parameter"].cast(pa.string()).to_numpy(zero_copy_only=False) == parameter)
+            )
             ts.append(times[sel])
             vs.append(t["value"].to_numpy()[sel])
         for part in self.indexer.out.raw:
@@ -505,8 +566,14 @@ class DevicePipeline:
                 self.style = self.rules.detect(event.identifier, event.message)
             action = self.rules.classify(self.style, event.identifier, event.message) if self.style else None
             if action is None:
-                self.problems.add(Problem("unrecognized_message", s.rel, event.offset,
-                                          f"{event.identifier} message {event.message[:80]!r} matches no rule of style {self.style or '(none recognised yet)'}"))
+                self.problems.add(
+                    Problem(
+                        "unrecognized_message",
+                        s.rel,
+                        event.offset,
+                        f"{event.identifier} message {event.message[:80]!r} matches no rule of style {self.style or '(none recognised yet)'}",
+                    )
+                )
                 continue
             self._apply(event, action)
 

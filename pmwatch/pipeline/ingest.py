@@ -28,13 +28,20 @@ from pmwatch.tail.watch import Rescans, Wakeup
 COMMIT_DEFER_S = 1.0  # a due live commit waits up to this long for ended motions to be judged first
 
 
-
 class Ingest:
     """Follows one log directory into one store (see the module docstring)."""
 
-    def __init__(self, logdir: Path, store: Store, config: Config, detectors: DetectorSet | None = None,
-                 settle_after_runs: int | None = None, reading_process: Started | None = None, verdict_changes: bool = False,
-                 repair: bool = False) -> None:
+    def __init__(
+        self,
+        logdir: Path,
+        store: Store,
+        config: Config,
+        detectors: DetectorSet | None = None,
+        settle_after_runs: int | None = None,
+        reading_process: Started | None = None,
+        verdict_changes: bool = False,
+        repair: bool = False,
+    ) -> None:
         """``reading_process``: one started before pmwatch was loaded, for a backlog (see
         :func:`~pmwatch.parse.second_process.start_for_backlog`); the first look at the backlog takes it
         up or ends it, and :meth:`close` ends it if nothing looked. ``verdict_changes``: keep each
@@ -70,8 +77,15 @@ class Ingest:
     def _pipeline(self, device: str) -> DevicePipeline:
         p = self.pipelines.get(device)
         if p is None:
-            p = self.pipelines[device] = DevicePipeline(device, self.config, self.rules, self.store.device(device), self.detectors,
-                                                        self.settle_after_runs, keep_changes=self.verdict_changes)
+            p = self.pipelines[device] = DevicePipeline(
+                device,
+                self.config,
+                self.rules,
+                self.store.device(device),
+                self.detectors,
+                self.settle_after_runs,
+                keep_changes=self.verdict_changes,
+            )
             p.sensing = self.sensing
             persisted = p.load(partial(self._check_logs, p))
             self.follower.restore(persisted)
@@ -96,9 +110,11 @@ class Ingest:
         named = ", ".join(gone[:3]) + (f" and {len(gone) - 3} more" if len(gone) > 3 else "")
         if self.repair:
             return f"{named} no longer in {self.logdir}: what only the store held of them is lost"
-        raise PmwatchError(f"the store of device {p.device!r} cannot be recovered: {why}, and logs it was read from ({named}) are no "
-                           f"longer in {self.logdir}; `pmwatch store repair {self.logdir} --store {self.store.path}` rebuilds it "
-                           "from the logs that remain (what only the store held of those is lost)")
+        raise PmwatchError(
+            f"the store of device {p.device!r} cannot be recovered: {why}, and logs it was read from ({named}) are no "
+            f"longer in {self.logdir}; `pmwatch store repair {self.logdir} --store {self.store.path}` rebuilds it "
+            "from the logs that remain (what only the store held of those is lost)"
+        )
 
     def scan(self) -> bool:
         """Look for new, renamed, rotated and vanished files; return whether a stream is new."""
@@ -336,5 +352,3 @@ class Ingest:
             self._early = None
         self.sensing.close()
         self.follower.close_all()
-
-

@@ -47,7 +47,11 @@ def judged_table(engine: DetectionEngine) -> pa.Table:
 
     add([(-1, name, "summary", np.asarray(s), None) for name, s in summaries.items() if not np.asarray(s).dtype.hasobject])
     for g, j in judged.items():
-        rows: list[tuple[int, str, str, np.ndarray, float | None]] = [(g, "", "executions", j.pmi_idx, None), (g, "", "reference", j.reference, None), (g, "", "closed", np.array(j.closed), None)]
+        rows: list[tuple[int, str, str, np.ndarray, float | None]] = [
+            (g, "", "executions", j.pmi_idx, None),
+            (g, "", "reference", j.reference, None),
+            (g, "", "closed", np.array(j.closed), None),
+        ]
         if j.level is not None:
             rows += [(g, "", "level_ms", np.array(j.level[0], np.int64), None), (g, "", "level", np.asarray(j.level[1]), None)]
         for name, v in j.verdicts.items():
@@ -70,7 +74,9 @@ def read_judged(table: pa.Table) -> tuple[dict[str, np.ndarray], dict[int, Judge
         raise Unreadable("another schema")
     values = table["values"].combine_chunks()
     _, starts, data = values.buffers()  # the bytes of every array, without a copy of each
-    offsets = np.frombuffer(starts, np.int64)[values.offset : values.offset + len(values) + 1].tolist() if starts is not None else [0]
+    offsets = (
+        np.frombuffer(starts, np.int64)[values.offset : values.offset + len(values) + 1].tolist() if starts is not None else [0]
+    )
     data = np.frombuffer(data, np.uint8) if data is not None else np.empty(0, np.uint8)
     columns = table.select(["pm_idx", "detector", "array", "dtype", "shape", "cut"]).to_pydict()
     summaries: dict[str, np.ndarray] = {}
@@ -88,11 +94,20 @@ def read_judged(table: pa.Table) -> tuple[dict[str, np.ndarray], dict[int, Judge
         groups = {}
         for g, part in parts.items():
             own = part.pop("")
-            verdicts = {name: Verdicts(a.pop("score"), a.pop("anomalous"), {k[7:]: v for k, v in a.items() if k.startswith("detail:")}, cuts[g, name])
-                        for name, a in part.items()}
-            groups[g] = Judged(bool(own["closed"]), own["executions"], own["reference"], verdicts,
-                               {name: a["measure"] for name, a in part.items() if "measure" in a},
-                               (int(own["level_ms"]), own["level"]) if "level" in own else None)
+            verdicts = {
+                name: Verdicts(
+                    a.pop("score"), a.pop("anomalous"), {k[7:]: v for k, v in a.items() if k.startswith("detail:")}, cuts[g, name]
+                )
+                for name, a in part.items()
+            }
+            groups[g] = Judged(
+                bool(own["closed"]),
+                own["executions"],
+                own["reference"],
+                verdicts,
+                {name: a["measure"] for name, a in part.items() if "measure" in a},
+                (int(own["level_ms"]), own["level"]) if "level" in own else None,
+            )
     except (KeyError, TypeError, ValueError) as exc:
         raise Unreadable(f"{type(exc).__name__}: {exc}") from None
     return summaries, groups

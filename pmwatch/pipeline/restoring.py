@@ -39,7 +39,6 @@ LIVE_VARIANCE_ROWS = 60_000
 LIVE_INTERVALS = 2_000
 
 
-
 if TYPE_CHECKING:
     from pmwatch.pipeline.device import DevicePipeline
 
@@ -62,6 +61,7 @@ def load(p: DevicePipeline, check_logs: Callable[[list[dict[str, Any]], str], st
     if p.engine is not None:
         _load_engine(p, checkpoint.get("detection", {}))
     return checkpoint.get("streams", [])
+
 
 def _load_engine(p: DevicePipeline, state: dict[str, Any]) -> None:
     """Give the engine what the store holds: what settled runs left, and the executions of
@@ -100,6 +100,7 @@ def _load_engine(p: DevicePipeline, state: dict[str, Any]) -> None:
     p._snapshot_settled = {name: known.get(name, None if p.store.segments(name) else 0) for name in _SNAPSHOTS}
     _take_judged(p, state.get("judged"))
 
+
 def _take_judged(p: DevicePipeline, settings: dict[str, Any] | None) -> None:
     """Take over the verdicts the last commit saved (the ``judged`` table), if they were made
     by the same detectors with the same settings; groups they do not cover are judged as usual."""
@@ -116,35 +117,51 @@ def _take_judged(p: DevicePipeline, settings: dict[str, Any] | None) -> None:
     p.changes.extend(engine.take_judged(summaries, judged, report=p.keep_changes))
     p._staged_revision = engine.revision  # the store's snapshots hold these verdicts
 
+
 def settings_now(p: DevicePipeline) -> dict[str, Any]:
     """What verdicts depend on besides the data: the detectors and their parameters, the
     channels, the history and profile windows and settling (as JSON reads them back)."""
     engine = p.engine
     assert engine is not None
-    return json.loads(json.dumps({
-        "format": JUDGED_FORMAT, "pmwatch": __version__, "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
-        "channels": engine.channels, "history_window": engine.history_window, "profile_window": engine.profile_window,
-        "settle_after": engine.settle_after,
-    }))
+    return json.loads(
+        json.dumps(
+            {
+                "format": JUDGED_FORMAT,
+                "pmwatch": __version__,
+                "detectors": [[d.name, d.version, repr(d)] for d in engine.detectors],
+                "channels": engine.channels,
+                "history_window": engine.history_window,
+                "profile_window": engine.profile_window,
+                "settle_after": engine.settle_after,
+            }
+        )
+    )
+
 
 def _stored_intervals(p: DevicePipeline) -> pa.Table:
     """The stored intervals of the stream detectors that run."""
     return _of_stream_detectors(p, p.store.read("intervals", SCHEMAS["intervals"]))
 
+
 def _of_stream_detectors(p: DevicePipeline, intervals: pa.Table) -> pa.Table:
     assert p.engine is not None
     return intervals.filter(pc.is_in(intervals["detector"], value_set=pa.array(sorted(p.engine.stream_state), pa.string())))
+
 
 def _stored_settled(p: DevicePipeline, kind: str) -> pa.Table:
     """What the settled runs left of ``kind`` (``anomalies``, ``variance``) in the store, in
     the columns the engine keeps."""
     name, schema = _SETTLED_KINDS[kind]
-    return _of_settled_runs(p, p.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names))  # a variance row's text: read by a report
+    return _of_settled_runs(
+        p, p.store.read(name, SCHEMAS[name], columns=SCHEMAS[schema].names)
+    )  # a variance row's text: read by a report
+
 
 def _of_settled_runs(p: DevicePipeline, table: pa.Table) -> pa.Table:
     assert p.engine is not None
     ours = pc.is_in(table["program_idx"], value_set=pa.array(sorted(p.engine.settled_runs), pa.int32()))
     return table if pc.all(ours).as_py() is not False else table.filter(ours)  # (all, but for a crash)
+
 
 def leave_stored_rows(p: DevicePipeline, live: bool) -> None:
     """Let the rows the store now holds for reports go from memory until a report asks for
@@ -154,6 +171,7 @@ def leave_stored_rows(p: DevicePipeline, live: bool) -> None:
     p.engine.settled["anomalies"].leave(partial(_stored_settled, p, "anomalies"))
     p.engine.settled["variance"].leave(partial(_stored_settled, p, "variance"), keep=LIVE_VARIANCE_ROWS if live else 0)
     p.engine.intervals.leave(partial(_stored_intervals, p), keep=LIVE_INTERVALS if live else 0)
+
 
 def start_following(p: DevicePipeline) -> None:
     """From now on the logs are followed (the UI, ``--jsonl``): keep in memory only what the
@@ -173,19 +191,42 @@ def start_following(p: DevicePipeline) -> None:
     view = p.settled_view = SettledAnomalies(LIVE_ANOMALIES)
     anomalies, variance = engine.settled["anomalies"], engine.settled["variance"]
     if anomalies.unread:
-        engine.settled["anomalies"] = _newest_stored(p, "settled_anomalies", "settled_anomalies", partial(_of_settled_runs, p), 0,
-                                                          partial(_stored_settled, p, "anomalies"), view.add)
+        engine.settled["anomalies"] = _newest_stored(
+            p,
+            "settled_anomalies",
+            "settled_anomalies",
+            partial(_of_settled_runs, p),
+            0,
+            partial(_stored_settled, p, "anomalies"),
+            view.add,
+        )
     else:
         view.add(anomalies.table())
     if variance.unread:
-        engine.settled["variance"] = _newest_stored(p, "settled_variance", "pm_variance", partial(_of_settled_runs, p), LIVE_VARIANCE_ROWS,
-                                                         partial(_stored_settled, p, "variance"))
+        engine.settled["variance"] = _newest_stored(
+            p,
+            "settled_variance",
+            "pm_variance",
+            partial(_of_settled_runs, p),
+            LIVE_VARIANCE_ROWS,
+            partial(_stored_settled, p, "variance"),
+        )
     if engine.intervals.unread:
-        engine.intervals = _newest_stored(p, "intervals", "intervals", partial(_of_stream_detectors, p), LIVE_INTERVALS, partial(_stored_intervals, p))
+        engine.intervals = _newest_stored(
+            p, "intervals", "intervals", partial(_of_stream_detectors, p), LIVE_INTERVALS, partial(_stored_intervals, p)
+        )
     leave_stored_rows(p, live=True)
 
-def _newest_stored(p: DevicePipeline, name: str, schema: str, ours: Callable[[pa.Table], pa.Table], keep: int, stored: Callable[[], pa.Table],
-                   each: Callable[[pa.Table], None] | None = None) -> RowLog:
+
+def _newest_stored(
+    p: DevicePipeline,
+    name: str,
+    schema: str,
+    ours: Callable[[pa.Table], pa.Table],
+    keep: int,
+    stored: Callable[[], pa.Table],
+    each: Callable[[pa.Table], None] | None = None,
+) -> RowLog:
     """A :class:`RowLog` of schema ``schema`` of the rows of table ``name`` that ``ours``
     keeps, read one segment at a time (``each`` sees every one, in order): it holds the
     newest ``keep`` of them, and ``stored`` reads the rest when they are next needed."""
@@ -203,12 +244,20 @@ def _newest_stored(p: DevicePipeline, name: str, schema: str, ours: Callable[[pa
     kept = min(keep, held)
     tail = pa.concat_tables(newest).slice(held - kept) if kept else None
     # a copy: a slice would hold on to every buffer it was cut from
-    return RowLog(schema, p.device, tail.take(pa.array(np.arange(kept))) if tail is not None else None, first=stored, first_rows=count - kept)
+    return RowLog(
+        schema,
+        p.device,
+        tail.take(pa.array(np.arange(kept))) if tail is not None else None,
+        first=stored,
+        first_rows=count - kept,
+    )
+
 
 def _fill_features(p: DevicePipeline, executions: list[Execution]) -> None:
     """Give executions restored from the ``pmis`` table their features (the engine's
     ``features_source``)."""
     fill_features(executions, features_of(p, np.array([e.row["pmi_idx"] for e in executions], np.int64)), p.channels)
+
 
 def features_of(p: DevicePipeline, pmi_idx: np.ndarray) -> pa.Table:
     """The features of these executions, read from the segments whose PMI range holds one."""
@@ -222,6 +271,7 @@ def features_of(p: DevicePipeline, pmi_idx: np.ndarray) -> pa.Table:
 
     features = p.store.read("features", SCHEMAS["features"], holds)
     return features.filter(pc.is_in(features["pmi_idx"], value_set=pa.array(wanted, pa.int32())))
+
 
 def _restore_settled(p: DevicePipeline, runs: set[int]) -> None:
     """Give the engine what the settled ``runs`` left (the newest measure and level of each)."""
@@ -261,7 +311,9 @@ def ms_row(row: dict[str, Any]) -> dict[str, Any]:
 
 def history_tail(pmis: pa.Table, window: int) -> pa.Table:
     """Per PM_id, the last ``window`` INFO-only executions of ``pmis`` (the history reference)."""
-    trusted = pmis.filter(pc.and_(pc.and_(pc.equal(pmis["n_warn"], 0), pc.equal(pmis["n_error"], 0)), pc.invert(pmis["truncated"])))
+    trusted = pmis.filter(
+        pc.and_(pc.and_(pc.equal(pmis["n_warn"], 0), pc.equal(pmis["n_error"], 0)), pc.invert(pmis["truncated"]))
+    )
     pm_id, run, pmi = (trusted[k].to_numpy().astype(np.int64) for k in ("pm_id", "program_idx", "pmi_idx"))
     order = np.lexsort((pmi, run, pm_id))  # by PM_id, then in run order
     ends = np.searchsorted(pm_id[order], pm_id[order], "right")  # where each one's PM_id ends
@@ -277,7 +329,9 @@ def fill_features(executions: list[Execution], features: pa.Table, channels: Cha
     order = np.argsort(features["pmi_idx"].to_numpy(), kind="stable")  # the rows of each PMI together, in stored order
     pmi = features["pmi_idx"].to_numpy()[order]
     ch = channel_ids(features, channels)[order]
-    count, total, squares, lo, hi, rough = (features[n].to_numpy().astype(np.float64)[order] for n in ("count", "sum", "sumsq", "min", "max", "rough"))
+    count, total, squares, lo, hi, rough = (
+        features[n].to_numpy().astype(np.float64)[order] for n in ("count", "sum", "sumsq", "min", "max", "rough")
+    )
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = total / count
         std = np.sqrt(np.maximum(squares / count - mean * mean, 0.0))

@@ -15,8 +15,9 @@ from pmwatch.sim.scenario import FAULT_KINDS, SimOptions, build_history
 __all__ = ["FAULT_KINDS", "SimOptions", "simulate"]
 
 
-def simulate(outdir: Path, options: SimOptions, *, live: bool = False, speed: float = 1.0,
-             rotate_bytes: int = 0, rotation: str = "rename") -> dict:
+def simulate(
+    outdir: Path, options: SimOptions, *, live: bool = False, speed: float = 1.0, rotate_bytes: int = 0, rotation: str = "rename"
+) -> dict:
     """Write a simulated log directory into ``outdir`` and return its truth document."""
     history = build_history(options)
     if live:

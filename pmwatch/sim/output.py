@@ -94,8 +94,9 @@ def _shift_rotated(path: Path, suffix: str) -> Path:
 class _BatchFile:
     """A closed log file; rotated by size like logrotate (rotated copies optionally gzipped)."""
 
-    def __init__(self, path: Path, header: str, footer: str, compress: bool = False,
-                 rotate_bytes: int = 0, compress_rotated: bool = False) -> None:
+    def __init__(
+        self, path: Path, header: str, footer: str, compress: bool = False, rotate_bytes: int = 0, compress_rotated: bool = False
+    ) -> None:
         self.path, self.header, self.footer = path, header, footer
         self.compress, self.rotate_bytes, self.compress_rotated = compress, rotate_bytes, compress_rotated
         self._open()
@@ -103,7 +104,9 @@ class _BatchFile:
     def _open(self) -> None:
         target = self.path.with_name(self.path.name + ".gz") if self.compress else self.path
         self._raw = open(target, "wb")
-        self.fh: gzip.GzipFile | BinaryIO = gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0) if self.compress else self._raw
+        self.fh: gzip.GzipFile | BinaryIO = (
+            gzip.GzipFile(filename="", mode="wb", fileobj=self._raw, mtime=0) if self.compress else self._raw
+        )
         self.size = 0
         self.write(self.header)
 
@@ -119,7 +122,10 @@ class _BatchFile:
             if self.compress_rotated:
                 with open(self.path, "rb") as src:
                     data = src.read()
-                with open(_shift_rotated(self.path, ".gz"), "wb") as raw, gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0) as gz:
+                with (
+                    open(_shift_rotated(self.path, ".gz"), "wb") as raw,
+                    gzip.GzipFile(filename="", mode="wb", fileobj=raw, mtime=0) as gz,
+                ):
                     gz.write(data)
                 self.path.unlink()
             else:
@@ -149,8 +155,16 @@ def write_batch(history: History, outdir: Path, rotate_bytes: int = 0) -> dict:
     files: tuple[_BatchFile, _BatchFile] | None = None
     if rotate_bytes:
         files = (
-            _BatchFile(outdir / "OperationData.xml", op_header, op_footer, rotate_bytes=rotate_bytes, compress_rotated=o.gzip_archives),
-            _BatchFile(outdir / "SensingData.xml", sense_header, sense_footer, rotate_bytes=rotate_bytes, compress_rotated=o.gzip_archives),
+            _BatchFile(
+                outdir / "OperationData.xml", op_header, op_footer, rotate_bytes=rotate_bytes, compress_rotated=o.gzip_archives
+            ),
+            _BatchFile(
+                outdir / "SensingData.xml",
+                sense_header,
+                sense_footer,
+                rotate_bytes=rotate_bytes,
+                compress_rotated=o.gzip_archives,
+            ),
         )
     for out in render(history):
         day = _day_of(out.boot.on_ms, tz)

@@ -26,7 +26,16 @@ from pathlib import Path
 from typing import Any
 
 DIRECTIVES = ("rename", "copytruncate", "compress", "delaycompress", "dateext", "dateformat", "extension")
-_DATE_FIELDS = {"Y": r"\d{4}", "m": r"\d{2}", "d": r"\d{2}", "H": r"\d{2}", "M": r"\d{2}", "S": r"\d{2}", "V": r"\d{2}", "s": r"\d+"}
+_DATE_FIELDS = {
+    "Y": r"\d{4}",
+    "m": r"\d{2}",
+    "d": r"\d{2}",
+    "H": r"\d{2}",
+    "M": r"\d{2}",
+    "S": r"\d{2}",
+    "V": r"\d{2}",
+    "s": r"\d+",
+}
 GZIP_CHUNK = 16 << 10  # gzip writes its output in blocks of this order: an archive is seen half written
 
 
@@ -109,8 +118,10 @@ class Rotation:
         if not self.dateext:
             first = path.with_name(f"{base}.1{ext}")
             return [first] if first.exists() else []
-        stamp = "".join(_DATE_FIELDS.get(part[1:], re.escape(part[1:])) if part.startswith("%") else re.escape(part)
-                        for part in re.findall(r"%.|[^%]+", self.dateformat))
+        stamp = "".join(
+            _DATE_FIELDS.get(part[1:], re.escape(part[1:])) if part.startswith("%") else re.escape(part)
+            for part in re.findall(r"%.|[^%]+", self.dateformat)
+        )
         dated = re.compile(re.escape(base) + stamp + re.escape(ext) + r"\Z")
         return sorted(p for p in path.parent.iterdir() if dated.match(p.name) and p != path)
 

@@ -233,7 +233,12 @@ class _Builder:
             boot.runs.append(run)
             idle = float(self.rng.integers(3000, 20000))
             if self.o.quirks and self.rng.random() < 0.3:
-                self.log(int(t + idle / 2), "INFO", "#EVENT", INFO_EVENTS[int(self.rng.integers(0, 3))].format(value=self.rng.uniform(20, 95)))
+                self.log(
+                    int(t + idle / 2),
+                    "INFO",
+                    "#EVENT",
+                    INFO_EVENTS[int(self.rng.integers(0, 3))].format(value=self.rng.uniform(20, 95)),
+                )
             boot.pieces.append((t, t + idle, _hold(q)))
             t += idle
         boot.off_ms = int(t)
@@ -248,7 +253,11 @@ class _Builder:
         p = run.program
         if self.style == "A":
             name = p.name("A")
-            msg = f"{name}:ON" if not (self.o.quirks and self.rng.random() < 0.5) else f"{name}:ON({run.run_in_boot}/{run.iterations})"
+            msg = (
+                f"{name}:ON"
+                if not (self.o.quirks and self.rng.random() < 0.5)
+                else f"{name}:ON({run.run_in_boot}/{run.iterations})"
+            )
             self.log(run.on_ms, "INFO", "#PROGRAM", msg)
             sep = ",\n      " if self.o.quirks and self.rng.random() < 0.3 else ", "
             info = f"{name}:INFO, programName={name}{sep}programVersion={p.version}"

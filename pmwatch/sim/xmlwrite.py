@@ -26,7 +26,7 @@ def operation_footer() -> str:
 
 
 def sensing_header(device: str, tick_unit_ms: int) -> str:
-    return f"{XML_DECLARATION}<SensingData device={quoteattr(device)} tickUnit=\"{tick_unit_ms}ms\">\n"
+    return f'{XML_DECLARATION}<SensingData device={quoteattr(device)} tickUnit="{tick_unit_ms}ms">\n'
 
 
 def sensing_footer() -> str:
@@ -68,7 +68,9 @@ def _frame_with_gaps(tick: int, row: list[float]) -> str:
             if v == v:
                 attrs.append(f'{p}="{f % v}"')
         out.append(f"    <Joint {' '.join(attrs)}/>\n")
-    attrs = [f'{p}="{f % row[24 + k]}"' for k, (p, f) in enumerate(zip(POSE_PARAMETERS, _POSE_FORMATS)) if row[24 + k] == row[24 + k]]
+    attrs = [
+        f'{p}="{f % row[24 + k]}"' for k, (p, f) in enumerate(zip(POSE_PARAMETERS, _POSE_FORMATS)) if row[24 + k] == row[24 + k]
+    ]
     out.append(f"    <Pose {' '.join(attrs)}/>\n  </Frame>\n")
     return "".join(out)
 

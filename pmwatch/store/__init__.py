@@ -76,7 +76,9 @@ class Store:
             seal_signed_json(marker, info, indent=1)
         except OSError as exc:
             raise PmwatchError(f"{marker} is damaged ({why}) and cannot be written again: {exc.strerror or exc}") from None
-        self.notes.append(f"{MARKER} is damaged ({why}): moved to {away.relative_to(self.path)} and written again for {info['logdir']}")
+        self.notes.append(
+            f"{MARKER} is damaged ({why}): moved to {away.relative_to(self.path)} and written again for {info['logdir']}"
+        )
         return info
 
     def device(self, name: str) -> DeviceStore:
@@ -101,4 +103,9 @@ class Store:
 
 def _marker(logdir: Path | None) -> dict:
     """What a new store's marker says."""
-    return {"format": "pmwatch-store", "schema": SCHEMA_VERSION, "logdir": str(logdir.resolve()) if logdir else "", "created_by": f"pmwatch {__version__}"}
+    return {
+        "format": "pmwatch-store",
+        "schema": SCHEMA_VERSION,
+        "logdir": str(logdir.resolve()) if logdir else "",
+        "created_by": f"pmwatch {__version__}",
+    }

@@ -83,7 +83,9 @@ def _check_device(report: Report, root: Path, device: Path) -> None:
             size = file.stat().st_size
         except OSError:
             away = quarantined(root, file.relative_to(root).as_posix())
-            report.damaged[file.relative_to(root).as_posix()] = f"missing (damaged: in {away.relative_to(root)})" if away else "missing"
+            report.damaged[file.relative_to(root).as_posix()] = (
+                f"missing (damaged: in {away.relative_to(root)})" if away else "missing"
+            )
             continue
         if size != entry["size"]:
             report.damaged[file.relative_to(root).as_posix()] = f"{size} bytes, not the {entry['size']} written"
@@ -101,10 +103,14 @@ def describe(root: Path, report: Report) -> list[str]:
     lines = [f"{root}: {report.checked} files checked, " + (f"{len(report.damaged)} damaged" if report.damaged else "all intact")]
     lines += [f"damaged: {rel}: {why}" for rel, why in sorted(report.damaged.items())]
     if report.unlisted:
-        lines.append(f"{report.unlisted} segment files no checkpoint lists (left by an interrupted run; the next run removes them)")
+        lines.append(
+            f"{report.unlisted} segment files no checkpoint lists (left by an interrupted run; the next run removes them)"
+        )
     held = sum(1 for p in (root / QUARANTINE).rglob("*") if p.is_file()) if (root / QUARANTINE).is_dir() else 0
     if held:
-        lines.append(f"{QUARANTINE}/ holds {held} file{'s' if held > 1 else ''} set aside earlier (pmwatch never reads them again)")
+        lines.append(
+            f"{QUARANTINE}/ holds {held} file{'s' if held > 1 else ''} set aside earlier (pmwatch never reads them again)"
+        )
     if report.damaged:
         lines.append(f"`pmwatch store repair LOGDIR --store {root}` sets them aside and rebuilds what they held from the logs")
     return lines

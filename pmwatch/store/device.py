@@ -64,7 +64,9 @@ def safe_name(device: str) -> str:
     in the device's checkpoints."""
     if device in (".", ".."):
         return "%2E" * len(device)
-    encoded = re.sub(r"[^A-Za-z0-9._-]", lambda m: "".join(f"%{b:02X}" for b in m.group().encode("utf-8", "surrogatepass")), device)
+    encoded = re.sub(
+        r"[^A-Za-z0-9._-]", lambda m: "".join(f"%{b:02X}" for b in m.group().encode("utf-8", "surrogatepass")), device
+    )
     if not encoded:
         return "%"
     if len(encoded) > MAX_DIR_NAME:
@@ -98,7 +100,9 @@ class DeviceStore:
             return []
         return sorted((p for p in folder.glob("*.json") if p.stem.isdigit()), key=lambda p: int(p.stem), reverse=True)
 
-    def load(self, check_logs: Callable[[list[dict[str, Any]], str], str | None] | None = None) -> tuple[dict[str, Any] | None, dict[str, Samples], list[str]]:
+    def load(
+        self, check_logs: Callable[[list[dict[str, Any]], str], str | None] | None = None
+    ) -> tuple[dict[str, Any] | None, dict[str, Samples], list[str]]:
         """Recover the newest intact checkpoint; return (checkpoint, held samples by part, notes).
 
         A checkpoint, segment or held samples that fail their check are moved to the store's
@@ -161,7 +165,9 @@ class DeviceStore:
             return None, "incomplete"
         return checkpoint, ""
 
-    def _check_files(self, checkpoint: dict[str, Any], damaged: list[tuple[Path, str]], notes: list[str]) -> tuple[dict[str, Samples], str]:
+    def _check_files(
+        self, checkpoint: dict[str, Any], damaged: list[tuple[Path, str]], notes: list[str]
+    ) -> tuple[dict[str, Samples], str]:
         """The held samples of ``checkpoint`` and, if a file it lists is missing or damaged, why
         it cannot be used (damaged files are added to ``damaged``). Every segment's size is
         checked, and the CRC-32 of those its commit wrote; the others are checked when read. The
@@ -208,7 +214,9 @@ class DeviceStore:
         """Move the ``damaged`` files to the quarantine, noting each."""
         for file, why in dict(damaged).items():
             if file.exists():
-                notes.append(f"{file.relative_to(self.root)} is damaged ({why}): moved to {quarantine(self.root, file).relative_to(self.root)}")
+                notes.append(
+                    f"{file.relative_to(self.root)} is damaged ({why}): moved to {quarantine(self.root, file).relative_to(self.root)}"
+                )
 
     def _reset(self) -> None:
         for child in list(self.dir.iterdir()) if self.dir.is_dir() else []:
@@ -266,8 +274,9 @@ class DeviceStore:
         if self.failed:
             raise PmwatchError(self.failed)
 
-    def stage(self, table: str, data: pa.Table, partition: str | None = None, replace: bool = False, current: bool = False,
-              **meta: Any) -> None:
+    def stage(
+        self, table: str, data: pa.Table, partition: str | None = None, replace: bool = False, current: bool = False, **meta: Any
+    ) -> None:
         """Seal a segment of ``table`` now; it becomes part of the store at the next commit.
 
         With ``replace`` the segment replaces the whole table at that commit (a snapshot). With
@@ -394,8 +403,13 @@ class DeviceStore:
             committed = [e for e in committed if not e.get("current")]
         return committed + list(self._staged.get(table, []))
 
-    def read(self, table: str, schema: pa.Schema | None = None, where: Callable[[dict[str, Any]], bool] | None = None,
-             columns: list[str] | None = None) -> pa.Table:
+    def read(
+        self,
+        table: str,
+        schema: pa.Schema | None = None,
+        where: Callable[[dict[str, Any]], bool] | None = None,
+        columns: list[str] | None = None,
+    ) -> pa.Table:
         """Every committed (and staged) row of ``table`` (of the segments ``where`` accepts, given
         their manifest entries; only ``columns``, if given), each segment checked as
         :meth:`read_segment` does."""
@@ -430,8 +444,10 @@ class DeviceStore:
         try:
             away = quarantine(self.root, file)
         except OSError as exc:
-            return PmwatchError(f"store file {rel} is damaged ({why}) and cannot be moved to the quarantine "
-                                f"({exc.strerror or exc}); `pmwatch store repair` sets it aside and rebuilds the store from the logs")
+            return PmwatchError(
+                f"store file {rel} is damaged ({why}) and cannot be moved to the quarantine "
+                f"({exc.strerror or exc}); `pmwatch store repair` sets it aside and rebuilds the store from the logs"
+            )
         return StoreDamaged(f"store file {rel} is damaged ({why}): moved to {away.relative_to(self.root)}")
 
     def read_raw_between(self, start_ms: int, end_ms: int) -> list[pa.Table]:

@@ -90,11 +90,15 @@ def read_checked_table(path: Path) -> pa.Table:
     data = path.read_bytes()
     at = data.rfind(_TAG) + len(_TAG)
     digits = data[at : at + 8]
-    verified = at >= len(_TAG) and re.fullmatch(rb"[0-9a-f]{8}", digits) is not None and _crc_without_digits(data, at) == int(digits, 16)
+    verified = (
+        at >= len(_TAG) and re.fullmatch(rb"[0-9a-f]{8}", digits) is not None and _crc_without_digits(data, at) == int(digits, 16)
+    )
     footer = len(data) - 10 - int.from_bytes(data[-10:-6], "little", signed=True)  # where the footer starts
     try:
         reader = pa.ipc.open_file(pa.py_buffer(data))
-        claimed = (at >= len(_TAG) and at - len(_TAG) >= footer) or any(k == FOOTER_KEY.encode() or v.startswith(_TAG) for k, v in (reader.metadata or {}).items())
+        claimed = (at >= len(_TAG) and at - len(_TAG) >= footer) or any(
+            k == FOOTER_KEY.encode() or v.startswith(_TAG) for k, v in (reader.metadata or {}).items()
+        )
         if not verified and claimed:
             raise Damaged("its checksum does not match its content")
         return reader.read_all()

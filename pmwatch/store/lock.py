@@ -40,8 +40,10 @@ class StoreLock:
                 if time.monotonic() >= deadline:
                     holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
                     os.close(fd)
-                    raise PmwatchError(f"the store {self.path.parent} is in use by another pmwatch (pid {holder}); "
-                                       "wait for it to finish, or give this one another --store") from None
+                    raise PmwatchError(
+                        f"the store {self.path.parent} is in use by another pmwatch (pid {holder}); "
+                        "wait for it to finish, or give this one another --store"
+                    ) from None
                 time.sleep(0.1)
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)

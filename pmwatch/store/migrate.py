@@ -35,7 +35,10 @@ def _features_ranges(store: DeviceStore) -> None:
         if "min_pmi" not in entry:
             pmi = store.read_segment("features", entry, ["pmi_idx"]).column("pmi_idx")
             bounds = pc.min_max(pmi).as_py()
-            entry.update(min_pmi=bounds["min"] if bounds["min"] is not None else 0, max_pmi=bounds["max"] if bounds["max"] is not None else -1)
+            entry.update(
+                min_pmi=bounds["min"] if bounds["min"] is not None else 0,
+                max_pmi=bounds["max"] if bounds["max"] is not None else -1,
+            )
 
 
 def _settled_columnar(store: DeviceStore) -> int:

@@ -21,10 +21,17 @@ from pmwatch.store.segments import Damaged, seal_bytes, write_options
 from pmwatch.tables import TS
 
 FILE = "reported.arrow"
-SCHEMA = pa.schema([
-    ("device", pa.string()), ("detector", pa.string()), ("pmi_idx", pa.int32()), ("joint", pa.int8()),
-    ("parameter", pa.string()), ("start_time", TS), ("reported_at", TS),
-])
+SCHEMA = pa.schema(
+    [
+        ("device", pa.string()),
+        ("detector", pa.string()),
+        ("pmi_idx", pa.int32()),
+        ("joint", pa.int8()),
+        ("parameter", pa.string()),
+        ("start_time", TS),
+        ("reported_at", TS),
+    ]
+)
 
 Key = tuple[str, str, int | None, int | None, str | None, int | None]
 
@@ -52,13 +59,17 @@ class ReportedLog:
             try:
                 self._rows = read_checked_table(self.path).to_pylist()
             except OSError as exc:
-                raise PmwatchError(f"{self.path}: unreadable ({exc.strerror or exc}); delete it to report every anomaly again") from None
+                raise PmwatchError(
+                    f"{self.path}: unreadable ({exc.strerror or exc}); delete it to report every anomaly again"
+                ) from None
             except Damaged as exc:
                 try:
                     away = f"moved to {quarantine(store_path, self.path).relative_to(store_path)}"
                 except OSError as err:
                     away = f"delete it ({err.strerror or err} when moving it to the quarantine)"
-                raise PmwatchError(f"{self.path} is damaged ({exc}): {away}; the next run reports every current anomaly as new") from None
+                raise PmwatchError(
+                    f"{self.path} is damaged ({exc}): {away}; the next run reports every current anomaly as new"
+                ) from None
         self.keys: set[Key] = {self._key(r) for r in self._rows}
 
     @staticmethod
@@ -81,9 +92,17 @@ class ReportedLog:
                 continue
             self.keys.add(key)
             device, detector, pmi_idx, joint, parameter, _ = key
-            self._rows.append({"device": device, "detector": detector, "pmi_idx": pmi_idx, "joint": joint, "parameter": parameter,
-                               "start_time": datetime.fromtimestamp(a["start_ms"] / 1000, UTC),
-                               "reported_at": datetime.fromtimestamp(now_ms / 1000, UTC)})
+            self._rows.append(
+                {
+                    "device": device,
+                    "detector": detector,
+                    "pmi_idx": pmi_idx,
+                    "joint": joint,
+                    "parameter": parameter,
+                    "start_time": datetime.fromtimestamp(a["start_ms"] / 1000, UTC),
+                    "reported_at": datetime.fromtimestamp(now_ms / 1000, UTC),
+                }
+            )
         return len(self.keys) - before
 
     def save(self) -> None:

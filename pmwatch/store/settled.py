@@ -26,7 +26,9 @@ def settled_table(device: str, rows: list[dict[str, Any]]) -> pa.Table:
     schema = SCHEMAS["settled"]
     columns = {f.name: [r[f.name] for r in rows] for f in schema if f.name != "device"}
     columns["device"] = [device] * len(rows)
-    return pa.Table.from_pydict({f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}).cast(schema)
+    return pa.Table.from_pydict(
+        {f.name: pa.array(columns[f.name], pa.string() if f.name == "device" else f.type) for f in schema}
+    ).cast(schema)
 
 
 def read_settled(table: pa.Table, level_runs: int) -> tuple[dict[str, np.ndarray], Levels]:
@@ -59,7 +61,9 @@ def read_settled(table: pa.Table, level_runs: int) -> tuple[dict[str, np.ndarray
             rows = rows[np.searchsorted(pm_id[rows], pm_id[rows], side="right") - np.arange(len(rows)) <= level_runs]
             times = table["time_ms"].to_numpy()
             for i in rows.tolist():
-                levels.setdefault(int(pm_id[i]), []).append((int(run[i]), int(times[i]), flat[offsets[i] : offsets[i + 1]].copy()))
+                levels.setdefault(int(pm_id[i]), []).append(
+                    (int(run[i]), int(times[i]), flat[offsets[i] : offsets[i + 1]].copy())
+                )
     return measures, levels
 
 

@@ -22,7 +22,6 @@ RAW_FLUSH_SAMPLES = 500_000
 RAW_CHUNK_SAMPLES = 65_536
 
 
-
 def features_table(device: str, channels: Channels, items: list) -> pa.Table:
     """The features table for (pmi_idx, Features) pairs."""
 
@@ -46,7 +45,9 @@ def features_table(device: str, channels: Channels, items: list) -> pa.Table:
             pa.DictionaryArray.from_arrays(pa.array(np.zeros(n, np.int8)), pa.array([device])),
             pa.array(pmi_all),
             pa.array(np.array([keys[c][0] for c in ch_all], np.int8)),
-            pa.DictionaryArray.from_arrays(pa.array([index[keys[c][1]] for c in ch_all], pa.int16()), pa.array(names, pa.string())),
+            pa.DictionaryArray.from_arrays(
+                pa.array([index[keys[c][1]] for c in ch_all], pa.int16()), pa.array(names, pa.string())
+            ),
             pa.array(count_all),
             pa.array(sums),
             pa.array(cat([f.sumsq for f in feats], np.float64)),
@@ -103,5 +104,3 @@ def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table
     ``RAW_FLUSH_SAMPLES``, 10 MB); smaller ones in a row are joined into one, as live reading
     releases a few frames at a time (thousands of tiny chunks took a second to seal)."""
     return pa.concat_tables([samples_table("raw", device, channels, part) for part in coalesce(parts, RAW_CHUNK_SAMPLES)])
-
-

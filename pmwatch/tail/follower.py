@@ -43,6 +43,7 @@ class HasFd(Protocol):
 
     def fileno(self) -> int: ...
 
+
 TAIL_BYTES = 4096
 SNAPSHOT_TRIES = 8  # listings of LOGDIR tried for one consistent view (see Follower._open_snapshot)
 COMPARE_WINDOWS = 8  # windows of TAIL_BYTES compared to tell a copy from a file that starts alike
@@ -114,11 +115,25 @@ class Stream:
 
     def persisted(self) -> dict[str, Any]:
         return {
-            "key": self.key, "kind": self.kind, "device": self.device, "fingerprint": self.fingerprint,
-            "first_end": self.first_end, "header": base64.b64encode(self.header).decode(), "first_stamp": self.first_stamp,
-            "tick_unit": self.tick_unit, "rel": self.rel, "dev": self.dev, "ino": self.ino, "compressed": self.compressed,
-            "committed": self.committed, "damaged": self.damaged, "finished": self.finished, "refused": self.refused,
-            "tail_hash": self.tail_hash, "tail_at": self.tail_at, "size": self.size,
+            "key": self.key,
+            "kind": self.kind,
+            "device": self.device,
+            "fingerprint": self.fingerprint,
+            "first_end": self.first_end,
+            "header": base64.b64encode(self.header).decode(),
+            "first_stamp": self.first_stamp,
+            "tick_unit": self.tick_unit,
+            "rel": self.rel,
+            "dev": self.dev,
+            "ino": self.ino,
+            "compressed": self.compressed,
+            "committed": self.committed,
+            "damaged": self.damaged,
+            "finished": self.finished,
+            "refused": self.refused,
+            "tail_hash": self.tail_hash,
+            "tail_at": self.tail_at,
+            "size": self.size,
         }
 
     @classmethod
@@ -238,7 +253,9 @@ class Follower:
                 s.searching = s.searching + 1 if s.searching < 3 else 0  # given up: it is gone
         return ScanReport(new, errors, duplicates, sorted(waiting))
 
-    def _open_snapshot(self) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]], list[tuple[str, bool]]]:
+    def _open_snapshot(
+        self,
+    ) -> tuple[list[tuple[Candidate, IO[bytes], os.stat_result]], list[tuple[str, str]], list[tuple[str, bool]]]:
         """Open every log file in LOGDIR, as one consistent view of it; files that are no stream
         and have not changed since they were last looked at are not opened, but listed apart
         (name, and whether it is waiting for its first record).
@@ -321,7 +338,9 @@ class Follower:
             s.searching = 1
         s.attached = False
 
-    def _identify(self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list) -> Stream | None:
+    def _identify(
+        self, c: Candidate, st: os.stat_result, fh: IO[bytes], errors: list, duplicates: list, waiting: list
+    ) -> Stream | None:
         sig = _signature(st)
         truncated = partial = False  # an archive that ends before its first record; and is being written
         try:
@@ -342,7 +361,9 @@ class Follower:
             if marker not in self._reported:
                 self._reported.add(marker)
                 reason = getattr(exc, "strerror", None) or str(exc)
-                errors.append((c.rel, f"not a gzip archive, or a damaged one ({reason})" if isinstance(exc, zlib.error) else reason))
+                errors.append(
+                    (c.rel, f"not a gzip archive, or a damaged one ({reason})" if isinstance(exc, zlib.error) else reason)
+                )
             return None
         head = read_head(data, c.kind)
         if head is None:
@@ -387,8 +408,23 @@ class Follower:
         key = f"{head.fingerprint[:16]}-{st.st_dev:x}-{st.st_ino:x}"
         while key in self.streams:  # a file that starts alike on a reused inode: another stream all the same
             key += "+"
-        s = Stream(key, c.kind, device, head.fingerprint, head.first_end, head.header, head.first_stamp, head.tick_unit,
-                   c.rel, st.st_dev, st.st_ino, c.compressed, path=c.path, size=st.st_size, last_growth=time.monotonic())
+        s = Stream(
+            key,
+            c.kind,
+            device,
+            head.fingerprint,
+            head.first_end,
+            head.header,
+            head.first_stamp,
+            head.tick_unit,
+            c.rel,
+            st.st_dev,
+            st.st_ino,
+            c.compressed,
+            path=c.path,
+            size=st.st_size,
+            last_growth=time.monotonic(),
+        )
         return s
 
     def _copy_of(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes], head: bytes) -> tuple[str, Archive | None]:
@@ -737,8 +773,9 @@ class Follower:
         return sum(1 for s in self.streams.values() if s.fh is not None)
 
 
-def _unchanged(logdir: Path, candidates: list[Candidate], opened: list[tuple[Candidate, IO[bytes], os.stat_result]],
-               missing: list[Path]) -> bool:
+def _unchanged(
+    logdir: Path, candidates: list[Candidate], opened: list[tuple[Candidate, IO[bytes], os.stat_result]], missing: list[Path]
+) -> bool:
     """Does LOGDIR still list the same log files, each name still on the inode opened for it,
     and each name that could not be found still without a file?"""
     again, _ = scan(logdir)

@@ -41,7 +41,12 @@ class _Handler(FileSystemEventHandler):
         if kind in _IGNORED or (event.is_directory and kind in _WRITES):
             return  # a directory "modified" accompanies the event of the file that changed in it
         src, dest = str(event.src_path), str(getattr(event, "dest_path", "") or "")
-        if not event.is_directory and kind != "events_lost" and kind_of(Path(src).name) is None and kind_of(Path(dest).name) is None:
+        if (
+            not event.is_directory
+            and kind != "events_lost"
+            and kind_of(Path(src).name) is None
+            and kind_of(Path(dest).name) is None
+        ):
             return
         if kind not in _WRITES:
             self.wake.structural = True

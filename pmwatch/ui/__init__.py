@@ -16,8 +16,15 @@ from pmwatch.ui.pipeline import PipelineThread
 __all__ = ["PmwatchApp", "make_app", "outcome", "run"]
 
 
-def make_app(logdir: Path, store: Store, config: Config, detectors: DetectorSet, follow: bool = True,
-             selected: list[str] | None = None, interval_s: float = 0.25) -> PmwatchApp:
+def make_app(
+    logdir: Path,
+    store: Store,
+    config: Config,
+    detectors: DetectorSet,
+    follow: bool = True,
+    selected: list[str] | None = None,
+    interval_s: float = 0.25,
+) -> PmwatchApp:
     """The app over ``logdir``; ``follow`` False reads what is there once (tests, screenshots)."""
 
     def pipeline(publish):
@@ -39,10 +46,17 @@ def outcome(app: PmwatchApp) -> tuple[int, str | None]:
     to a crash report, which that line names."""
     code = app.return_code or 0
     if app.crashed is not None or code != 0:
-        summary = f"{type(app.crashed).__name__}: {app.crashed}" if app.crashed is not None else f"the live UI stopped with status {code}"
+        summary = (
+            f"{type(app.crashed).__name__}: {app.crashed}"
+            if app.crashed is not None
+            else f"the live UI stopped with status {code}"
+        )
         rendered = app.error_console.file.getvalue() if isinstance(app.error_console.file, io.StringIO) else ""
-        report = crash.write_report(app.crashed or summary, context="the live UI",
-                                    appendix=f"As Textual rendered it:\n{rendered}" if rendered.strip() else "")
+        report = crash.write_report(
+            app.crashed or summary,
+            context="the live UI",
+            appendix=f"As Textual rendered it:\n{rendered}" if rendered.strip() else "",
+        )
         return 3, crash.one_line(summary, report)
     if app.failed is not None:
         return 3, app.failed

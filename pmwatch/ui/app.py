@@ -285,7 +285,9 @@ class PmwatchApp(App):
                     self.notify("a static-window interval has no execution to trace", timeout=3)
                 return
             # a verdict on the whole execution (e.g. its duration) plots the channel chosen for σ
-            joint, parameter = (a.joint, a.parameter) if a.joint is not None and a.parameter is not None else (channel or (2, "current"))
+            joint, parameter = (
+                (a.joint, a.parameter) if a.joint is not None and a.parameter is not None else (channel or (2, "current"))
+            )
             self.request_trace(view.device, a.pmi_idx, joint, parameter)
         elif isinstance(table, PMTable) and table.row_count:
             key = table.coordinate_to_cell_key(table.cursor_coordinate).row_key.value
@@ -304,7 +306,14 @@ class PmwatchApp(App):
     def _pm_of(view: DeviceView, pmi_idx: int) -> int | None:
         for a in view.anomalies:
             if a.pmi_idx == pmi_idx:
-                return next((r.pm_idx for r in view.pm_rows if r.program_idx == a.program_idx and r.command == a.command and r.motion == a.motion), None)
+                return next(
+                    (
+                        r.pm_idx
+                        for r in view.pm_rows
+                        if r.program_idx == a.program_idx and r.command == a.command and r.motion == a.motion
+                    ),
+                    None,
+                )
         return None
 
     def request_trace(self, device: str, pmi_idx: int, joint: int, parameter: str) -> None:

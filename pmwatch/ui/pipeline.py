@@ -50,8 +50,15 @@ class PipelineFailed:
 class PipelineThread:
     """Owns the ingest and its thread (see the module docstring)."""
 
-    def __init__(self, ingest: Ingest, config: Config, publish: Callable[[Any], None], interval_s: float = 0.25,
-                 follow: bool = True, selected: list[str] | None = None) -> None:
+    def __init__(
+        self,
+        ingest: Ingest,
+        config: Config,
+        publish: Callable[[Any], None],
+        interval_s: float = 0.25,
+        follow: bool = True,
+        selected: list[str] | None = None,
+    ) -> None:
         self.ingest, self.config, self.publish = ingest, config, publish
         self.interval_s, self.follow, self.selected = interval_s, follow, selected
         self.requests: queue.SimpleQueue = queue.SimpleQueue()
@@ -89,7 +96,12 @@ class PipelineThread:
     def run(self) -> None:
         try:
             if self.follow:
-                self.ingest.follow(self.stop, on_step=self._step, step_bytes=int(self.config.get("ingest.chunk_bytes")) * 2, control=self._control)
+                self.ingest.follow(
+                    self.stop,
+                    on_step=self._step,
+                    step_bytes=int(self.config.get("ingest.chunk_bytes")) * 2,
+                    control=self._control,
+                )
             else:
                 self.ingest.scan()
                 while self.ingest.pump(budget=int(self.config.get("ingest.chunk_bytes")) * 4):
@@ -135,7 +147,9 @@ class PipelineThread:
                 changed = True
             elif kind == "trace":
                 view: TraceView | None = trace_view(ingest, *item[1:])
-                self.publish(view if view is not None else TraceUnavailable(f"no judged execution PMI {item[2]} on device {item[1]}"))
+                self.publish(
+                    view if view is not None else TraceUnavailable(f"no judged execution PMI {item[2]} on device {item[1]}")
+                )
             elif kind == "pause":
                 self.paused = item[1]
                 changed = True

@@ -43,12 +43,21 @@ def run(pmwatch: Path, *args: object, cwd: Path, timeout: float = 300) -> subpro
 
 def test_it_is_the_installed_pmwatch_with_the_expected_modules(pmwatch, elsewhere, request):
     python = pmwatch.parent / "python"
-    where = subprocess.run([str(python), "-I", "-c", "import pmwatch; print(pmwatch.__file__)"],
-                           cwd=elsewhere, capture_output=True, text=True, check=True).stdout.strip()
+    where = subprocess.run(
+        [str(python), "-I", "-c", "import pmwatch; print(pmwatch.__file__)"],
+        cwd=elsewhere,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
     assert not Path(where).is_relative_to(ROOT), f"{where} is the checkout, not an install"
     assert "site-packages" in Path(where).parts
-    compiled = subprocess.run([str(python), "-I", "-c", "import pmwatch.parse._scan, pmwatch.index._features"],
-                              cwd=elsewhere, capture_output=True, text=True)
+    compiled = subprocess.run(
+        [str(python), "-I", "-c", "import pmwatch.parse._scan, pmwatch.index._features"],
+        cwd=elsewhere,
+        capture_output=True,
+        text=True,
+    )
     if request.config.getoption("--installed-c") == "built":
         assert compiled.returncode == 0, f"the C modules were not built: {compiled.stderr}"
     else:
@@ -67,8 +76,9 @@ def test_once_json_validates_against_the_installed_schema(pmwatch, elsewhere, tm
     validator.validate(doc)
     assert doc["exit_status"] == first.returncode and doc["anomalies"]
     counts = doc["devices"][0]["counts"]
-    assert {k: counts[k] for k in ("boot_idx", "program_idx", "pmi_idx")} == \
-        {k: SAMPLE_COUNTS[k] for k in ("boot_idx", "program_idx", "pmi_idx")}
+    assert {k: counts[k] for k in ("boot_idx", "program_idx", "pmi_idx")} == {
+        k: SAMPLE_COUNTS[k] for k in ("boot_idx", "program_idx", "pmi_idx")
+    }
     again = run(pmwatch, SAMPLE, "--once", "--json", "--store", tmp_path / "store", cwd=elsewhere)
     assert again.returncode == 0, again.stderr  # ran, nothing new
     validator.validate(json.loads(again.stdout))
@@ -83,8 +93,24 @@ def test_plugins_lists_the_shipped_detectors(pmwatch, elsewhere):
 
 def test_simulate_then_once_trace_and_export(pmwatch, elsewhere, tmp_path):
     logs, store, out = tmp_path / "logs", tmp_path / "store", tmp_path / "export"
-    made = run(pmwatch, "simulate", logs, "--seed", 5, "--boots", "1-1", "--runs", "2-2", "--iterations", "5-5",
-               "--fault-rate", "0.1", "--power-loss-rate", "0", cwd=elsewhere)
+    made = run(
+        pmwatch,
+        "simulate",
+        logs,
+        "--seed",
+        5,
+        "--boots",
+        "1-1",
+        "--runs",
+        "2-2",
+        "--iterations",
+        "5-5",
+        "--fault-rate",
+        "0.1",
+        "--power-loss-rate",
+        "0",
+        cwd=elsewhere,
+    )
     assert made.returncode == 0 and made.stdout.startswith(f"wrote {logs}"), made.stderr
     once = run(pmwatch, logs, "--once", "--json", "--store", store, cwd=elsewhere)
     assert once.returncode in (1, 2), once.stderr
@@ -109,9 +135,11 @@ def test_the_live_ui_in_a_real_terminal(pmwatch, elsewhere, tmp_path):
 def test_a_live_ui_that_crashes_exits_3_with_one_line(pmwatch, elsewhere, tmp_path):
     hook = tmp_path / "hook"
     hook.mkdir()  # a sitecustomize that breaks the installed app on mount, as a bug would
-    (hook / "sitecustomize.py").write_text("import pmwatch.ui.app as a\n"
-                                           "def on_mount(self):\n    raise RuntimeError('made to fail on mount')\n"
-                                           "a.PmwatchApp.on_mount = on_mount\n")
+    (hook / "sitecustomize.py").write_text(
+        "import pmwatch.ui.app as a\n"
+        "def on_mount(self):\n    raise RuntimeError('made to fail on mount')\n"
+        "a.PmwatchApp.on_mount = on_mount\n"
+    )
     env = {"PYTHONPATH": str(hook), "XDG_STATE_HOME": str(tmp_path / "state")}
     with Terminal(f"{pmwatch} {SAMPLE} --store {tmp_path / 'store'}", elsewhere, tmp_path / "exit-status", env=env) as term:
         assert term.exit_status(timeout=60) == 3

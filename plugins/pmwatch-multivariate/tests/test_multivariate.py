@@ -15,12 +15,24 @@ FLOORS = {"angle": 0.05, "current": 0.1, "voltage": 1.0, "z": 0.05, "default": 0
 LEVEL = [0.8, 1.0, 0.5, 12.0, 0.2]
 
 
-def group(means, std=None, duration: list[int] | None = None, warn: list[int] | None = None,
-          truncated: list[bool] | None = None, channels: list[tuple[int, str]] | None = None) -> PMGroup:
+def group(
+    means,
+    std=None,
+    duration: list[int] | None = None,
+    warn: list[int] | None = None,
+    truncated: list[bool] | None = None,
+    channels: list[tuple[int, str]] | None = None,
+) -> PMGroup:
     """A PM group of hand-made execution features (n × C means and spreads), in PMI_idx order."""
     e = np.asarray(means, dtype=float)
-    return make_group(e, std=np.full_like(e, 0.1) if std is None else std, duration_ms=duration, n_warn=warn, truncated=truncated,
-                      channels=channels if channels is not None else CHANNELS[: e.shape[1]])
+    return make_group(
+        e,
+        std=np.full_like(e, 0.1) if std is None else std,
+        duration_ms=duration,
+        n_warn=warn,
+        truncated=truncated,
+        channels=channels if channels is not None else CHANNELS[: e.shape[1]],
+    )
 
 
 def normal(n: int, rng: np.random.Generator, noise: float = 0.002) -> list[list[float]]:
@@ -132,13 +144,20 @@ def test_threshold_is_the_knob():
 
 # --- pmwatch's detector contract ---------------------------------------------------------------
 
+
 def test_keeps_pmwatchs_detector_contract():
     check_detector(Multivariate, params=[{}, {"features": ["mean"]}, {"features": ["duration"]}])
 
 
 def test_hooks_register_the_detector_and_its_defaults_are_the_constructors():
     assert pmwatch_multivariate.pmwatch_register_detectors() == [Multivariate]
-    assert Multivariate.defaults() == {"threshold": 1.5, "min_spread": 0.02, "min_reference": 3, "features": FEATURES, "floors": None}
+    assert Multivariate.defaults() == {
+        "threshold": 1.5,
+        "min_spread": 0.02,
+        "min_reference": 3,
+        "features": FEATURES,
+        "floors": None,
+    }
     assert Multivariate(features=list(FEATURES)) == Multivariate()  # as pmwatch builds it from the configuration (a TOML list)
 
 
@@ -153,8 +172,17 @@ def test_parameters_round_trip():
         assert getattr(d, key) == value
 
 
-@pytest.mark.parametrize("bad", [{"features": ["mean", "jerk"]}, {"features": []}, {"features": ["std", "std"]},
-                                 {"threshold": 0}, {"min_spread": -1.0}, {"min_reference": 2}])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"features": ["mean", "jerk"]},
+        {"features": []},
+        {"features": ["std", "std"]},
+        {"threshold": 0},
+        {"min_spread": -1.0},
+        {"min_reference": 2},
+    ],
+)
 def test_bad_parameters_are_refused(bad):
     with pytest.raises(ValueError):
         Multivariate(**bad)

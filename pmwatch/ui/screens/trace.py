@@ -43,8 +43,15 @@ def channel_table(t: dict, joint: int, parameter: str) -> Table:
         style = "bold red" if c["flagged"] else ("reverse" if (c["joint"], c["parameter"]) == (joint, parameter) else "")
         fmt = lambda x: f"{x:.5g}" if x is not None else "-"  # noqa: E731
         rel = c.get("relative_residual")
-        table.add_row(channel_label(c["joint"], c["parameter"]), fmt(c["e_pmi"]), fmt(c.get("e_rep")), str(c.get("rep_pmi_idx") or "-"),
-                      fmt(c.get("residual")), f"{100 * rel:.1f}%" if rel is not None else "-", style=style)
+        table.add_row(
+            channel_label(c["joint"], c["parameter"]),
+            fmt(c["e_pmi"]),
+            fmt(c.get("e_rep")),
+            str(c.get("rep_pmi_idx") or "-"),
+            fmt(c.get("residual")),
+            f"{100 * rel:.1f}%" if rel is not None else "-",
+            style=style,
+        )
     return table
 
 
@@ -78,8 +85,13 @@ class TraceScreen(Screen):
         self.view = view
         t = view.chain
         self.query_one("#chain", Static).update(chain_table(t))
-        events = [f"{e['time']} {e['level']} {e['identifier']} {e['message']}" + ("  (inside)" if e["inside"] else "") for e in t["events"]]
-        self.query_one("#events", Static).update(Text("\n".join(events) if events else "no WARN/ERROR events near it", style="yellow" if events else "dim"))
+        events = [
+            f"{e['time']} {e['level']} {e['identifier']} {e['message']}" + ("  (inside)" if e["inside"] else "")
+            for e in t["events"]
+        ]
+        self.query_one("#events", Static).update(
+            Text("\n".join(events) if events else "no WARN/ERROR events near it", style="yellow" if events else "dim")
+        )
         self.query_one("#channels", Static).update(channel_table(t, view.joint, view.parameter))
         plot = self.query_one("#plot", PlotextPlot)
         plt = plot.plt
@@ -88,10 +100,17 @@ class TraceScreen(Screen):
         t0 = view.curve[0][0] if len(view.curve[0]) else 0
         if len(view.curve[0]):
             own = " (the representative)" if view.rep_pmi_idx == t["pmi_idx"] else ""
-            plt.plot(((view.curve[0] - t0) / 1000).tolist(), view.curve[1].tolist(), label=f"PMI {t['pmi_idx']}{own}", marker="braille")
+            plt.plot(
+                ((view.curve[0] - t0) / 1000).tolist(), view.curve[1].tolist(), label=f"PMI {t['pmi_idx']}{own}", marker="braille"
+            )
         if view.rep_curve is not None and len(view.rep_curve[0]):
             r0 = view.rep_curve[0][0]
-            plt.plot(((view.rep_curve[0] - r0) / 1000).tolist(), view.rep_curve[1].tolist(), label=f"representative PMI {view.rep_pmi_idx}", marker="braille")
+            plt.plot(
+                ((view.rep_curve[0] - r0) / 1000).tolist(),
+                view.rep_curve[1].tolist(),
+                label=f"representative PMI {view.rep_pmi_idx}",
+                marker="braille",
+            )
         plt.title(f"{channel_label(view.joint, view.parameter)} during the execution (s since START)")
         plot.refresh()
 

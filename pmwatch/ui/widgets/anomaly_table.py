@@ -36,15 +36,28 @@ class AnomalyTable(DataTable):
         detectors = {*snap.headline, *(snap.baseline if baseline else ())}
         rows = [a for a in (view.anomalies if view else ()) if a.detector in detectors and matches(a, words)]
         # a cursor on the newest row stays on the newest; one the user moved follows its row
-        selected = self.coordinate_to_cell_key(self.cursor_coordinate).row_key.value if self.row_count and self.cursor_row > 0 else None
+        selected = (
+            self.coordinate_to_cell_key(self.cursor_coordinate).row_key.value if self.row_count and self.cursor_row > 0 else None
+        )
         self.clear()
         for a in rows:
-            rel = f"{100 * a.relative:.0f}%" if a.relative is not None and not a.reasons else f"{a.score:.2f}" if a.score is not None else ""
+            rel = (
+                f"{100 * a.relative:.0f}%"
+                if a.relative is not None and not a.reasons
+                else f"{a.score:.2f}"
+                if a.score is not None
+                else ""
+            )
             why = ", ".join(snap.labels.get(r, r) for r in a.reasons) or a.detector
             self.add_row(
-                iso_utc(a.t_ms)[5:19].replace("T", " "), a.pmi_idx if a.pmi_idx is not None else "",
-                channel_label(a.joint, a.parameter) if a.joint is not None and a.parameter is not None else "", Text(rel, style="bold red" if a.pmi_idx else ""),
-                why, clip(a.program, 18), clip(f"{a.motion} {a.command}".strip(), 30), key=row_key(a),
+                iso_utc(a.t_ms)[5:19].replace("T", " "),
+                a.pmi_idx if a.pmi_idx is not None else "",
+                channel_label(a.joint, a.parameter) if a.joint is not None and a.parameter is not None else "",
+                Text(rel, style="bold red" if a.pmi_idx else ""),
+                why,
+                clip(a.program, 18),
+                clip(f"{a.motion} {a.command}".strip(), 30),
+                key=row_key(a),
             )
         self.rows_shown = rows
         hidden = "" if baseline or not snap.baseline else f" · w: show {', '.join(snap.labels.get(b, b) for b in snap.baseline)}"

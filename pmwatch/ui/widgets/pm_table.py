@@ -35,7 +35,9 @@ class PMTable(DataTable):
         rows = [r for r in (view.pm_rows if view else ()) if matches(r, words)]
 
         def sigma(r: PMRow) -> float:
-            return r.sigma[channel] if channel is not None and channel < len(r.sigma) and not math.isnan(r.sigma[channel]) else -1.0
+            return (
+                r.sigma[channel] if channel is not None and channel < len(r.sigma) and not math.isnan(r.sigma[channel]) else -1.0
+            )
 
         if sort == "sigma":
             rows.sort(key=lambda r: (-sigma(r), -r.pm_idx))
@@ -51,8 +53,15 @@ class PMTable(DataTable):
             s = sigma(r)
             cand = channel is not None and channel < len(r.candidate) and r.candidate[channel]
             self.add_row(
-                r.pm_idx, f"{s:.3g}" if s >= 0 else "-", Text("●", style="bold red") if cand else "", r.n_pmis, r.pm_id, r.program_idx,
-                clip(f"{r.program} {r.version}", 22), clip(f"{r.motion} {r.command}", 34), key=str(r.pm_idx),
+                r.pm_idx,
+                f"{s:.3g}" if s >= 0 else "-",
+                Text("●", style="bold red") if cand else "",
+                r.n_pmis,
+                r.pm_id,
+                r.program_idx,
+                clip(f"{r.program} {r.version}", 22),
+                clip(f"{r.motion} {r.command}", 34),
+                key=str(r.pm_idx),
             )
         self.border_subtitle = f"sorted by {sort} (s) · {len(rows)} shown"
         if selected is not None and selected in {str(r.pm_idx) for r in rows}:
