@@ -437,6 +437,33 @@ def test_an_archive_found_half_written_is_read_as_it_is_written_and_holds_newer_
     _as_the_copy_and_the_new_file(day, tmp_path)
 
 
+def test_an_archive_read_to_its_end_does_not_end_the_sensing_log(day, tmp_path):
+    """A rotated file's archive holds an open document: read to its end, it says nothing about
+    whether more samples come (found by the 150 kB soak: a scan between logrotate's rename and
+    the new file's first write saw only archives, and the executions waiting for their samples
+    were indexed without them as the operation log went on, 30 features short)."""
+    op, sense = _pair(day)
+    cut_op, cut = _split_by_time(op, sense, 0.5)
+    logs = tmp_path / "logs"
+    logs.mkdir()
+    (logs / OP).write_bytes(op[:cut_op])
+    (logs / f"{SENSE}.1.gz").write_bytes(gzip.compress(sense[:cut]))  # rotated and compressed; x not there yet
+    ingest = make_ingest(logs, tmp_path / "store", ingest__chunk_bytes=1 << 16)
+    try:
+        _read_on(ingest)
+        with open(logs / OP, "ab") as fh:  # the controller goes on logging
+            fh.write(op[cut_op : cut_op + 4000])
+        _read_on(ingest)
+        (logs / SENSE).write_bytes(_header(sense) + sense[cut:])
+        with open(logs / OP, "ab") as fh:
+            fh.write(op[cut_op + 4000 :])
+        doc = _read_on(ingest)
+    finally:
+        ingest.close()
+    assert not doc["problems"], doc["messages"]
+    _as_the_copy_and_the_new_file(day, tmp_path)
+
+
 def test_an_archive_truncated_for_good_is_read_to_where_it_ends_and_reported(day, tmp_path, monkeypatch):
     """An archive that ends mid-data and no longer changes (here: at once) is read as far as it
     goes and named, and the newer files are read after it."""

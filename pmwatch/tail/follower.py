@@ -91,10 +91,11 @@ class Stream:
     compressed: bool
     committed: int = 0  # file offset after the last record handed downstream
     damaged: bool = False  # the committed offset lies in damaged data
-    finished: bool = False  # the document is complete (root closed, or archive read)
+    finished: bool = False  # the document is complete (its root closed)
     refused: str = ""  # why the parser refused this file, if it did
     tail_hash: str = ""  # hash of the bytes just before ``tail_at`` (to recognise copies)
     tail_at: int = 0
+    drained: bool = False  # an archive read to its end (persisted as ``finished``: nothing more to read)
     # Runtime only:
     path: Path = field(default=Path(), repr=False)
     read_pos: int = 0
@@ -111,7 +112,7 @@ class Stream:
             "key": self.key, "kind": self.kind, "device": self.device, "fingerprint": self.fingerprint,
             "first_end": self.first_end, "header": base64.b64encode(self.header).decode(), "first_stamp": self.first_stamp,
             "tick_unit": self.tick_unit, "rel": self.rel, "dev": self.dev, "ino": self.ino, "compressed": self.compressed,
-            "committed": self.committed, "damaged": self.damaged, "finished": self.finished, "refused": self.refused,
+            "committed": self.committed, "damaged": self.damaged, "finished": self.finished or self.drained, "refused": self.refused,
             "tail_hash": self.tail_hash, "tail_at": self.tail_at, "size": self.size,
         }
 
@@ -120,6 +121,7 @@ class Stream:
         d = dict(d)
         d["header"] = base64.b64decode(d["header"])
         s = cls(**d)
+        s.drained = s.compressed and s.finished
         s.path = logdir / s.rel
         s.read_pos = s.committed
         s.attached = False  # until a scan finds its file
@@ -135,7 +137,7 @@ class Stream:
     @property
     def readable(self) -> bool:
         """Could it still have bytes to read? (A closed document may still be appended to.)"""
-        return not self.refused and not (self.compressed and self.finished)
+        return not self.refused and not (self.compressed and self.drained)
 
     def close(self) -> None:
         if self.fh is not None:
@@ -294,7 +296,7 @@ class Follower:
     def _still_same(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes]) -> bool:
         """Does the file on this inode still hold the stream's bytes (not truncated, not replaced)?"""
         if s.compressed:  # an archive does not change once written; one being written only grows
-            return c.compressed and (st.st_size == s.size or (not s.finished and st.st_size > s.size))
+            return c.compressed and (st.st_size == s.size or (not s.drained and st.st_size > s.size))
         if st.st_size < s.committed:
             return False
         return s.refused or self._holds(s, fh)
@@ -311,7 +313,7 @@ class Follower:
             s.attached = False
             return
         s.close()
-        if s.attached and not s.finished:
+        if s.attached and not (s.finished or s.drained):
             s.searching = 1
         s.attached = False
 
@@ -612,7 +614,7 @@ class Follower:
                 return data
             if archive.complete:
                 s.close()
-                s.finished = True  # an archive does not grow
+                s.drained = True  # an archive does not grow
             elif archive.settled():
                 self._give_up(s, None)
         except (OSError, zlib.error) as exc:
@@ -623,7 +625,7 @@ class Follower:
         """An archive that cannot be read on (truncated for good, damaged): what was read of it
         is kept, the rest is reported."""
         s.close()
-        s.finished = True
+        s.drained = True
         if exc is None:
             self._errors.append((s.rel, f"a truncated gzip archive: its data ends after byte {s.read_pos}"))
         else:
