@@ -98,10 +98,11 @@ class Stream:
     compressed: bool
     committed: int = 0  # file offset after the last record handed downstream
     damaged: bool = False  # the committed offset lies in damaged data
-    finished: bool = False  # the document is complete (root closed, or archive read)
+    finished: bool = False  # the document is complete (its root closed)
     refused: str = ""  # why the parser refused this file, if it did
     tail_hash: str = ""  # hash of the bytes just before ``tail_at`` (to recognise copies)
     tail_at: int = 0
+    drained: bool = False  # an archive read to its end (persisted as ``finished``: nothing more to read)
     # Runtime only:
     path: Path = field(default=Path(), repr=False)
     read_pos: int = 0
@@ -129,7 +130,7 @@ class Stream:
             "compressed": self.compressed,
             "committed": self.committed,
             "damaged": self.damaged,
-            "finished": self.finished,
+            "finished": self.finished or self.drained,
             "refused": self.refused,
             "tail_hash": self.tail_hash,
             "tail_at": self.tail_at,
@@ -141,6 +142,7 @@ class Stream:
         d = dict(d)
         d["header"] = base64.b64decode(d["header"])
         s = cls(**d)
+        s.drained = s.compressed and s.finished
         s.path = logdir / s.rel
         s.read_pos = s.committed
         s.attached = False  # until a scan finds its file
@@ -156,7 +158,7 @@ class Stream:
     @property
     def readable(self) -> bool:
         """Could it still have bytes to read? (A closed document may still be appended to.)"""
-        return not self.refused and not (self.compressed and self.finished)
+        return not self.refused and not (self.compressed and self.drained)
 
     def close(self) -> None:
         if self.fh is not None:
@@ -317,7 +319,7 @@ class Follower:
     def _still_same(self, s: Stream, c: Candidate, st: os.stat_result, fh: IO[bytes]) -> bool:
         """Does the file on this inode still hold the stream's bytes (not truncated, not replaced)?"""
         if s.compressed:  # an archive does not change once written; one being written only grows
-            return c.compressed and (st.st_size == s.size or (not s.finished and st.st_size > s.size))
+            return c.compressed and (st.st_size == s.size or (not s.drained and st.st_size > s.size))
         if st.st_size < s.committed:
             return False
         return bool(s.refused) or self._holds(s, fh)
@@ -334,7 +336,7 @@ class Follower:
             s.attached = False
             return
         s.close()
-        if s.attached and not s.finished:
+        if s.attached and not (s.finished or s.drained):
             s.searching = 1
         s.attached = False
 
@@ -654,7 +656,7 @@ class Follower:
                 return data
             if archive.complete:
                 s.close()
-                s.finished = True  # an archive does not grow
+                s.drained = True  # an archive does not grow
             elif archive.settled():
                 self._give_up(s, None)
         except (OSError, zlib.error) as exc:
@@ -665,7 +667,7 @@ class Follower:
         """An archive that cannot be read on (truncated for good, damaged): what was read of it
         is kept, the rest is reported."""
         s.close()
-        s.finished = True
+        s.drained = True
         if exc is None:
             self._errors.append((s.rel, f"a truncated gzip archive: its data ends after byte {s.read_pos}"))
         else:
