@@ -38,6 +38,7 @@ import time
 from pathlib import Path
 
 from common import log_bytes, machine
+from paper_scale import simulate_days
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -151,31 +152,7 @@ def main() -> None:
     logdir = work / f"logs-{args.days}d"
     baseline = work / "baseline"
     try:
-        if not (logdir / "truth.json").exists():
-            shutil.rmtree(logdir, ignore_errors=True)
-            subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "pmwatch",
-                    "simulate",
-                    str(logdir),
-                    "--seed",
-                    "7",
-                    "--days",
-                    str(args.days),
-                    "--boots",
-                    "10-10",
-                    "--runs",
-                    "4-4",
-                    "--iterations",
-                    "12-12",
-                    "--revision-rate",
-                    "0",
-                ],
-                check=True,
-                stdout=subprocess.DEVNULL,
-            )
+        simulate_days(logdir, args.days)
         rev = args.baseline or default_baseline()
         codes = {"baseline": checkout(rev, baseline), "checksummed": ROOT}
         for name, code in codes.items():

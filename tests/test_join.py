@@ -104,7 +104,7 @@ def _guarded(samples: Samples, cuts: list[int], restart_at: int | None) -> tuple
     released, late, dropped = [], 0, 0
     bounds = [0, *cuts, len(samples)]
     for i, (lo, hi) in enumerate(zip(bounds, bounds[1:])):
-        pieces, early = cut(samples.take(slice(lo, hi)), REORDER_MS, 3_600_000, "f", lambda t: 0)
+        pieces, early = cut(samples.take(slice(lo, hi)), REORDER_MS, 3_600_000, "f", lambda t: 0, -1)
         gone, lost = guard.add(pieces)
         late, dropped = late + early + gone, dropped + len(lost)
         released += join.release()

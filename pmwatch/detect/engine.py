@@ -270,19 +270,7 @@ class DetectionEngine:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
                 for interval in det.feed(t_sorted[lo:hi], val_sorted[lo:hi], state, joint, parameter):
                     found.append((det.name, interval))
-        self.intervals.extend(
-            [
-                {
-                    "detector": name,
-                    "joint": i.joint,
-                    "parameter": i.parameter,
-                    "start_ms": i.start_ms,
-                    "end_ms": i.end_ms,
-                    "score": i.score,
-                }
-                for name, i in found
-            ]
-        )
+        self.intervals.extend(interval_rows(found))
         return found
 
     def replace_detectors(self, detectors: list[Detector]) -> None:
@@ -855,3 +843,18 @@ def _same(a: Verdicts, b: Verdicts) -> bool:
     if not np.array_equal(a.score, b.score, equal_nan=True) or a.details.keys() != b.details.keys():
         return False
     return all(np.array_equal(a.details[k], b.details[k], equal_nan=True) for k in a.details)
+
+
+def interval_rows(found: list[tuple[str, Interval]]) -> list[dict[str, Any]]:
+    """Rows of the ``intervals`` table for intervals the stream detectors found, as (detector, interval)."""
+    return [
+        {
+            "detector": name,
+            "joint": i.joint,
+            "parameter": i.parameter,
+            "start_ms": i.start_ms,
+            "end_ms": i.end_ms,
+            "score": i.score,
+        }
+        for name, i in found
+    ]

@@ -51,7 +51,7 @@ class Piece:
     last_t: int  # and of its last
     single: bool  # all its values of one time: one frame, or the records of one tick
     file: str
-    offset: int  # file offset of the piece's first record (the chunk's last, if not found)
+    offset: int  # file offset of a piece of one time's record (else, or if not found, the chunk's last record)
 
 
 @dataclass(slots=True)
@@ -126,7 +126,12 @@ class SensingReader:
         last_start = -1 if last is None else last.last_start if isinstance(last, Block) else last.start
         start = stream.received - len(data)
         pieces, late = cut(
-            samples, self.reorder_ms, self.max_jump_ms, self.rel, lambda t_ms: self._record_of(t_ms, data, start, last_start)
+            samples,
+            self.reorder_ms,
+            self.max_jump_ms,
+            self.rel,
+            lambda t_ms: self._record_of(t_ms, data, start, last_start),
+            last_start,
         )
         return Parsed(
             len(data),
@@ -153,14 +158,16 @@ class SensingReader:
 
 
 def cut(
-    samples: Samples, reorder_ms: int, max_jump_ms: int, file: str, record_of: Callable[[int], int]
+    samples: Samples, reorder_ms: int, max_jump_ms: int, file: str, record_of: Callable[[int], int], last_start: int
 ) -> tuple[list[Piece], int]:
     """A chunk's values (in file order) as pieces, cut at each step of time over ``max_jump_ms``;
     in each piece, those more than ``reorder_ms`` older than a value before them in it dropped
     (the join checks each piece against the pieces and chunks before it, so that no chunking keeps
     what another drops), the rest sorted here, in the reading process, rather than at the join.
-    ``record_of(t)`` is the file offset of the record of a piece's first time ``t``. Returns the
-    pieces and the number of values dropped."""
+    ``record_of(t)`` is the file offset of the record of a piece's first time ``t``, looked up
+    for a piece of one time only (the only kind a problem names; the others get the chunk's last
+    record, ``last_start``): a search of the chunk's bytes stays off the path of regular reading.
+    Returns the pieces and the number of values dropped."""
     t = samples.t
     if not len(t):
         return [], 0
@@ -174,7 +181,8 @@ def cut(
             dropped += int(late.sum())
         times = t[lo:hi]
         single = bool(times.min() == times.max())
-        pieces.append(Piece(part.in_time_order(), int(times[0]), int(times[-1]), single, file, record_of(int(times[0]))))
+        offset = record_of(int(times[0])) if single else last_start
+        pieces.append(Piece(part.in_time_order(), int(times[0]), int(times[-1]), single, file, offset))
     return pieces, dropped
 
 

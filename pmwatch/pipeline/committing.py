@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 import pyarrow as pa
 
 from pmwatch.channels import Channels
+from pmwatch.detect.engine import interval_rows
 from pmwatch.glibc_heap import release_freed_memory
 from pmwatch.index.indexer import Outbox
 from pmwatch.parse.sensing import Samples
@@ -159,18 +160,7 @@ def _stage_detection(p: DevicePipeline, snapshots: bool) -> None:
         )
     stage_fault_samples(p)
     if d["intervals"]:
-        rows = [
-            {
-                "detector": name,
-                "joint": i.joint,
-                "parameter": i.parameter,
-                "start_ms": i.start_ms,
-                "end_ms": i.end_ms,
-                "score": i.score,
-            }
-            for name, i in d["intervals"]
-        ]
-        p.store.stage("intervals", rows_to_table("intervals", p.device, rows))
+        p.store.stage("intervals", rows_to_table("intervals", p.device, interval_rows(d["intervals"])))
     p._detected = {k: [] for k in d}
     if p._settled_rows:
         p.store.stage("settled", settled_table(p.device, p._settled_rows))
