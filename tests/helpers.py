@@ -110,8 +110,8 @@ def table(store: Path, name: str, device: str = "1") -> pa.Table:
 def follow_a_live_writer(logs: Path, store: Path, options: SimOptions, **live: Any) -> Ingest:
     """Let the simulator write ``logs`` live (``live``: speed, rotate_bytes, rotation) while an
     ingest follows them; once the writer has stopped and closed its documents and the ingest has
-    caught up (a generous bound, not a timing assertion), stop following and return the ingest
-    (not closed)."""
+    caught up (or made no progress for 30 s: a generous bound, not a timing assertion), stop
+    following and return the ingest (not closed)."""
     writer = threading.Thread(target=simulate, args=(logs, options), kwargs=dict(live=True, **live))
     writer.start()
     while not logs.exists():
@@ -124,8 +124,10 @@ def follow_a_live_writer(logs: Path, store: Path, options: SimOptions, **live: A
     for name, root in (("OperationData.xml", b"</OperationData>\n"), ("SensingData.xml", b"</SensingData>\n")):
         with open(logs / name, "ab") as fh:  # the controller stops: its documents are complete
             fh.write(root)
-    deadline = time.monotonic() + 30
+    deadline, progress = time.monotonic() + 30, -1
     while time.monotonic() < deadline and not (ingest.backlog_bytes() == 0 and all(p.sensing_ended() for p in ingest.pipelines.values())):
+        if (read := sum(s.read_pos for s in list(ingest.follower.streams.values()))) > progress:
+            deadline, progress = time.monotonic() + 30, read  # still reading: a loaded machine is slower
         time.sleep(0.05)
     time.sleep(0.5)  # the last commit
     stop.set()
