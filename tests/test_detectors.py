@@ -7,13 +7,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pmwatch.detect.base import Population, nan_median, quiet_nan
+from pmwatch.detect.base import ParameterError, Population, nan_median, quiet_nan
 from pmwatch.detect.engine import DetectionEngine, Execution
 from pmwatch.detect.group import Context, PMGroup
 from pmwatch.detectors.median_residual import MedianResidual, representative
 from pmwatch.detectors.pm_method import PMMethod
 from pmwatch.detectors.static_window import StaticWindow
 from pmwatch.detectors.variance_filter import VarianceFilter
+from pmwatch.testing import make_group
 
 pytestmark = pytest.mark.unit  # in-process and quick: `python -m pytest -m unit` runs in seconds
 
@@ -128,6 +129,21 @@ def test_pm_method_needs_both_a_candidate_and_a_large_residual():
     assert v.score[3, 0] >= 1 > v.score[0, 0]
     strict = PMMethod(threshold=0.25).judge(g, None)
     assert not strict.anomalous.any()  # 20 % is within a 25 % tolerance (gluing, not chip assembly)
+
+
+def test_pm_method_leaves_the_pose_out_as_the_paper_does_unless_asked():
+    channels = [(1, "angle"), (0, "z")]
+    g = make_group([[10.0, 10.0], [10.0, 10.0], [10.0, 10.0], [12.0, 12.0]], channels=channels)
+    g.results["median_residual"] = MedianResidual().judge(g, None)
+    vf = VarianceFilter(min_groups=1)
+    g.results["variance_filter"] = vf.judge(g, Population(np.array([vf.measure(g)])))
+    paper = PMMethod().judge(g, None)
+    assert list(paper.anomalous[3]) == [True, False]  # the same 20 % residual on both channels
+    assert np.isnan(paper.score[:, 1]).all()  # the pose is not judged, not judged normal
+    with_pose = PMMethod(include_pose=True).judge(g, None)
+    assert list(with_pose.anomalous[3]) == [True, True]
+    with pytest.raises(ParameterError, match="include_pose"):
+        PMMethod(include_pose="yes")  # type: ignore[arg-type]
 
 
 def test_static_window_flags_jumps_between_consecutive_windows():

@@ -4,6 +4,7 @@ The plugin API: a third-party detector imports what it needs from here (and ``pm
 and tests itself with :func:`pmwatch.testing.check_detector`.
 """
 
+from pmwatch.channels import POSE_JOINT
 from pmwatch.detect.base import (
     MAD_TO_SIGMA,
     Detector,
@@ -25,6 +26,7 @@ from pmwatch.detect.group import Context, History, PMGroup, log_spread
 
 __all__ = [
     "MAD_TO_SIGMA",
+    "POSE_JOINT",
     "Context",
     "Detector",
     "DetectorClass",
