@@ -1,7 +1,8 @@
 """``--nagios``: a run's outcome as one Nagios plugin line, ``PMWATCH STATUS - text | perfdata``.
 
 Performance data follow the plugin guidelines (``'label'=value[UOM];warn;crit;min;max``): new
-anomalies (warning above 0), critical ones (critical above 0), current anomalies, executions
+anomalies (warning above 0), critical ones (critical above 0), current anomalies, the anomalies
+reported earlier that this run cleared, executions
 indexed, input problems and lag (seconds from the newest record to the end of the run), per
 device when LOGDIR holds several.
 """
@@ -38,6 +39,8 @@ def status_line(doc: dict[str, Any]) -> str:
         text = f"{totals['reported']} new anomalies ({totals['critical']} critical) on {where}; first: {_headline(first)}"
     else:
         text = f"no new anomalies on {where}, {totals['current']} current"
+    if totals.get("cleared"):
+        text += f"; {totals['cleared']} cleared"
     if doc["selection"]["mode"] != "new":
         text = text.replace("new anomalies", "anomalies reported", 1)
     if doc.get("refused_files"):
@@ -49,6 +52,7 @@ def status_line(doc: dict[str, Any]) -> str:
         _perf("anomalies", totals["reported"], warn="0"),
         _perf("critical", totals["critical"], crit="0"),
         _perf("current", totals["current"]),
+        _perf("cleared", totals.get("cleared", 0)),
         _perf("pmis", sum(d["counts"]["pmi_idx"] for d in devices), "c"),
         _perf("problems", problems, "c"),
         _perf("lag", max((d["lag_s"] for d in devices if d["lag_s"] is not None), default=None), "s"),

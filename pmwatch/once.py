@@ -1,9 +1,12 @@
 """Headless ``--once`` runs for cron: what to report, how bad it is, and the versioned JSON envelope.
 
 By default a run reports the anomalies that are new since the previous default run of the same
-store (remembered in ``STORE/reported.arrow``); a first run reports the backlog once, or with
-``from_end`` reports nothing and only remembers it. ``--all`` and ``--since`` are views for
-people: they report everything (or a window of log time) and leave the memory alone.
+store (remembered in ``STORE/reported.arrow``), each with its state: ``provisional`` while its
+verdict can still change, ``final`` once it cannot; and, under ``cleared``, the anomalies an
+earlier run reported that are no longer anomalous. ``final_only`` reports final verdicts alone.
+A first run reports the backlog once, or with ``from_end`` reports nothing and only remembers it.
+``--all`` and ``--since`` are views for people: they report everything (or a window of log time)
+and leave the memory alone.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from pmwatch import __version__
 from pmwatch.config import Config
 from pmwatch.errors import PmwatchError
 from pmwatch.index.join import NEVER
+from pmwatch.lifecycle import FINAL, PROVISIONAL
 from pmwatch.pipeline import Ingest
 from pmwatch.severity import STATUS_NAMES, exit_status, is_critical
 from pmwatch.store.reported import ReportedLog
@@ -56,6 +60,7 @@ class Selection:
     mode: str = "new"
     since_ms: int | None = None
     from_end: bool = False
+    final_only: bool = False
 
 
 @dataclass
@@ -69,10 +74,10 @@ class Outcome:
     finished_ms: int
 
     def remember(self) -> None:
-        """Save what this run reported (call after the output is written)."""
-        if self.reported is not None and (
-            self.reported.add(self.doc.get("anomalies", []), self.finished_ms) or not self.reported.exists
-        ):
+        """Save what this run reported and cleared (call after the output is written)."""
+        if self.reported is not None:
+            self.reported.add(self.doc.get("anomalies", []), self.finished_ms)
+            self.reported.clear(self.doc.get("cleared", []), self.finished_ms)
             self.reported.save()
 
 
@@ -86,17 +91,21 @@ def outcome(
     """Choose the anomalies of ``doc`` (a :func:`pmwatch.report.summary`) to report, rate them and
     wrap the document in the envelope: schema, version, argv, start and finish, exit status."""
     current = doc.get("anomalies", [])
+    for a in current:
+        a["severity"] = "critical" if is_critical(a, config) else "warning"
+    reportable = [a for a in current if a["state"] == FINAL] if selection.final_only else current
     memory = ReportedLog(ingest.store.path) if selection.mode == "new" else None
     first_run = memory is not None and not memory.exists
+    cleared: list[dict[str, Any]] = []
     if memory is None:
-        chosen = [a for a in current if selection.since_ms is None or a["start_ms"] >= selection.since_ms]
+        chosen = [a for a in reportable if selection.since_ms is None or a["start_ms"] >= selection.since_ms]
     elif first_run and selection.from_end:
-        memory.add(current, started_ms)
+        memory.add(reportable, started_ms)
         chosen = []
     else:
-        chosen = memory.new(current)
-    for a in chosen:
-        a["severity"] = "critical" if is_critical(a, config) else "warning"
+        chosen = memory.new(reportable)
+        cleared = memory.cleared(current, set(ingest.pipelines))
+        memory.update(current)
     status = exit_status(chosen)
     if doc.get("refused_files"):
         status = max(status, 1)  # a log nobody can read is a log nobody watches: a warning while it is there
@@ -108,11 +117,13 @@ def outcome(
             "reported": len(mine),
             "critical": sum(a["severity"] == "critical" for a in mine),
             "current": sum(a["device"] == d["device"] for a in current),
+            "cleared": sum(a["device"] == d["device"] for a in cleared),
         }
         d["last_record"] = iso_utc(last) if last > NEVER else None
         d["lag_s"] = round((finished - last) / 1000, 3) if last > NEVER else None
     if "anomalies" in doc:
         doc["anomalies"] = chosen
+        doc["cleared"] = cleared
     envelope = {
         "schema": SCHEMA,
         "version": __version__,
@@ -126,11 +137,14 @@ def outcome(
             "since": iso_utc(selection.since_ms) if selection.since_ms is not None else None,
             "first_run": first_run,
             "from_end": selection.from_end and first_run,
+            "final_only": selection.final_only,
         },
         "totals": {
             "reported": len(chosen),
             "critical": sum(a["severity"] == "critical" for a in chosen),
             "current": len(current),
+            "provisional": sum(a["state"] == PROVISIONAL for a in current),
+            "cleared": len(cleared),
         },
     }
     return Outcome({**envelope, **doc}, status, current, memory, finished)

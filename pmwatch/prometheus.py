@@ -35,10 +35,15 @@ class _Family:
 def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
     """The text of the metrics file for an envelope of :mod:`pmwatch.once` and the run's current
     anomalies (all of them, not only the newly reported)."""
-    anomalies = _Family("pmwatch_anomalies", "gauge", "Current anomalies by device, detector, joint and parameter.")
-    by_channel = Counter((a["device"], a["detector"], a.get("joint"), a.get("parameter")) for a in current)
-    for (device, detector, joint, parameter), n in sorted(by_channel.items(), key=lambda kv: tuple(map(str, kv[0]))):
-        anomalies.add(n, device=device, detector=detector, joint="" if joint is None else joint, parameter=parameter)
+    anomalies = _Family(
+        "pmwatch_anomalies", "gauge", "Anomalies open now by device, detector, joint, parameter and state (provisional or final)."
+    )
+    by_channel = Counter((a["device"], a["detector"], a.get("joint"), a.get("parameter"), a["state"]) for a in current)
+    for (device, detector, joint, parameter, state), n in sorted(by_channel.items(), key=lambda kv: tuple(map(str, kv[0]))):
+        anomalies.add(n, device=device, detector=detector, joint="" if joint is None else joint, parameter=parameter, state=state)
+    cleared = _Family(
+        "pmwatch_cleared_anomalies", "gauge", "Anomalies an earlier run reported that the last run found no longer anomalous."
+    )
     reported = _Family(
         "pmwatch_reported_anomalies", "gauge", "Anomalies reported by the last run (new ones, by default), by severity."
     )
@@ -50,6 +55,7 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
         for severity in ("warning", "critical"):
             n = sum(a["severity"] == severity for a in doc.get("anomalies", []) if a["device"] == d["device"])
             reported.add(n, device=d["device"], severity=severity)
+        cleared.add(d["anomalies"]["cleared"], device=d["device"])
         pmis.add(d["counts"]["pmi_idx"], device=d["device"])
         for kind, n in d["problems"].items():
             problems.add(n, device=d["device"], kind=kind)
@@ -66,7 +72,7 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
     finished.add(_unix(doc["finished"]))
     duration = _Family("pmwatch_last_run_duration_seconds", "gauge", "How long the last run took.")
     duration.add(_unix(doc["finished"]) - _unix(doc["started"]))
-    families = (anomalies, reported, pmis, problems, lag, last, status, finished, duration)
+    families = (anomalies, reported, cleared, pmis, problems, lag, last, status, finished, duration)
     return "\n".join(line for f in families for line in f.lines) + "\n"
 
 

@@ -11,7 +11,8 @@ import pyarrow as pa
 from pmwatch import __version__
 from pmwatch.arrow_json import TableRows
 from pmwatch.channels import channel_label
-from pmwatch.detect.records import anomaly_records, default_detectors, score_records, variance_table, variance_texts
+from pmwatch.detect.records import anomaly_records, score_records, variance_table, variance_texts
+from pmwatch.detect.roles import reported
 from pmwatch.drift import drift_rows
 from pmwatch.pipeline import Ingest
 from pmwatch.tables import SCHEMAS
@@ -30,10 +31,12 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     drift: list[dict[str, Any]] = []
     all_scores: list[dict[str, Any]] = []
     before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
+    every, selected = (ingest.detectors.every, ingest.detectors.selected) if ingest.detectors else ([], ())
     for name in sorted(ingest.pipelines):
         p = ingest.pipelines[name]
         if p.engine is not None:
-            anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
+            wanted = reported(every, selected, all_anomalies)
+            anomalies.extend(anomaly_records(p.engine, before, after, wanted))
             variances.append(variance_table(p.engine))
             stored = p.store.read(
                 "settled_variance", SCHEMAS["settled_variance"], columns=["program_idx", "pm_idx", "joint", "parameter", "json"]
@@ -161,13 +164,10 @@ def text(doc: dict[str, Any]) -> str:
             f"{_selection_label(doc.get('selection'))}: "
             + (", ".join(f"{name} {len(v)}" for name, v in sorted(by_detector.items())) or "none")
         )
-        for a in [a for a in doc["anomalies"] if a.get("pmi_idx") is not None][:15]:
-            mark = " [critical]" if a.get("severity") == "critical" else ""
-            lines.append(
-                f"  PMI {a['pmi_idx']} ({a['program']} {a['version']}, run {a['program_idx']}, boot {a['boot_idx']}) "
-                f"{a['motion']} {a['command']}  {a['start']}{mark}"
-            )
-            lines.append(f"    {finding(a)}")
+        lines.extend(_execution_lines(doc["anomalies"]))
+        if doc.get("cleared"):
+            lines.append(f"cleared: {len(doc['cleared'])} reported earlier, no longer anomalous")
+            lines.extend(_execution_lines(doc["cleared"]))
     if doc.get("drift"):
         lines.append(f"drift over program runs: {len(doc['drift'])} motion channels")
         for r in doc["drift"][:10]:
@@ -185,6 +185,18 @@ def text(doc: dict[str, Any]) -> str:
     if "exit_status" in doc:
         lines.append(f"status: {doc['status']} (exit {doc['exit_status']})")
     return "\n".join(lines)
+
+
+def _execution_lines(anomalies: list[dict[str, Any]], most: int = 15) -> list[str]:
+    lines = []
+    for a in [a for a in anomalies if a.get("pmi_idx") is not None][:most]:
+        marks = [m for m in ("critical" if a.get("severity") == "critical" else "", a.get("state", "")) if m]
+        lines.append(
+            f"  PMI {a['pmi_idx']} ({a['program']} {a['version']}, run {a['program_idx']}, boot {a['boot_idx']}) "
+            f"{a['motion']} {a['command']}  {a['start']}" + "".join(f" [{m}]" for m in marks)
+        )
+        lines.append(f"    {finding(a)}")
+    return lines
 
 
 def _selection_label(selection: dict[str, Any] | None) -> str:
@@ -227,6 +239,7 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
     ``all_detectors`` only the combined verdict's lines (when it runs) are printed."""
     lines: list[dict[str, Any]] = []
     before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
+    every, selected = (ingest.detectors.every, ingest.detectors.selected) if ingest.detectors else ([], ())
     for name in sorted(ingest.pipelines):
         p = ingest.pipelines[name]
         if p.engine is None:
@@ -234,9 +247,9 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
         changes, p.changes = p.changes, []
         settled, p.settled_records = p.settled_records, []  # those of groups that settled (and left memory) meanwhile
         records: dict[tuple[str, int | None], list[dict[str, Any]]] | None = None
-        wanted = default_detectors(p.engine)
+        wanted = reported(every, selected, all_detectors)
         for c in changes:
-            if wanted is not None and c.detector not in wanted and not all_detectors:
+            if c.detector not in wanted:
                 continue
             line: dict[str, Any] = {
                 "type": "verdict",
@@ -254,6 +267,8 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
                     for a in [*settled, *anomaly_records(p.engine, before, after, groups=wanted_groups)]:
                         records.setdefault((a["detector"], a.get("pmi_idx")), []).append(a)
                 line["anomalies"] = records.get((c.detector, c.pmi_idx), [])
+                if line["anomalies"]:
+                    line["state"] = line["anomalies"][0]["state"]
             lines.append(line)
         lines.extend({"type": "interval", "device": name, **i} for i in p.engine.intervals.rows(printed.get(name, 0)))
         printed[name] = len(p.engine.intervals)

@@ -142,7 +142,7 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
                     candidate,
                 )
             )
-        for main in headline(engine.detectors):
+        for main in headline(engine.detectors, ingest.detectors.selected if ingest.detectors else ()):
             found, flagged = _anomalies_of(p, main)
             anomalies.extend(found)
             anomalous_pmis += flagged
@@ -338,7 +338,7 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
         views,
         relative_threshold(every),
         tuple(d.name for d in every),
-        tuple(headline(every)),
+        tuple(headline(every, ingest.detectors.selected if ingest.detectors else ())),
         tuple(of_role(every, "baseline")),
         {d.name: d.short_name() for d in every},
         rate,

@@ -134,7 +134,17 @@ def test_detector_selection_and_bad_names(labelled, tmp_path):
     out, _, _, _ = labelled
     only = json.loads(_pmwatch(str(out), "--once", "--json", "--detector", "pm_method", "--store", str(tmp_path / "s")).stdout)
     assert [d["name"] for d in only["detectors"]] == ["median_residual", "variance_filter", "pm_method"]
-    assert {a["detector"] for a in only["anomalies"]} <= {"median_residual", "variance_filter", "pm_method"}  # no verdict: all
+    assert only["anomalies"] and {a["detector"] for a in only["anomalies"]} == {"pm_method"}  # what was asked for
+    flagged = {s["pmi_idx"] for s in labelled[3]["scores"] if s["detector"] == "pm_method" and s["anomalous"]}
+    assert only["exit_status"] in (1, 2) and {a["pmi_idx"] for a in only["anomalies"]} == flagged
+    every = json.loads(
+        _pmwatch(
+            str(out), "--once", "--json", "--all", "--detector", "pm_method", "--all-detectors", "--store", str(tmp_path / "s")
+        ).stdout
+    )
+    # what pm_method requires is shown on request; a filter's candidates are never anomalies
+    assert {a["detector"] for a in every["anomalies"]} == {"median_residual", "pm_method"}
+    assert every["pm_variance"]  # the variance filter's candidates are the PM_idx variance table
     bad = _pmwatch(str(out), "--once", "--detector", "nope", "--store", str(tmp_path / "s"), check=False)
     assert bad.returncode == 3 and "no detector named 'nope'" in bad.stderr and "Traceback" not in bad.stderr
 
@@ -243,7 +253,10 @@ def test_live_jsonl_verdicts_end_where_once_does(tmp_path):
     batch = json.loads(
         _pmwatch(str(logs), "--once", "--json", "--scores", "--all-detectors", "--store", str(tmp_path / "s2")).stdout
     )
-    once = {(s["detector"], s["pmi_idx"]): (s["anomalous"], s["score"]) for s in batch["scores"]}
+    # every detector's verdicts but the variance filter's, whose candidates are no anomalies
+    once = {
+        (s["detector"], s["pmi_idx"]): (s["anomalous"], s["score"]) for s in batch["scores"] if s["detector"] != "variance_filter"
+    }
     assert live == once
     live_intervals = sorted(
         (line["joint"], line["parameter"], line["start_ms"], line["end_ms"]) for line in lines if line["type"] == "interval"

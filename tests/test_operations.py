@@ -97,7 +97,7 @@ def growing(tmp_path_factory):
 
 def test_the_second_run_reports_exactly_the_new_anomalies(growing):
     (status1, first), (status2, second), (_, everything) = growing["first"], growing["second"], growing["all"]
-    assert first["selection"] == {"mode": "new", "since": None, "first_run": True, "from_end": False}
+    assert first["selection"] == {"mode": "new", "since": None, "first_run": True, "from_end": False, "final_only": False}
     assert first["anomalies"] and second["anomalies"], "the cut should leave findings on both sides"
     assert first["totals"]["reported"] == first["totals"]["current"]  # a first run reports the backlog once
     assert not second["selection"]["first_run"]
@@ -125,7 +125,7 @@ def test_all_and_since_are_views_that_leave_the_memory_alone(growing):
     starts = sorted(a["start"] for a in everything["anomalies"])
     middle = starts[len(starts) // 2]
     status, window = _once(logs, store, "--since", middle)
-    assert window["selection"] == {"mode": "since", "since": middle, "first_run": False, "from_end": False}
+    assert window["selection"] == {"mode": "since", "since": middle, "first_run": False, "from_end": False, "final_only": False}
     assert {a["start"] for a in window["anomalies"]} == {s for s in starts if s >= middle}
     assert status == _expected_status(window)
     assert _once(logs, store, "--since", "1d")[1]["anomalies"] == []  # simulated in 2020: nothing in the last day
@@ -194,7 +194,7 @@ def test_nagios_line_and_prometheus_file(growing, tmp_path):
     anomalies = families["pmwatch_anomalies"].samples
     assert sum(s.value for s in anomalies) == everything["totals"]["current"]
     assert {s.labels["device"] for s in anomalies} == {"1"} and {s.labels["detector"] for s in anomalies} == {"verdict"}
-    assert all(set(s.labels) == {"device", "detector", "joint", "parameter"} for s in anomalies)
+    assert all(set(s.labels) == {"device", "detector", "joint", "parameter", "state"} for s in anomalies)
     assert families["pmwatch_pmis_indexed"].type == "counter"
     assert families["pmwatch_pmis_indexed"].samples[0].value == everything["devices"][0]["counts"]["pmi_idx"]
     assert families["pmwatch_exit_status"].samples[0].value == run.returncode

@@ -88,6 +88,11 @@ def _main_parser() -> argparse.ArgumentParser:
         help="on the first run of a store, report nothing and remember the backlog as seen (like check_logfiles)",
     )
     cron.add_argument(
+        "--final-only",
+        action="store_true",
+        help="report final verdicts only: an anomaly is reported once its verdict can no longer change, never withdrawn",
+    )
+    cron.add_argument(
         "--nagios", action="store_true", help="print one Nagios plugin line with performance data instead of the summary"
     )
     cron.add_argument(
@@ -110,6 +115,7 @@ def _run_main(args: argparse.Namespace) -> int:
             ("--all", args.all),
             ("--since", args.since),
             ("--from-end", args.from_end),
+            ("--final-only", args.final_only),
             ("--nagios", args.nagios),
             ("--prom", args.prom),
         )
@@ -135,9 +141,9 @@ def _run_once(args: argparse.Namespace) -> int:
 
         started = once.now_ms()
         if args.since is not None:
-            selection = once.Selection("since", once.parse_since(args.since, started))
+            selection = once.Selection("since", once.parse_since(args.since, started), final_only=args.final_only)
         else:
-            selection = once.Selection("all" if args.all else "new", from_end=args.from_end)
+            selection = once.Selection("all" if args.all else "new", from_end=args.from_end, final_only=args.final_only)
         # every PMI's scores need every run
         config, ingest = ingested(args, progress=True, settle=not args.scores, reading_process=early, config=config)
     except BaseException:

@@ -18,10 +18,16 @@ class DetectorSet:
 
     pm: list[Detector]
     stream: list[StreamDetector]
+    #: the detectors asked for by name (``--detector``), whose anomalies are the alerts; empty: all
+    selected: tuple[str, ...] = ()
+
+    @property
+    def every(self) -> list[Detector | StreamDetector]:
+        return [*self.pm, *self.stream]
 
     @property
     def names(self) -> list[str]:
-        return [d.name for d in self.pm] + [d.name for d in self.stream]
+        return [d.name for d in self.every]
 
 
 def _instantiate(
@@ -100,7 +106,7 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
         make(name)
     pm_detectors = dependency_order([d for d in made.values() if not isinstance(d, StreamDetector)])
     streams = [d for d in made.values() if isinstance(d, StreamDetector)]
-    return DetectorSet(pm_detectors, streams)
+    return DetectorSet(pm_detectors, streams, tuple(selected or ()))
 
 
 def describe(cls: DetectorClass) -> dict[str, Any]:

@@ -17,6 +17,7 @@ import pyarrow.compute as pc
 
 from pmwatch.detect.engine import DetectionEngine
 from pmwatch.detect.roles import of_role
+from pmwatch.lifecycle import FINAL, PROVISIONAL
 from pmwatch.tables import LEVEL_NAMES, rows_to_table, table_rows
 from pmwatch.timebase import iso_utc, iso_utc_many
 
@@ -213,11 +214,6 @@ def _event_record(e: dict[str, Any], time: str) -> dict[str, Any]:
     }
 
 
-def default_detectors(engine: DetectionEngine) -> set[str] | None:
-    """Whose anomalies are reported by default: the combined verdict's when it runs, else all."""
-    return set(of_role(engine.detectors, "verdict")) or None
-
-
 def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str, Any]]:
     """The components behind a combined verdict for one execution: each anomalous detector with
     its score over its cut and, for a per-channel one, its strongest channel and its figures."""
@@ -297,6 +293,7 @@ def anomaly_records(
             "start_tick": row["start_ms"] // tick,
             "end_tick": row["end_ms"] // tick,
             "events": near,
+            "state": FINAL if row["program_idx"] in engine.settled_runs else PROVISIONAL,
         }
         out.append(record)
     for i in _intervals(engine, detectors) if groups is None else ():
@@ -313,6 +310,7 @@ def anomaly_records(
                 "end_ms": i["end_ms"],
                 "start_tick": i["start_ms"] // tick,
                 "end_tick": i["end_ms"] // tick,
+                "state": FINAL,
             }
         )
     return out

@@ -20,14 +20,25 @@ def of_role(detectors: Sequence[Detector | StreamDetector], role: str) -> list[s
     return [d.name for d in detectors if d.role == role]
 
 
-def headline(detectors: Sequence[Detector | StreamDetector]) -> list[str]:
-    """Whose anomalies are the alerts: the combined verdicts if any runs, else every PM detector
-    that no other one requires (and that is neither a filter nor a baseline)."""
+def headline(detectors: Sequence[Detector | StreamDetector], selected: Sequence[str] = ()) -> list[str]:
+    """Whose anomalies are the alerts: those ``selected`` (``--detector``) but filters; else the
+    combined verdicts if any runs, else every PM detector that no other one requires (and that
+    is neither a filter nor a baseline)."""
+    if selected:
+        return [d.name for d in detectors if d.name in selected and d.role != "filter"]
     verdicts = of_role(detectors, "verdict")
     if verdicts:
         return verdicts
     required = {name for d in detectors for name in getattr(d, "requires", ())}
     return [d.name for d in detectors if isinstance(d, Detector) and d.role == "detector" and d.name not in required]
+
+
+def reported(detectors: Sequence[Detector | StreamDetector], selected: Sequence[str] = (), every: bool = False) -> set[str]:
+    """Whose anomalies a report lists: the :func:`headline` ones, or with ``every``
+    (``--all-detectors``) every detector's but a filter's, whose candidates are no anomalies."""
+    if every:
+        return {d.name for d in detectors if d.role != "filter"}
+    return set(headline(detectors, selected))
 
 
 def relative_threshold(detectors: Sequence[Detector | StreamDetector]) -> float | None:
