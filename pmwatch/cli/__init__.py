@@ -42,6 +42,7 @@ def _main_parser() -> argparse.ArgumentParser:
         "  trace LOGDIR PMI_IDX     the whole chain behind one motion execution\n"
         "  plugins                  list the loaded plugins and detectors\n"
         "  evaluate LOGDIR          compare verdicts with a truth file\n"
+        "  rates LOGDIR             the anomaly rate per program x joint x parameter (the paper's Table 2)\n"
         "  import SOURCE CSV OUTDIR convert a real robot data set into pmwatch logs\n"
         "  export [LOGDIR] OUT      write the store's tables as Parquet or CSV (docs/querying.md)\n"
         "  config --show            the effective configuration and where each value came from\n"

@@ -256,6 +256,56 @@ def _run_trace(args: argparse.Namespace) -> int:
     return 0
 
 
+def _rates_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "rates",
+        help="the anomaly rate per program x joint x parameter (the paper's Table 2)",
+        description="Bring the store up to date with LOGDIR, judge as --once does, and print the share of each program's "
+        "executions a detector flags on each joint channel, zeros included, and the overall rate. No truth file needed.",
+    )
+    p.add_argument("logdir", type=Path)
+    p.add_argument(
+        "--of",
+        default="pm_method",
+        metavar="DETECTOR",
+        help="the per-channel detector whose anomalies count (default: pm_method, the paper's)",
+    )
+    form = p.add_mutually_exclusive_group()
+    form.add_argument("--json", action="store_true", help="as JSON")
+    form.add_argument("--csv", action="store_true", help="as CSV (the overall rate as rows of program '*')")
+    store_options(p)
+    detector_options(p)
+    p.set_defaults(run=_run_rates)
+
+
+def _run_rates(args: argparse.Namespace) -> int:
+    from pmwatch import rates
+    from pmwatch.detect.records import anomaly_records
+
+    config, ingest = ingested(args)
+    try:
+        names = ingest.detectors.names if ingest.detectors else []
+        if args.of not in names:
+            raise PmwatchError(f"--of {args.of}: not among the detectors of this run ({', '.join(names)})")
+        rows: list[dict[str, Any]] = []
+        overall: list[dict[str, Any]] = []
+        before, after = int(config.get("faults.before_ms")), int(config.get("faults.after_ms"))
+        for name, p in sorted(ingest.pipelines.items()):
+            found = anomaly_records(p.engine, before, after, {args.of}) if p.engine is not None else []
+            device_rows, device_overall = rates.device_rates(name, p.store, found)
+            rows += device_rows
+            overall.append(device_overall)
+    finally:
+        ingest.close()
+    if args.json:
+        output.write(json.dumps({"detector": args.of, "rates": rows, "overall": overall}, indent=1))
+    elif args.csv:
+        output.write(rates.to_csv(rows, overall))
+    else:
+        output.write(rates.text(args.of, rows, overall))
+    return 0
+
+
 def _evaluate_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "evaluate",
@@ -472,6 +522,7 @@ SUBCOMMANDS: dict[str, Callable[[argparse._SubParsersAction], None]] = {
     "trace": _trace_parser,
     "plugins": _plugins_parser,
     "evaluate": _evaluate_parser,
+    "rates": _rates_parser,
     "schema": _schema_parser,
     "import": lambda sub: __import__("pmwatch.importers.cli", fromlist=["add_parser"]).add_parser(sub),
     "store": _store_parser,
