@@ -372,24 +372,21 @@ def test_a_threshold_per_parameter(growing, tmp_path):
     assert bad.returncode == 3 and "detectors.pm_method.thresholds.current must be a number greater than 0, got -1" in bad.stderr
 
 
-def test_one_pmwatch_at_a_time_per_store(growing, tmp_path):
+def test_one_writer_per_store(growing, tmp_path):
+    """Two live followers of one store would interleave their commits: the second is refused."""
     from pmwatch.store.lock import StoreLock
 
     logs, store = growing["logs"], growing["work"] / "s"
     config = tmp_path / "c.toml"
     config.write_text("[ingest]\nlock_wait_s = 0\n")
+    assert _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config).returncode in (0, 1, 2)
     held = StoreLock(store)
-    held.acquire(0)
+    held.acquire(0, "live")
     try:
-        run = _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config)
-        assert (
-            run.returncode == 3
-            and run.stdout.startswith("PMWATCH UNKNOWN - ")
-            and f"in use by another pmwatch (pid {os.getpid()})" in run.stdout
-        )
+        run = _pmwatch(logs, "--jsonl", "--store", store, "--config", config)
+        assert run.returncode == 3 and f"in use by another pmwatch (pid {os.getpid()})" in run.stderr
     finally:
         held.release()
-    assert _pmwatch(logs, "--once", "--nagios", "--store", store, "--config", config).returncode == 0
 
 
 def test_the_command_exits_with_its_status_its_whole_output_and_every_other_exit_handler(tmp_path):

@@ -184,7 +184,7 @@ def _run_ui(args: argparse.Namespace) -> int:
     logdir = resolve_logdir(args, config)
     if not logdir.is_dir():
         raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
-    store = open_store(args, config, logdir)
+    store = open_store(args, config, logdir, role="live")
     from pmwatch.ui import make_app, run
 
     status, problem = run(make_app(logdir, store, config, detectors, selected=args.detector))
@@ -206,7 +206,7 @@ def _run_jsonl(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = resolve_logdir(args, config)
-    ingest = Ingest(logdir, open_store(args, config, logdir), config, detectors, verdict_changes=True)
+    ingest = Ingest(logdir, open_store(args, config, logdir, role="live"), config, detectors, verdict_changes=True)
     stop = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.set())

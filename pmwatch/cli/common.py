@@ -68,7 +68,7 @@ def ingested(
     logdir = resolve_logdir(args, config)
     ingest = Ingest(
         logdir,
-        open_store(args, config, logdir),
+        open_store(args, config, logdir, role="reader"),
         config,
         detectors,
         settle_after_runs=None if settle else 0,
@@ -100,6 +100,7 @@ def resolve_logdir(args: argparse.Namespace, config) -> Path:
 
 
 LOCKS: list = []  # the store locks this call of main() holds, released when it returns
+LIVE_WAITS_FOR_ONCE_S = 3600.0  # the UI started beside a cron run waits for it this long
 
 
 def store_path(args: argparse.Namespace, config, logdir: Path) -> Path:
@@ -108,17 +109,33 @@ def store_path(args: argparse.Namespace, config, logdir: Path) -> Path:
     return args.store or (Path(config.get("store")) if config.get("store") else default_store_path(logdir))
 
 
-def open_store(args: argparse.Namespace, config, logdir: Path):
-    from pmwatch.store import Store
+def open_store(args: argparse.Namespace, config, logdir: Path, role: str = "writer"):
+    """The store of ``logdir``, locked for this process, or, for a ``reader`` (``--once``,
+    ``trace``, ``export``, ``evaluate``, ``rates``) beside the pmwatch that holds the lock, opened
+    read-only on what that one has committed. A cron run that holds it is waited for
+    (``ingest.lock_wait_s``); a live one (the UI, ``--jsonl``) is current. ``live``: the UI
+    and ``--jsonl``, which wait for a cron run to finish (saying so) and refuse another live one."""
+    from pmwatch.store import MARKER, Store
     from pmwatch.store.lock import StoreLock
 
     path = store_path(args, config, logdir)
     resolved, root = path.resolve(), logdir.resolve()
     if resolved == root or root in resolved.parents:
         raise PmwatchError(f"the store {path} is inside the log directory {logdir}; pmwatch never writes there (use --store)")
+    mine = "live" if role == "live" else "once"
+    lock, wait = StoreLock(path), float(config.get("ingest.lock_wait_s"))
+    if (path / MARKER).is_file() and not lock.try_acquire(0, mine):
+        pid, holder = lock.holder()
+        if role == "reader" and (holder == "live" or not lock.try_acquire(wait, mine)):
+            store = Store(path, logdir, create=False, read_only=True)
+            store.notes.append(f"the store is being written by pmwatch pid {pid} ({holder}): reported from what it has committed")
+            return store
+        if role == "live" and holder == "once":
+            print(f"pmwatch: waiting for the pmwatch --once run (pid {pid}) that writes {path} to finish", file=sys.stderr)
+            wait = LIVE_WAITS_FOR_ONCE_S
     store = Store(path, logdir)
-    lock = StoreLock(path)
-    lock.acquire(float(config.get("ingest.lock_wait_s")))
+    if not lock.held:
+        lock.acquire(wait, mine)
     LOCKS.append(lock)
     return store
 

@@ -220,13 +220,19 @@ class Ingest:
         return least > 0 and backlog >= least and second_core()
 
     def commit(self) -> None:
+        if self.store.read_only:
+            return  # another pmwatch writes the store; what this one staged stays in memory
         for p in self.pipelines.values():
             p.commit(self.follower, self.raw_days)
 
     def run_once(self, on_progress: Callable[[int], None] | None = None) -> None:
         """Ingest everything present now (a large sensing backlog is read by a second process,
-        :mod:`pmwatch.parse.readers`), judge, then commit."""
+        :mod:`pmwatch.parse.readers`), judge, then commit. Beside the pmwatch that writes the
+        store (read-only), the logs are listed but not read: that one is current; this one judges."""
         self.scan()
+        if self.store.read_only:
+            self.judge()
+            return
         self._start_reader_process()
         try:
             self.pump(on_progress=on_progress)

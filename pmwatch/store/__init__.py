@@ -21,10 +21,12 @@ MARKER = "pmwatch-store.json"
 class Store:
     """A store directory: a marker file naming its LOGDIR and schema, and one store per device."""
 
-    def __init__(self, path: Path, logdir: Path | None = None, create: bool = True) -> None:
+    def __init__(self, path: Path, logdir: Path | None = None, create: bool = True, read_only: bool = False) -> None:
         """Open the store at ``path`` (creating it if ``create``). A marker that fails its check
-        is moved to the quarantine and written again for ``logdir`` (noted in ``notes``)."""
+        is moved to the quarantine and written again for ``logdir`` (noted in ``notes``).
+        ``read_only``: another pmwatch writes the store (it holds the lock): change nothing."""
         self.path = path
+        self.read_only = read_only
         self.notes: list[str] = []  # what opening the store recovered
         marker = path / MARKER
         if marker.is_file():
@@ -34,6 +36,8 @@ class Store:
             except OSError as exc:
                 raise PmwatchError(f"{path} is not a readable pmwatch store ({MARKER}: {exc.strerror or exc})") from None
             except Damaged as exc:
+                if read_only:
+                    raise PmwatchError(f"{marker} is damaged ({exc}); the pmwatch that writes this store repairs it") from None
                 data, info = b"", self._rewrite_marker(logdir, str(exc))
             try:
                 version = int(info["schema"])
@@ -44,7 +48,7 @@ class Store:
                     f"store {path} was written by a newer pmwatch (store schema {version}, this one reads "
                     f"{SCHEMA_VERSION}); use that version or another --store"
                 )
-            if data and not is_signed(data):  # an earlier pmwatch's: from now on with its checksum
+            if data and not is_signed(data) and not read_only:  # an earlier pmwatch's: from now on with its checksum
                 with contextlib.suppress(OSError):
                     seal_signed_json(marker, info, indent=1)
             self.info = info
@@ -82,7 +86,7 @@ class Store:
         return info
 
     def device(self, name: str) -> DeviceStore:
-        return DeviceStore(self.path, name)
+        return DeviceStore(self.path, name, read_only=self.read_only)
 
     def devices(self) -> list[str]:
         """Names of the devices this store holds (from their newest intact checkpoints)."""

@@ -78,8 +78,12 @@ def safe_name(device: str) -> str:
 class DeviceStore:
     """Tables and checkpoints of one device under ``root/devices/<device>``."""
 
-    def __init__(self, root: Path, device: str) -> None:
+    def __init__(self, root: Path, device: str, read_only: bool = False) -> None:
+        """``read_only``: another pmwatch writes this store; read its newest checkpoint and
+        change no file (what is staged stays in memory, see :meth:`stage`)."""
         self.device = device
+        self.read_only = read_only
+        self._memory: dict[str, pa.Table] = {}  # read-only: the segments staged, by ``table/name``
         self.root = root
         self.dir = root / "devices" / safe_name(device)
         self._checked: set[str] = set()  # segments (``table/name``) whose size and CRC-32 this store has checked, or wrote
@@ -109,7 +113,10 @@ class DeviceStore:
         quarantine; files newer than the chosen checkpoint are deleted. Before the store falls
         back to an older checkpoint or is rebuilt, ``check_logs`` is given the streams that are
         then read again, and why: it raises if their logs are gone (and nothing is moved), or
-        returns a note. ``notes`` say what recovery did."""
+        returns a note. ``notes`` say what recovery did. Read-only, the newest checkpoint whose
+        files are intact is taken as it is, and nothing is moved or deleted."""
+        if self.read_only:
+            return self._load_as_reader()
         notes: list[str] = []
         damaged: list[tuple[Path, str]] = []
         newest: dict[str, Any] | None = None  # the newest checkpoint intact itself (its files may not be)
@@ -150,6 +157,31 @@ class DeviceStore:
             notes.append("no intact checkpoint: the store is rebuilt from the logs")
         self._reset()
         return None, {}, list(dict.fromkeys(notes))
+
+    def _load_as_reader(self) -> tuple[dict[str, Any] | None, dict[str, Samples], list[str]]:
+        """:meth:`load` beside the pmwatch that writes the store: its newest usable checkpoint
+        (one it is writing or has just replaced is passed over, never repaired)."""
+        checkpoints = self._checkpoints()
+        for path in checkpoints:
+            checkpoint, why = self._read_checkpoint(path, [])
+            if checkpoint is None:
+                continue
+            held, why = self._check_files(checkpoint, [], [])
+            if why:
+                continue
+            if checkpoint.get("store_schema", 0) != SCHEMA_VERSION:
+                raise PmwatchError(
+                    f"store {self.dir} is of store schema {checkpoint.get('store_schema', 1)} and in use by another "
+                    f"pmwatch; this one reads schema {SCHEMA_VERSION} beside a writer only when they match"
+                )
+            self.seq, self.manifest, self.extra = checkpoint["seq"], checkpoint["segments"], checkpoint
+            return checkpoint, held, []
+        if checkpoints:
+            raise PmwatchError(
+                f"no checkpoint of {self.dir} can be read while another pmwatch writes it; "
+                "run again, or `pmwatch store check` once it has stopped"
+            )
+        return None, {}, []
 
     def _read_checkpoint(self, path: Path, damaged: list[tuple[Path, str]]) -> tuple[dict[str, Any] | None, str]:
         """A checkpoint, checked (its own checksum; a damaged one is added to ``damaged``), or why not."""
@@ -315,6 +347,9 @@ class DeviceStore:
         """Seal ``data`` as segment ``name`` of ``table``; its manifest entry (None if it has no rows)."""
         if data.num_rows == 0:
             return None
+        if self.read_only:  # a reader's staged rows serve its own reads and are never written
+            self._memory[f"{table}/{name}"] = data
+            return dict(name=name, seq=self.seq + 1, rows=data.num_rows, **meta)
         try:
             entry = seal_table(self.dir / table / name, data, compression_of(table))
         except OSError as exc:
@@ -338,6 +373,8 @@ class DeviceStore:
 
     def commit(self, checkpoint: dict[str, Any], held: dict[str, Samples]) -> None:
         """Seal the held samples (by part) and a checkpoint listing every segment; clean up."""
+        if self.read_only:
+            raise PmwatchError(f"internal: a commit of {self.dir}, which this pmwatch only reads")
         self._check_writable()
         self._finish_writes()
         seq = self.seq + 1
@@ -425,6 +462,8 @@ class DeviceStore:
         first read of a segment this store did not write checks its size and CRC-32: a damaged one
         is moved to the quarantine and :class:`StoreDamaged` raised, as it is for a missing one."""
         name = f"{table}/{entry['name']}"
+        if name in self._memory:
+            return self._memory[name].select(columns) if columns is not None else self._memory[name]
         path = f"{self.dir}/{name}"  # a string: a Path per segment costs 6 µs, and a store has thousands
         if name in self._checked:
             return read_table(path, columns)
@@ -441,6 +480,11 @@ class DeviceStore:
         """The error for a store file found damaged when read: moved to the quarantine (or, if it
         cannot be moved, left where it is, with the command that repairs the store)."""
         rel = file.relative_to(self.root)
+        if self.read_only:
+            return PmwatchError(
+                f"store file {rel} is damaged ({why}); another pmwatch writes this store: "
+                "`pmwatch store check` once it has stopped names what to repair"
+            )
         try:
             away = quarantine(self.root, file)
         except OSError as exc:

@@ -25,10 +25,13 @@ import pyarrow as pa
 from pmwatch.errors import PmwatchError
 from pmwatch.lifecycle import CLEARED, FINAL
 from pmwatch.store.integrity import checked_table_bytes, quarantine, read_checked_table
+from pmwatch.store.lock import StoreLock
 from pmwatch.store.segments import Damaged, seal_bytes, write_options
 from pmwatch.tables import TS
 
 FILE = "reported.arrow"
+LOCK = "reported.lock"  # held from reading the file to writing it: runs beside a live writer may overlap
+LOCK_WAIT_S = 60.0
 SCHEMA = pa.schema(
     [
         ("device", pa.string()),
@@ -71,6 +74,10 @@ class ReportedLog:
     """Every anomaly reported so far in one store, open or cleared, by key."""
 
     def __init__(self, store_path: Path) -> None:
+        self._lock = StoreLock(store_path, LOCK)
+        if not self._lock.try_acquire(LOCK_WAIT_S):
+            pid, _ = self._lock.holder()
+            raise PmwatchError(f"another pmwatch (pid {pid}) is reporting from the store {store_path}; run again when it is done")
         self.path = store_path / FILE
         self.exists = self.path.is_file()
         self._rows: dict[Key, dict[str, Any]] = {}
@@ -170,6 +177,7 @@ class ReportedLog:
     def save(self) -> None:
         """Write the log when it changed, or when it does not exist yet (a first run is remembered)."""
         if not self._changed and self.exists:
+            self._lock.release()
             return
         table = pa.Table.from_pylist(list(self._rows.values()), schema=SCHEMA)
         try:
@@ -177,3 +185,4 @@ class ReportedLog:
         except OSError as exc:
             raise PmwatchError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         self.exists, self._changed = True, False
+        self._lock.release()
