@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from pmwatch.detect.engine import DetectionEngine
+from pmwatch.results import DeviceResults
 from pmwatch.timebase import parse_iso_ms
 
 
@@ -59,13 +59,10 @@ def auroc(faulty: np.ndarray, normal: np.ndarray) -> float | None:
     return float(u / (len(faulty) * len(normal)))
 
 
-def _pmis(engine: DetectionEngine) -> dict[int, dict[str, Any]]:
-    return {e.row["pmi_idx"]: e.row for execs in engine.groups.values() for e in execs}
-
-
-def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, Any]:
+def device_report(found: DeviceResults, truth: dict[str, Any]) -> dict[str, Any]:
     """Every detector's figures for one device against its truth entry."""
-    pmis = _pmis(engine)
+    pmis = found.executions()
+    verdicts = found.verdicts()
     faulty = {f["pmi_idx"] for f in truth["faults"]}
     fault_kind = {f["pmi_idx"]: f["fault"] for f in truth["faults"]}
     faulty_spans = np.array(
@@ -76,35 +73,30 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
 
     flagged: dict[str, set[int]] = defaultdict(set)
     spans: dict[str, dict[object, list[tuple[int, int]]]] = defaultdict(lambda: defaultdict(list))
-    for (detector, pmi), (anomalous, _) in engine.verdicts.items():
+    for (detector, pmi), (anomalous, _) in verdicts.items():
         if anomalous and pmi in pmis:
             flagged[detector].add(pmi)
-    for detector, results in engine.results.items():
-        for g, verdict in results.items():
-            group = engine.group(g)
-            cells = (
-                np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
-            )
-            for i, c in cells:
-                spans[detector][None if c is None else int(c)].append((int(group.start_ms[i]), int(group.end_ms[i])))
+    for detector, group, verdict in found.judged_groups():
+        cells = np.argwhere(verdict.anomalous) if verdict.per_channel else [(i, None) for i in np.flatnonzero(verdict.anomalous)]
+        for i, c in cells:
+            spans[detector][None if c is None else int(c)].append((int(group.start_ms[i]), int(group.end_ms[i])))
     pmi_spans = np.array([(r["start_ms"], r["end_ms"]) for r in pmis.values()], dtype=np.int64).reshape(-1, 2)
     pmi_ids = np.array(list(pmis), dtype=np.int64)
-    for interval in engine.intervals.rows():
+    for interval in found.intervals():
         start, end = interval["start_ms"], interval["end_ms"]
         spans[interval["detector"]][(interval["joint"], interval["parameter"])].append((start, end))
         hit = (pmi_spans[:, 0] < end) & (pmi_spans[:, 1] > start) if len(pmi_spans) else np.zeros(0, bool)
         flagged[interval["detector"]].update(int(p) for p in pmi_ids[hit])
 
-    detectors = [d.name for d in engine.detectors] + [d.name for d in engine.stream_detectors]
     report: dict[str, Any] = {
-        "device": engine.device,
+        "device": found.device,
         "pmis": len(pmis),
         "faulty_pmis": len(faulty & set(pmis)),
         "program_runs": len(truth_runs),
         "faulty_runs": sum(truth_runs.values()),
         "detectors": {},
     }
-    for name in detectors:
+    for name in found.detectors():
         hits = flagged.get(name, set())
         tp, fp, fn = len(hits & faulty), len(hits - faulty), len((faulty & set(pmis)) - hits)
         precision = tp / (tp + fp) if tp + fp else 0.0
@@ -119,9 +111,7 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
             by_kind[kind][1] += 1
             by_kind[kind][0] += p in hits
         scored = [
-            (pmi, score)
-            for (det, pmi), (_, score) in engine.verdicts.items()
-            if det == name and pmi in pmis and score is not None
+            (pmi, score) for (det, pmi), (_, score) in verdicts.items() if det == name and pmi in pmis and score is not None
         ]
         area = auroc(np.array([s for p, s in scored if p in faulty]), np.array([s for p, s in scored if p not in faulty]))
         report["detectors"][name] = {
@@ -147,15 +137,13 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
     return report
 
 
-def anomaly_table(engine: DetectionEngine, detector: str = "pm_method") -> list[dict[str, Any]]:
+def anomaly_table(found: DeviceResults, detector: str = "pm_method") -> list[dict[str, Any]]:
     """The paper's Table 2: per program, joint and parameter, the share of executions anomalous."""
     rows = []
-    results = engine.results.get(detector, {})
     totals: dict[tuple[str, int, str], list[int]] = defaultdict(lambda: [0, 0])
-    for g, verdict in results.items():
-        group = engine.group(g)
+    for _, group, verdict in found.judged_groups(detector):
         program = f"{group.context.program} {group.context.version}"
-        for c, (joint, parameter) in enumerate(engine.channels[: verdict.anomalous.shape[1]]):
+        for c, (joint, parameter) in enumerate(found.channels[: verdict.anomalous.shape[1]]):
             judged = ~np.isnan(group.mean[:, c])
             totals[(program, joint, parameter)][0] += int((verdict.anomalous[:, c] & judged).sum())
             totals[(program, joint, parameter)][1] += int(judged.sum())

@@ -11,9 +11,8 @@ import pyarrow as pa
 from pmwatch import __version__
 from pmwatch.arrow_json import TableRows
 from pmwatch.channels import channel_label
-from pmwatch.detect.records import anomaly_records, default_detectors, score_records, variance_table, variance_texts
-from pmwatch.drift import drift_rows
 from pmwatch.pipeline import Ingest
+from pmwatch.results import Results
 from pmwatch.tables import SCHEMAS
 
 MESSAGES_PER_DEVICE = 50
@@ -29,27 +28,17 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
     texts: list[pa.Array] = []
     drift: list[dict[str, Any]] = []
     all_scores: list[dict[str, Any]] = []
-    before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
+    results = Results(ingest)
     for name in sorted(ingest.pipelines):
         p = ingest.pipelines[name]
-        if p.engine is not None:
-            anomalies.extend(anomaly_records(p.engine, before, after, None if all_anomalies else default_detectors(p.engine)))
-            variances.append(variance_table(p.engine))
-            stored = p.store.read(
-                "settled_variance", SCHEMAS["settled_variance"], columns=["program_idx", "pm_idx", "joint", "parameter", "json"]
-            )
-            texts.extend(variance_texts(p.engine, stored, variances[-1]).chunks)
-            drift.extend(
-                drift_rows(
-                    p.engine,
-                    ingest.config.data.get("floors", {}),
-                    int(ingest.config.get("drift.min_runs")),
-                    float(ingest.config.get("drift.min_change")),
-                    int(ingest.config.get("drift.window")),
-                )
-            )
+        found = results.device(name)
+        if found is not None:
+            anomalies.extend(found.anomalies(None if all_anomalies else found.default_detectors()))
+            variances.append(found.variance_table())
+            texts.extend(found.variance_texts(variances[-1]).chunks)
+            drift.extend(found.drift())
             if scores:
-                all_scores.extend(score_records(p.engine))
+                all_scores.extend(found.scores())
         devices.append(
             {
                 "device": name,
@@ -226,15 +215,16 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
     detector, PMI) is the current verdict. Anomalous verdicts carry their traceback. Without
     ``all_detectors`` only the combined verdict's lines (when it runs) are printed."""
     lines: list[dict[str, Any]] = []
-    before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
+    results = Results(ingest)
     for name in sorted(ingest.pipelines):
         p = ingest.pipelines[name]
-        if p.engine is None:
+        found = results.device(name)
+        if found is None:
             continue
         changes, p.changes = p.changes, []
         settled, p.settled_records = p.settled_records, []  # those of groups that settled (and left memory) meanwhile
         records: dict[tuple[str, int | None], list[dict[str, Any]]] | None = None
-        wanted = default_detectors(p.engine)
+        wanted = found.default_detectors()
         for c in changes:
             if wanted is not None and c.detector not in wanted and not all_detectors:
                 continue
@@ -250,13 +240,12 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
             if c.anomalous:
                 if records is None:
                     records = {}
-                    wanted_groups = {c.pm_idx for c in changes if c.anomalous} & p.engine.groups.keys()
-                    for a in [*settled, *anomaly_records(p.engine, before, after, groups=wanted_groups)]:
+                    for a in [*settled, *found.group_anomalies({c.pm_idx for c in changes if c.anomalous})]:
                         records.setdefault((a["detector"], a.get("pmi_idx")), []).append(a)
                 line["anomalies"] = records.get((c.detector, c.pmi_idx), [])
             lines.append(line)
-        lines.extend({"type": "interval", "device": name, **i} for i in p.engine.intervals.rows(printed.get(name, 0)))
-        printed[name] = len(p.engine.intervals)
+        new, printed[name] = found.intervals_since(printed.get(name, 0))
+        lines.extend({"type": "interval", "device": name, **i} for i in new)
     return lines
 
 

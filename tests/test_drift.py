@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pmwatch.detect.engine import DetectionEngine, Execution
-from pmwatch.drift import DAY_MS, drift_rows, theil_sen
+from pmwatch.results.drift import DAY_MS, drift_rows, theil_sen
 
 CHANNELS = [(2, "current"), (3, "current")]
 

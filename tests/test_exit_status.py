@@ -27,7 +27,7 @@ BROKEN = {
     "--once": ("pmwatch.report", "summary", [SAMPLE, "--once", *STORE]),
     "--once --json": ("pmwatch.report", "summary", [SAMPLE, "--once", "--json", *STORE]),
     "--jsonl": ("pmwatch.pipeline.ingest", "Ingest.follow", [SAMPLE, "--jsonl", *STORE]),
-    "trace": ("pmwatch.detect.records", "trace", ["trace", SAMPLE, "1", *STORE]),
+    "trace": ("pmwatch.results.trace", "trace", ["trace", SAMPLE, "1", *STORE]),
     "export": ("pmwatch.export", "export", ["export", SAMPLE, "{tmp}/out", *STORE]),
     "evaluate": ("pmwatch.evaluate", "device_report", ["evaluate", SAMPLE, *STORE]),
     "plugins": ("pmwatch.plugins", "plugin_infos", ["plugins", "--config", "/dev/null"]),

@@ -13,8 +13,9 @@ from hypothesis import strategies as st
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.detect.engine import _HISTORY_KEYS
-from pmwatch.detect.records import anomaly_records, anomaly_rows
-from pmwatch.drift import drift_rows
+from pmwatch.detect.records import anomaly_rows
+from pmwatch.results.anomalies import anomalies_now, settled_anomalies
+from pmwatch.results.drift import drift_rows
 from pmwatch.pipeline import Ingest
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
@@ -37,10 +38,11 @@ def runs_log(tmp_path_factory):
 
 def _result(ingest) -> dict:
     engine = ingest.pipelines["1"].engine
-    rows = sorted(json.dumps(r, sort_keys=True) for r in anomaly_rows(engine))
+    every = [row for row, _ in settled_anomalies(engine)] + anomaly_rows(engine, sorted(engine.groups))
+    rows = sorted(json.dumps(r, sort_keys=True) for r in every)
     records = sorted(
-        json.dumps({k: v for k, v in r.items() if k != "events"}, sort_keys=True, default=str)
-        for r in anomaly_records(engine, 0, 0)
+        json.dumps({k: v for k, v in a.record.items() if k != "events"}, sort_keys=True, default=str)
+        for a in anomalies_now(engine, 0, 0)
     )
     drift = sorted(json.dumps(r, sort_keys=True) for r in drift_rows(engine, {"default": 0.01}, min_runs=3, min_change=0.0))
     return {"rows": rows, "records": records, "drift": drift}

@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pmwatch.detect.engine import DetectionEngine
-from pmwatch.detect.records import events_near, events_near_each
+from pmwatch.detect.records import events_near_each
+from pmwatch.results.trace import events_near
 from pmwatch.timebase import iso_utc, iso_utc_many
 
 BEFORE_MS, AFTER_MS = 50, 30

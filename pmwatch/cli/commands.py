@@ -231,17 +231,18 @@ def _trace_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_trace(args: argparse.Namespace) -> int:
-    from pmwatch.detect.records import trace
+    from pmwatch.results import Results
 
     config, ingest = ingested(args, settle=False)
     ingest.close()
     devices = [args.device] if args.device else sorted(ingest.pipelines)
+    results = Results(ingest)
     found = []
     for name in devices:
-        p = ingest.pipelines.get(name)
-        if p is None:
+        if name not in ingest.pipelines:
             raise PmwatchError(f"no device {name!r} in {ingest.logdir}")
-        t = trace(p.engine, args.pmi_idx, int(config.get("faults.before_ms")), int(config.get("faults.after_ms")))
+        device = results.device(name)
+        t = None if device is None else device.trace(args.pmi_idx)
         if t is not None:
             found.append(t)
     if not found:
@@ -290,18 +291,19 @@ def _truth_entries(args: argparse.Namespace, logdir: Path) -> dict[str, dict]:
 
 def _run_evaluate(args: argparse.Namespace) -> int:
     from pmwatch.evaluate import anomaly_table, device_report
+    from pmwatch.results import Results
 
     config, ingest = ingested(args, settle=False)
     ingest.close()
     truths = _truth_entries(args, ingest.logdir)
     reports: list[dict[str, Any]] = []
     tables: list[dict[str, Any]] = []
-    for name, p in sorted(ingest.pipelines.items()):
-        if name not in truths:
+    for found in Results(ingest).devices():
+        if found.device not in truths:
             continue
-        reports.append(device_report(p.engine, truths[name]))
+        reports.append(device_report(found, truths[found.device]))
         if args.table:
-            tables.extend({"device": name, **row} for row in anomaly_table(p.engine))
+            tables.extend({"device": found.device, **row} for row in anomaly_table(found))
     if not reports:
         raise PmwatchError(f"the truth file names none of the devices found ({', '.join(sorted(ingest.pipelines))})")
     if args.json:

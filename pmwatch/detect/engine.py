@@ -303,7 +303,7 @@ class DetectionEngine:
                 arrays[name][i, e.channels] = getattr(e, name)
             if e.profile.size:
                 profile[i, e.channels] = e.profile
-        row = self._row(g)
+        row = self.row(g)
         context = self.context(g)
 
         def col(key: str, dtype: Any = np.int64) -> np.ndarray:
@@ -332,12 +332,13 @@ class DetectionEngine:
             curve_source=self.curve_source,
         )
 
-    def _row(self, g: int) -> dict[str, Any]:
+    def row(self, g: int) -> dict[str, Any]:
+        """The ``pm_idx`` row of group ``g`` (its PM_id, run, boot, motion and program)."""
         return self.pm_rows.get(g) or self.groups[g][0].row
 
     def context(self, g: int) -> Context:
         """Where the PM group ``g`` sits in the index, and the names of its program and motion."""
-        row = self._row(g)
+        row = self.row(g)
         program, version = self.programs.get(row["program_id"], ("", ""))
         motion, command = self.motions.get(row["motion_id"], ("", ""))
         return Context(
@@ -370,7 +371,7 @@ class DetectionEngine:
         computed: earlier runs are complete when a group first appears, so live and batch runs agree)."""
         reference = self._reference.get(g)
         if reference is None:
-            row = self._row(g)
+            row = self.row(g)
             executions, runs = self._by_pm_id.get(row["pm_id"], ([], []))
             stop = bisect.bisect_left(runs, row["program_idx"])  # executions of earlier runs
             reference = []
@@ -636,12 +637,12 @@ class DetectionEngine:
             ):
                 continue
             out[g] = Judged(
-                self._row(g)["program_idx"] in self.closed_runs,
+                self.row(g)["program_idx"] in self.closed_runs,
                 self.outline(g)[0],
                 self._reference_key(g),
                 {d.name: self.results[d.name][g] for d in self.detectors},
                 {d.name: self.measures[d.name][g] for d in self.detectors if d.population},
-                self._level(g),
+                self.level(g),
             )
         return dict(self.summaries), out
 
@@ -659,7 +660,7 @@ class DetectionEngine:
                 g not in self.groups
                 or j.verdicts.keys() != names
                 or j.measures.keys() != population
-                or (self._row(g)["program_idx"] in self.closed_runs) != j.closed
+                or (self.row(g)["program_idx"] in self.closed_runs) != j.closed
                 or not np.array_equal(self.outline(g)[0], j.pmi_idx)
                 or not np.array_equal(self._reference_key(g), j.reference)
             ):
@@ -706,7 +707,7 @@ class DetectionEngine:
     def pm_idx_of(self, pmi_idx: int) -> int | None:
         return self._pm_idx_of.get(pmi_idx)
 
-    def _level(self, g: int) -> tuple[int, np.ndarray] | None:
+    def level(self, g: int) -> tuple[int, np.ndarray] | None:
         """The first start (ms) and the median E_PMI per channel of the INFO-only executions of
         group ``g`` (None: it has none)."""
         executions = self.groups[g]
@@ -725,18 +726,6 @@ class DetectionEngine:
                 level = (min(e.row["start_ms"] for e in trusted), nan_median(means))
         self._levels_cache[g] = (key, level)
         return level
-
-    def run_levels(self) -> dict[int, list[tuple[int, int, np.ndarray]]]:
-        """Per PM_id, in run order: (program_idx, first INFO-only start in ms, median E_PMI of its
-        INFO-only executions per channel) for every program run, settled ones included."""
-        c = len(self.channels)
-        out = {pm_id: [(r, t, _padded(level, c)) for r, t, level in kept] for pm_id, kept in self.levels.items()}
-        for g in self.groups:  # one PM_idx is one PM_id in one run
-            level = self._level(g)
-            if level is not None:
-                row = self._row(g)
-                out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
-        return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
 
 
 class _Rows:
@@ -771,15 +760,6 @@ class _Rows:
         out[: self._n, : mine.shape[1]] = mine
         out[self._n :, : more.shape[1]] = more
         return out
-
-
-def _padded(level: np.ndarray, width: int) -> np.ndarray:
-    """``level`` with NaN for channels found after it was kept (np.pad costs 18 µs a call)."""
-    if len(level) == width:
-        return level
-    out = np.full(width, np.nan)
-    out[: len(level)] = level
-    return out
 
 
 def _robust(references: list[list[Execution]], c: int, bins: int, profile_window: int) -> list[History]:

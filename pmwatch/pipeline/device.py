@@ -473,10 +473,10 @@ class DevicePipeline:
         if self.settled_view is not None:
             self.settled_view.add(left["anomalies"])
         if self.keep_changes:  # their records, for the changes their last judging made: the rows leave memory at the next commit
-            from pmwatch.detect.records import anomaly_records
+            from pmwatch.detect.records import group_anomaly_records
 
             before, after = int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms"))
-            self.settled_records.extend(anomaly_records(engine, before, after, groups=set(groups)))
+            self.settled_records.extend(group_anomaly_records(engine, set(groups), before, after))
         for kind, table in left.items():
             engine.settled[kind].add_table(
                 table.drop_columns(["json"]) if kind == "variance" else table

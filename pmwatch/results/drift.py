@@ -39,6 +39,28 @@ def theil_sen(t: np.ndarray, y: np.ndarray) -> float | np.ndarray:
     return float(out[0]) if y.ndim == 1 else out
 
 
+def run_levels(engine: DetectionEngine) -> dict[int, list[tuple[int, int, np.ndarray]]]:
+    """Per PM_id, in run order: (program_idx, first INFO-only start in ms, median E_PMI of its
+    INFO-only executions per channel) for every program run, settled ones included."""
+    c = len(engine.channels)
+    out = {pm_id: [(r, t, _padded(level, c)) for r, t, level in kept] for pm_id, kept in engine.levels.items()}
+    for g in engine.groups:  # one PM_idx is one PM_id in one run
+        level = engine.level(g)
+        if level is not None:
+            row = engine.row(g)
+            out.setdefault(row["pm_id"], []).append((row["program_idx"], *level))
+    return {pm_id: sorted(levels, key=lambda x: x[0]) for pm_id, levels in sorted(out.items())}
+
+
+def _padded(level: np.ndarray, width: int) -> np.ndarray:
+    """``level`` with NaN for channels found after it was kept (np.pad costs 18 µs a call)."""
+    if len(level) == width:
+        return level
+    out = np.full(width, np.nan)
+    out[: len(level)] = level
+    return out
+
+
 def drift_rows(
     engine: DetectionEngine, floors: dict[str, float], min_runs: int = 3, min_change: float = 0.05, window: int = 50
 ) -> list[dict[str, Any]]:
@@ -50,7 +72,7 @@ def drift_rows(
     identity: dict[int, dict[str, Any]] = {}
     for row in engine.pm_rows.values():
         identity.setdefault(row["pm_id"], row)
-    for pm_id, levels in engine.run_levels().items():
+    for pm_id, levels in run_levels(engine).items():
         levels = levels[-window:]
         if len(levels) < min_runs or pm_id not in identity:
             continue

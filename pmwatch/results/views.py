@@ -1,0 +1,238 @@
+"""The rows the live views show: a row per PM_idx (σ of every channel) and a row per anomaly,
+of settled groups and of those in memory (plain data: no Textual here)."""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pyarrow.compute as pc
+
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.records import reasons
+from pmwatch.detect.roles import of_role
+from pmwatch.pipeline.settled_view import SettledAnomalies
+from pmwatch.results.anomalies import settled_anomalies_of
+from pmwatch.tables import RowLog, table_rows
+
+
+@dataclass(frozen=True)
+class PMRow:
+    """One PM_idx of the variance table; ``sigma`` and ``candidate`` per channel of the device."""
+
+    pm_idx: int
+    pm_id: int
+    program: str
+    version: str
+    program_idx: int
+    motion: str
+    command: str
+    n_pmis: int
+    sigma: tuple[float, ...]
+    candidate: tuple[bool, ...]
+
+
+@dataclass(frozen=True)
+class AnomalyRow:
+    """One anomaly of the anomalies table."""
+
+    detector: str
+    t_ms: int
+    pmi_idx: int | None
+    joint: int | None
+    parameter: str | None
+    relative: float | None
+    score: float | None
+    program: str
+    motion: str
+    command: str
+    boot_idx: int | None
+    program_idx: int | None
+    reasons: tuple[str, ...] = ()  # the detectors behind a combined verdict
+
+
+def pm_rows(engine: DetectionEngine) -> list[PMRow]:
+    """The variance table's rows: of the newest settled PM_idx (those a live run keeps), then of
+    every PM_idx in memory, with σ and candidacy as the run's filter says."""
+    filters = of_role(engine.detectors, "filter")
+    variance = engine.results.get(filters[0], {}) if filters else {}
+    out = list(settled_pm_rows(engine))
+    for g in sorted(engine.groups):
+        row = engine.pm_rows.get(g)
+        if row is None:
+            continue
+        program, version = engine.programs.get(row["program_id"], ("", ""))
+        motion, command = engine.motions.get(row["motion_id"], ("", ""))
+        v = variance.get(g)
+        if v is not None and len(v.score):
+            sigma = tuple(float(x) for x in v.details["sigma"][0])
+            candidate = tuple(bool(x) for x in v.anomalous[0])
+        else:
+            sigma, candidate = (), ()
+        out.append(
+            PMRow(
+                g,
+                row["pm_id"],
+                program,
+                version,
+                row["program_idx"],
+                motion,
+                command,
+                len(engine.groups[g]),
+                sigma,
+                candidate,
+            )
+        )
+    return out
+
+
+def newest_intervals(engine: DetectionEngine, limit: int) -> list[AnomalyRow]:
+    """The stream detectors' newest ``limit`` intervals, in the order they were found, as rows."""
+    return [
+        AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None)
+        for i in engine.intervals.rows(max(0, len(engine.intervals) - limit))
+    ]
+
+
+def shown_anomalies(
+    engine: DetectionEngine, view: SettledAnomalies | None, main: str, limit: int
+) -> tuple[list[AnomalyRow], int]:
+    """The anomalies of detector ``main`` as rows, the newest ``limit`` settled ones (those a live
+    run keeps, in ``view``) and those in memory, and how many executions it flags in all."""
+    anomalies, anomalous_pmis = _settled_anomalies(engine, view, main, limit)
+    for g, verdict in engine.results.get(main, {}).items():
+        if not verdict.anomalous.any():
+            continue
+        group = engine.group(g)
+        ctx = group.context
+        anomalous_pmis += int(verdict.pmi_anomalous().sum())
+        if verdict.per_channel:
+            relative = verdict.details.get("relative_residual")
+            for i, c in np.argwhere(verdict.anomalous):
+                joint, parameter = engine.channels[c]
+                anomalies.append(
+                    AnomalyRow(
+                        main,
+                        int(group.start_ms[i]),
+                        int(group.pmi_idx[i]),
+                        joint,
+                        parameter,
+                        float(relative[i, c]) if relative is not None else None,
+                        float(verdict.score[i, c]),
+                        ctx.program,
+                        ctx.motion,
+                        ctx.command,
+                        ctx.boot_idx,
+                        ctx.program_idx,
+                    )
+                )
+            continue
+        for i in np.flatnonzero(verdict.anomalous):
+            pmi = int(group.pmi_idx[i])
+            why = reasons(engine, g, pmi)
+            top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
+            anomalies.append(
+                AnomalyRow(
+                    main,
+                    int(group.start_ms[i]),
+                    pmi,
+                    top.get("joint"),
+                    top.get("parameter"),
+                    top.get("relative_residual"),
+                    float(verdict.score[i]),
+                    ctx.program,
+                    ctx.motion,
+                    ctx.command,
+                    ctx.boot_idx,
+                    ctx.program_idx,
+                    tuple(r["detector"] for r in why),
+                )
+            )
+    return anomalies, anomalous_pmis
+
+
+def _settled_anomalies(
+    engine: DetectionEngine, view: SettledAnomalies | None, main: str, limit: int
+) -> tuple[list[AnomalyRow], int]:
+    """The newest ``limit`` settled anomalies of the ``main`` detector as rows, and how many
+    executions they flag in all."""
+    if view is None:
+        return [], 0
+    table = view.newest(main)
+    rows = []
+    for a, why in settled_anomalies_of(table.slice(0, limit)) if table is not None else []:
+        top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
+        program, _ = engine.programs.get(a["program_id"], ("", ""))
+        motion, command = engine.motions.get(a["motion_id"], ("", ""))
+        rows.append(
+            AnomalyRow(
+                main,
+                a["start_ms"],
+                a["pmi_idx"],
+                a["joint"] if a["joint"] is not None else top.get("joint"),
+                a["parameter"] or top.get("parameter"),
+                a["relative_residual"] if a["joint"] is not None else top.get("relative_residual"),
+                a["score"],
+                program,
+                motion,
+                command,
+                a["boot_idx"],
+                a["program_idx"],
+                tuple(r["detector"] for r in why or ()),
+            )
+        )
+    return rows, view.flagged.get(main, 0)
+
+
+#: per settled-variance log: (its length and the channel count, the rows built from it)
+_SETTLED_PM_ROWS: weakref.WeakKeyDictionary[RowLog, tuple[tuple[int, int], list[PMRow]]] = weakref.WeakKeyDictionary()
+
+
+def settled_pm_rows(engine: DetectionEngine) -> list[PMRow]:
+    """The variance table's rows of the newest settled PM_idx, those a live run keeps (built
+    again only when more have settled)."""
+    log = engine.settled["variance"]
+    key = (len(log), len(engine.channels))
+    cached = _SETTLED_PM_ROWS.get(log)
+    if cached is None or cached[0] != key:
+        cached = _SETTLED_PM_ROWS[log] = (key, _build_settled_pm_rows(engine))
+    return cached[1]
+
+
+def _build_settled_pm_rows(engine: DetectionEngine) -> list[PMRow]:
+    """The variance table's rows of the settled PM_idx whose rows memory holds, from what they
+    left (see the engine)."""
+    column = {key: c for c, key in enumerate(engine.channels)}
+    by_group: dict[int, list[dict[str, Any]]] = {}
+    log = engine.settled["variance"]
+    held = log.in_memory()
+    if held.num_rows < len(log) and held.num_rows:  # the oldest PM_idx held may have lost some of its rows
+        held = held.filter(pc.not_equal(held["pm_idx"], held["pm_idx"][0]))
+    for r in table_rows(held):
+        by_group.setdefault(r["pm_idx"], []).append(r)
+    out = []
+    for g, rows in sorted(by_group.items()):
+        row = engine.pm_rows[g]
+        program, version = engine.programs.get(row["program_id"], ("", ""))
+        motion, command = engine.motions.get(row["motion_id"], ("", ""))
+        sigma, candidate = [float("nan")] * len(column), [False] * len(column)
+        for r in rows:
+            c = column[(r["joint"], r["parameter"])]
+            sigma[c], candidate[c] = r["sigma"], r["candidate"]
+        out.append(
+            PMRow(
+                g,
+                row["pm_id"],
+                program,
+                version,
+                row["program_idx"],
+                motion,
+                command,
+                rows[0]["n_pmis"],
+                tuple(sigma),
+                tuple(candidate),
+            )
+        )
+    return out
