@@ -24,7 +24,8 @@ from common import machine
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
-from pmwatch.detect.engine import DetectionEngine, Execution
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.execution import Execution
 
 CHANNELS = [(j, p) for j in range(1, 7) for p in ("angle", "current", "voltage", "temperature")] + [
     (0, a) for a in ("x", "y", "z", "roll", "pitch", "yaw")

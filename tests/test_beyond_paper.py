@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from pmwatch.detect.base import Population
-from pmwatch.detect.engine import DetectionEngine, Execution
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.execution import Execution
 from pmwatch.detect.group import Context, History, PMGroup
 from pmwatch.detectors.duration_residual import DurationResidual
 from pmwatch.detectors.history_residual import HistoryResidual
@@ -208,7 +209,7 @@ def _executions(seed: int = 3):
     return out
 
 
-def _engine():
+def _engine(**options):
     detectors = [
         MedianResidual(),
         VarianceFilter(min_groups=2),
@@ -219,7 +220,7 @@ def _engine():
         SpreadResidual(),
         Verdict(),
     ]
-    engine = DetectionEngine("1", detectors)
+    engine = DetectionEngine("1", detectors, **options)
     engine.set_channels(CHANNELS)
     return engine
 
@@ -324,8 +325,7 @@ def test_live_a_fault_in_the_first_iterations_is_flagged_when_its_end_arrives(tm
 
 def test_the_history_profile_is_the_median_of_the_last_profile_window_executions():
     executions = _executions()
-    engine = _engine()
-    engine.profile_window = 4
+    engine = _engine(profile_window=4)
     engine.add_executions(executions)
     engine.run()
     h = engine.group(7).history  # run 4, PM_id 1: runs 1-3 are its history

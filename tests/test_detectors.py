@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pmwatch.detect.base import Population, nan_median, quiet_nan
-from pmwatch.detect.engine import DetectionEngine, Execution
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.execution import Execution
 from pmwatch.detect.group import Context, PMGroup
 from pmwatch.detectors.median_residual import MedianResidual, representative
 from pmwatch.detectors.pm_method import PMMethod

@@ -9,7 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from pmwatch.detect.engine import DetectionEngine, Execution
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.execution import Execution
 from pmwatch.results.drift import DAY_MS, drift_rows, theil_sen
 
 CHANNELS = [(2, "current"), (3, "current")]

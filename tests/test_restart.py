@@ -109,7 +109,7 @@ def test_features_segments_know_their_executions_and_a_restart_reads_only_those_
         engine = again.pipelines["1"].engine
         assert read == []  # the verdicts saved at the last commit need none
         engine._fill()
-        held = {e.row["pmi_idx"] for executions, _ in engine._by_pm_id.values() for e in executions}
+        held = {e.row["pmi_idx"] for executions, _ in engine.references.by_pm_id.values() for e in executions}
         needed = {e["name"] for e in features if any(e["min_pmi"] <= p <= e["max_pmi"] for p in held)}
         assert set(read) == needed
         read.clear()
@@ -388,7 +388,7 @@ def test_older_versions_keep_no_history_once_a_newer_one_settled(edited, tmp_pat
         engine = ingest.pipelines["1"].engine
         whole = _document(ingest)
         assert engine.superseded
-        for executions, runs in engine._by_pm_id.values():
+        for executions, runs in engine.references.by_pm_id.values():
             if executions and executions[0].row["program_id"] in engine.superseded:
                 assert not set(runs) & engine.settled_runs
     finally:

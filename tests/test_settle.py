@@ -12,11 +12,11 @@ from hypothesis import strategies as st
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
-from pmwatch.detect.engine import _HISTORY_KEYS
+from pmwatch.detect.execution import HISTORY_KEYS
 from pmwatch.detect.records import anomaly_rows
+from pmwatch.pipeline import Ingest
 from pmwatch.results.anomalies import anomalies_now, settled_anomalies
 from pmwatch.results.drift import drift_rows
-from pmwatch.pipeline import Ingest
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.store import Store
 
@@ -61,7 +61,7 @@ def _once(logdir: Path, store: Path, after: int) -> Ingest:
 
 def _assert_slim(history: list) -> None:
     """Settled history executions keep only what a reference reads."""
-    assert all(set(e.row) == set(_HISTORY_KEYS) for e in history)
+    assert all(set(e.row) == set(HISTORY_KEYS) for e in history)
     assert not any(e.count.size or e.minimum.size or e.maximum.size for e in history)
     assert any(e.mean.size for e in history) and all(
         len(e.channels) == len(e.mean) == len(e.std) == len(e.rough) for e in history
@@ -83,14 +83,17 @@ def test_old_runs_leave_memory_and_keep_their_anomalies(settled_once):
     # only the last AFTER runs (and any open one) are still held as groups
     assert {engine.pm_rows[g]["program_idx"] for g in engine.groups} <= set(closed[-AFTER:])
     # per PM_id, settled runs keep at most the history window of INFO-only executions
-    for executions, runs in engine._by_pm_id.values():
+    for executions, runs in engine.references.by_pm_id.values():
         old = [e for e, r in zip(executions, runs) if r in engine.settled_runs]
         assert len(old) <= engine.history_window and all(e.row["n_warn"] == 0 and e.row["n_error"] == 0 for e in old)
         # only the last profile_window keep their profile (an execution without samples has none)
         assert not any(e.profile.size for e in old[: -engine.profile_window])
         assert all(e.profile.size for e in old[-engine.profile_window :] if e.mean.size)
         _assert_slim(old)
-    assert max(sum(r in engine.settled_runs for r in runs) for _, runs in engine._by_pm_id.values()) > engine.profile_window
+    assert (
+        max(sum(r in engine.settled_runs for r in runs) for _, runs in engine.references.by_pm_id.values())
+        > engine.profile_window
+    )
     assert engine.settled["anomalies"] and any(r["program_idx"] in engine.settled_runs for r in map(json.loads, result["rows"]))
     assert result["drift"]  # levels of settled runs still make trends
 
@@ -141,13 +144,13 @@ def test_a_restart_loads_only_the_runs_that_have_not_settled(runs_log, settled_o
     again = _ingest(runs_log, store)
     try:
         engine = again.pipelines["1"].engine
-        held = {e.row["program_idx"] for executions, _ in engine._by_pm_id.values() for e in executions}
+        held = {e.row["program_idx"] for executions, _ in engine.references.by_pm_id.values() for e in executions}
         assert {engine.pm_rows[g]["program_idx"] for g in engine.groups} <= set(engine.closed_order[-AFTER:])
         assert len(engine.settled_runs) == 10 and held  # history tails only, besides the live runs
         again.run_once()
         assert again.pipelines["1"].read_bytes == 0
         engine._fill()  # as a judgement that needs the history does: the older profiles go again
-        for executions, runs in engine._by_pm_id.values():
+        for executions, runs in engine.references.by_pm_id.values():
             old = [e for e, r in zip(executions, runs) if r in engine.settled_runs]
             assert not any(e.profile.size for e in old[: -engine.profile_window])
             assert all(e.profile.size for e in old[-engine.profile_window :] if e.mean.size)
@@ -162,6 +165,7 @@ def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monk
     still hold exactly the measures of its runs (settling: the settled runs and the one settling;
     otherwise every group), across a restart, and a settled group's measure is not kept twice."""
     from pmwatch.detect.engine import DetectionEngine
+    from pmwatch.detect.population import stack
 
     seen = []
     settled: dict[tuple[str, int], np.ndarray] = {}  # the measure of each group, as it settled
@@ -175,8 +179,9 @@ def test_each_population_holds_the_measures_of_its_runs(runs_log, tmp_path, monk
     def checked(self, name, runs):
         got = population(self, name, runs)
         live = [v for g, v in self.measures[name].items() if runs is None or self.pm_rows[g]["program_idx"] in runs]
-        want = self._stack(
-            [v for (n, g), v in settled.items() if n == name and self.pm_rows[g]["program_idx"] in self.settled_runs] + live
+        want = stack(
+            [v for (n, g), v in settled.items() if n == name and self.pm_rows[g]["program_idx"] in self.settled_runs] + live,
+            len(self.channels),
         )
         assert got.shape == want.shape
         order = lambda m: m[np.lexsort(np.nan_to_num(m, nan=np.inf).T[::-1])] if len(m) else m  # noqa: E731

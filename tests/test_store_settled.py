@@ -7,7 +7,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.population import stack
 from pmwatch.store.settled import read_settled, settled_table
 
 
@@ -26,8 +26,7 @@ def _row_by_row(rows: list[dict], level_runs: int) -> tuple[dict[str, np.ndarray
             measures.setdefault(kind[8:], []).append(numbers.reshape(-1, r["width"]) if r["width"] >= 0 else numbers)
         elif kind == "level":
             levels.setdefault(pm_id, []).append((run, r["time_ms"], numbers))
-    engine = DetectionEngine("1", [])
-    return {name: engine._stack(arrays) for name, arrays in measures.items()}, {
+    return {name: stack(arrays, 0) for name, arrays in measures.items()}, {
         pm_id: sorted(kept, key=lambda x: x[0])[-level_runs:] for pm_id, kept in levels.items()
     }
 

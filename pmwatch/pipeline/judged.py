@@ -19,7 +19,8 @@ import numpy as np
 import pyarrow as pa
 
 from pmwatch.detect.base import Verdicts
-from pmwatch.detect.engine import DetectionEngine, Judged
+from pmwatch.detect.engine import DetectionEngine
+from pmwatch.detect.takeover import Judged
 from pmwatch.tables import SCHEMAS
 
 SCHEMA = SCHEMAS["judged"]

@@ -16,7 +16,7 @@ import pyarrow.compute as pc
 
 from pmwatch import __version__
 from pmwatch.channels import Channels
-from pmwatch.detect.engine import Execution
+from pmwatch.detect.execution import Execution
 from pmwatch.errors import StoreDamaged
 from pmwatch.index.join import PROFILE_BINS, Features
 from pmwatch.parse.sensing import Samples
