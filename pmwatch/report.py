@@ -217,12 +217,10 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
     lines: list[dict[str, Any]] = []
     results = Results(ingest)
     for name in sorted(ingest.pipelines):
-        p = ingest.pipelines[name]
         found = results.device(name)
         if found is None:
             continue
-        changes, p.changes = p.changes, []
-        settled, p.settled_records = p.settled_records, []  # those of groups that settled (and left memory) meanwhile
+        changes, settled = found.take_changes()
         records: dict[tuple[str, int | None], list[dict[str, Any]]] | None = None
         wanted = found.default_detectors()
         for c in changes:

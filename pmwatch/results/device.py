@@ -13,6 +13,7 @@ from pmwatch.detect.engine import DetectionEngine
 from pmwatch.detect.group import PMGroup
 from pmwatch.detect.records import group_anomaly_records
 from pmwatch.detect.roles import headline
+from pmwatch.detect.takeover import Change
 from pmwatch.pipeline import DevicePipeline, Ingest
 from pmwatch.results import anomalies, drift, trace, views
 from pmwatch.tables import SCHEMAS
@@ -57,6 +58,14 @@ class DeviceResults:
     def anomalies(self, detectors: set[str] | None = None) -> list[dict[str, Any]]:
         """The records of :meth:`anomalies_now`."""
         return [a.record for a in self.anomalies_now(detectors)]
+
+    def take_changes(self) -> tuple[list[Change], list[dict[str, Any]]]:
+        """The verdicts first made or changed since the last call, and the anomaly records of
+        the groups that settled (and left memory) meanwhile: a live run's (``keep_changes``),
+        taken as they are printed."""
+        changes, self._p.changes = self._p.changes, []
+        settled, self._p.settled_records = self._p.settled_records, []
+        return changes, settled
 
     def group_anomalies(self, groups: set[int]) -> list[dict[str, Any]]:
         """The anomaly records of those of the PM groups ``groups`` still in memory."""
