@@ -103,7 +103,7 @@ class VerdictMemory(GroupMemory):
     def take_judged(self, summaries: dict[str, np.ndarray], judged: dict[int, Judged], report: bool = True) -> list[Change]:
         """Take over the verdicts of groups judged before a restart by the same detectors (see
         :meth:`judged`) whose executions, closing and history reference are the same now; the
-        other groups are judged by the next :meth:`run` (which judges every group again if the
+        other groups are judged by the engine's next run (which judges every group again if the
         population's summary has moved, as it would have without the restart). Returns the
         verdicts taken, as changes (none without ``report``, for a run with no live output)."""
         names = {d.name for d in self.detectors}
