@@ -169,7 +169,7 @@ def test_trace_prints_the_chain_of_one_execution(labelled):
 
 def test_evaluate_reports_the_papers_figures(labelled):
     out, truth, store, _ = labelled
-    doc = json.loads(_pmwatch("evaluate", str(out), "--json", "--table", "--store", str(store)).stdout)
+    doc = json.loads(_pmwatch("evaluate", str(out), "--json", "--store", str(store)).stdout)
     r = doc["evaluation"][0]
     pm, static = r["detectors"]["pm_method"], r["detectors"]["static_window"]
     assert r["faulty_pmis"] == len(truth["faults"])
@@ -181,7 +181,6 @@ def test_evaluate_reports_the_papers_figures(labelled):
     else:  # no false-positive interval at all for the PM method: the ratio is undefined
         assert r["static_window_fp_ratio"] is None and static["false_positive_intervals"] > 0
     assert static["precision"] < pm["precision"]
-    assert any(row["rate"] > 0 for row in doc["table"]) and all(0 <= row["rate"] <= 1 for row in doc["table"])
     assert "recall by fault type" in _pmwatch("evaluate", str(out), "--store", str(store)).stdout
 
 

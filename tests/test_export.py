@@ -40,8 +40,8 @@ def exported(tmp_path_factory):
     run = _pmwatch("export", logs, work / "export", "--store", store)
     assert run.returncode == 0, run.stderr
     once = _pmwatch(logs, "--once", "--json", "--all", "--all-detectors", "--store", store)
-    evaluation = _pmwatch("evaluate", logs, "--json", "--table", "--store", store)
-    return work, logs, store, json.loads(once.stdout), json.loads(evaluation.stdout)
+    rates = _pmwatch("rates", logs, "--json", "--store", store)
+    return work, logs, store, json.loads(once.stdout), json.loads(rates.stdout)
 
 
 def _sql(work: Path, query: str, monkeypatch) -> list[dict]:
@@ -105,12 +105,15 @@ def test_csv_export_replaces_the_earlier_one_and_reads_back(exported):
     assert bad.returncode == 3 and "Traceback" not in bad.stderr
 
 
-def test_querying_docs_table_2_matches_pmwatch_evaluate(exported, monkeypatch):
-    work, _, _, _, evaluation = exported
+def test_querying_docs_table_2_matches_pmwatch_rates(exported, monkeypatch):
+    work, _, _, _, rates = exported
     assert len(QUERIES) == 3
     rows = _sql(work, QUERIES[0], monkeypatch)
     mine = {(r["device"], r["program"], r["joint"], r["parameter"]): (r["anomalous"], r["pmis"]) for r in rows}
-    theirs = {(t["device"], t["program"], t["joint"], t["parameter"]): (t["anomalous"], t["pmis"]) for t in evaluation["table"]}
+    theirs = {
+        (t["device"], f"{t['program']} {t['version']}", t["joint"], t["parameter"]): (t["anomalous"], t["pmis"])
+        for t in rates["rates"]
+    }
     assert mine == theirs
     assert any(a for a, _ in mine.values())
 

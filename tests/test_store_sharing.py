@@ -113,8 +113,13 @@ def test_the_live_follower_started_beside_a_cron_run_waits_for_it(logs, tmp_path
         stderr=subprocess.PIPE,
         text=True,
     )
+    lines: list[str] = []
+    reader = threading.Thread(target=lambda: lines.extend(follower.stderr), daemon=True)  # type: ignore[arg-type]
+    reader.start()
     try:
-        time.sleep(3)
+        deadline = time.monotonic() + 120  # (the interpreter starting on a loaded machine)
+        while not any("waiting for" in line for line in lines) and time.monotonic() < deadline:
+            time.sleep(0.1)
         assert follower.poll() is None  # waiting, not refused
         cron.release()
         deadline = time.monotonic() + 60
@@ -123,7 +128,9 @@ def test_the_live_follower_started_beside_a_cron_run_waits_for_it(logs, tmp_path
         assert StoreLock(store).holder() == (str(follower.pid), "live")
     finally:
         follower.terminate()
-        _, err = follower.communicate(timeout=60)
+        follower.wait(timeout=60)
+        reader.join(timeout=10)
+    err = "".join(lines)
     assert f"waiting for the pmwatch --once run (pid {os.getpid()})" in err
     assert "Traceback" not in err
 

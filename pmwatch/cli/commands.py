@@ -231,17 +231,18 @@ def _trace_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_trace(args: argparse.Namespace) -> int:
-    from pmwatch.detect.records import trace
+    from pmwatch.results import Results
 
     config, ingest = ingested(args, settle=False)
     ingest.close()
     devices = [args.device] if args.device else sorted(ingest.pipelines)
+    results = Results(ingest)
     found = []
     for name in devices:
-        p = ingest.pipelines.get(name)
-        if p is None:
+        if name not in ingest.pipelines:
             raise PmwatchError(f"no device {name!r} in {ingest.logdir}")
-        t = trace(p.engine, args.pmi_idx, int(config.get("faults.before_ms")), int(config.get("faults.after_ms")))
+        device = results.device(name)
+        t = None if device is None else device.trace(args.pmi_idx)
         if t is not None:
             found.append(t)
     if not found:
@@ -280,7 +281,7 @@ def _rates_parser(sub: argparse._SubParsersAction) -> None:
 
 def _run_rates(args: argparse.Namespace) -> int:
     from pmwatch import rates
-    from pmwatch.detect.records import anomaly_records
+    from pmwatch.results import Results
 
     config, ingest = ingested(args)
     try:
@@ -289,10 +290,8 @@ def _run_rates(args: argparse.Namespace) -> int:
             raise PmwatchError(f"--of {args.of}: not among the detectors of this run ({', '.join(names)})")
         rows: list[dict[str, Any]] = []
         overall: list[dict[str, Any]] = []
-        before, after = int(config.get("faults.before_ms")), int(config.get("faults.after_ms"))
-        for name, p in sorted(ingest.pipelines.items()):
-            found = anomaly_records(p.engine, before, after, {args.of}) if p.engine is not None else []
-            device_rows, device_overall = rates.device_rates(name, p.store, found)
+        for found in Results(ingest).devices():
+            device_rows, device_overall = found.rates(args.of)
             rows += device_rows
             overall.append(device_overall)
     finally:
@@ -314,9 +313,6 @@ def _evaluate_parser(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("logdir", type=Path)
     p.add_argument("--truth", type=Path, help="truth file (default: LOGDIR/truth.json, or truth.json in each device folder)")
-    p.add_argument(
-        "--table", action="store_true", help="also print the anomaly rate per joint x parameter x program (the paper's Table 2)"
-    )
     p.add_argument("--json", action="store_true", help="as JSON")
     store_options(p)
     detector_options(p)
@@ -339,27 +335,24 @@ def _truth_entries(args: argparse.Namespace, logdir: Path) -> dict[str, dict]:
 
 
 def _run_evaluate(args: argparse.Namespace) -> int:
-    from pmwatch.evaluate import anomaly_table, device_report
+    from pmwatch.evaluate import device_report
+    from pmwatch.results import Results
 
     config, ingest = ingested(args, settle=False)
     ingest.close()
     truths = _truth_entries(args, ingest.logdir)
     reports: list[dict[str, Any]] = []
-    tables: list[dict[str, Any]] = []
-    for name, p in sorted(ingest.pipelines.items()):
-        if name not in truths:
-            continue
-        reports.append(device_report(p.engine, truths[name]))
-        if args.table:
-            tables.extend({"device": name, **row} for row in anomaly_table(p.engine))
+    for found in Results(ingest).devices():
+        if found.device in truths:
+            reports.append(device_report(found, truths[found.device]))
     if not reports:
         raise PmwatchError(f"the truth file names none of the devices found ({', '.join(sorted(ingest.pipelines))})")
     if args.json:
-        output.write(json.dumps({"evaluation": reports, **({"table": tables} if args.table else {})}, indent=1))
+        output.write(json.dumps({"evaluation": reports}, indent=1))
         return 0
     from pmwatch.report import evaluation_text
 
-    output.write(evaluation_text(reports, tables if args.table else None))
+    output.write(evaluation_text(reports))
     return 0
 
 

@@ -25,6 +25,7 @@ from pmwatch.glibc_heap import release_freed_memory
 from pmwatch.index.faults import FaultCollector
 from pmwatch.index.indexer import DeviceIndexer
 from pmwatch.index.join import coalesce
+from pmwatch.lifecycle import FINAL
 from pmwatch.parse.operation import SECTION_IDENTIFIERS, OpEvent, op_event
 from pmwatch.parse.readers import InlineReaders, SensingReaders
 from pmwatch.parse.rules import Action, MessageRules
@@ -473,10 +474,10 @@ class DevicePipeline:
         if self.settled_view is not None:
             self.settled_view.add(left["anomalies"])
         if self.keep_changes:  # their records, for the changes their last judging made: the rows leave memory at the next commit
-            from pmwatch.detect.records import anomaly_records
+            from pmwatch.detect.records import group_anomaly_records
 
             before, after = int(self.config.get("faults.before_ms")), int(self.config.get("faults.after_ms"))
-            self.settled_records.extend(anomaly_records(engine, before, after, groups=set(groups)))
+            self.settled_records.extend(dict(r, state=FINAL) for r in group_anomaly_records(engine, set(groups), before, after))
         for kind, table in left.items():
             engine.settled[kind].add_table(
                 table.drop_columns(["json"]) if kind == "variance" else table
