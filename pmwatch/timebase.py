@@ -22,6 +22,17 @@ _EPOCH = datetime(1970, 1, 1, tzinfo=UTC)
 LATEST_MS = 7_258_118_400_000
 
 
+#: The span of one time segment. After a clock set back (docs/reliability.md) pmwatch keys every
+#: time as ``segment × SEGMENT_MS + t``, so that time still only grows; 2^43 ms (278 years) is
+#: past :data:`LATEST_MS`, so the first segment's keys are the times themselves.
+SEGMENT_MS = 1 << 43
+
+
+def clock_ms(key: int) -> int:
+    """The time the log's clock showed for a time key (see :data:`SEGMENT_MS`)."""
+    return key % SEGMENT_MS if key >= SEGMENT_MS else key
+
+
 def sane_ms(ms: int) -> bool:
     """Is ``ms`` a time pmwatch accepts from a log (see :data:`LATEST_MS`)?"""
     return 0 <= ms < LATEST_MS
@@ -84,15 +95,17 @@ def format_datetime_ms(ms: int, tz: tzinfo = UTC) -> str:
 
 
 def iso_utc(ms: int) -> str:
-    """ISO 8601 UTC with milliseconds, e.g. ``2020-09-18T05:53:07.700Z``."""
-    moment = _EPOCH + timedelta(milliseconds=ms)
+    """ISO 8601 UTC with milliseconds, e.g. ``2020-09-18T05:53:07.700Z`` (of the clock's time,
+    :func:`clock_ms`, for a time key of a later segment)."""
+    moment = _EPOCH + timedelta(milliseconds=clock_ms(ms))
     return moment.strftime("%Y-%m-%dT%H:%M:%S.") + f"{moment.microsecond // 1000:03d}Z"
 
 
 def iso_utc_many(ms: np.ndarray | list[int]) -> list[str]:
     """:func:`iso_utc` of many times at once (numpy's conversion: a report's thousands of times
     cost a few ms instead of tens)."""
-    moments = np.asarray(ms, dtype=np.int64).astype("datetime64[ms]")
+    keys = np.asarray(ms, dtype=np.int64)
+    moments = np.where(keys >= SEGMENT_MS, keys % SEGMENT_MS, keys).astype("datetime64[ms]")
     return np.datetime_as_string(moments, unit="ms", timezone="UTC").tolist()
 
 

@@ -14,6 +14,14 @@ after it says what it was:
 A device's first piece of one time is held the same way: a log's first frame stamped far from
 the values after it is dropped too.
 
+A piece that goes on more than ``max_jump_ms`` *behind* the values before it (and is not dropped
+as one frame) is a clock set back. Its values belong to the operation log's next time segment
+(:data:`pmwatch.timebase.SEGMENT_MS`): once the operation log has reached that segment (a
+confirmed step back of its own, :meth:`pmwatch.index.indexer.DeviceIndexer.take`), the piece and
+every piece after it are keyed in the next segment; until then they *wait*. Should the operation
+log go on more than ``max_jump_ms`` past the sensing values without a step back, or end, the
+waiting values go on in the segment they are in (and are late, as a clock set back was before).
+
 The decision depends on the order of the values in the files only, never on how they were cut
 into chunks or when pmwatch restarted (the held piece is part of the checkpoint), so every reader
 path keeps the same values. Without the guard, one frame a decade ahead would make every value
@@ -22,11 +30,12 @@ after it late by a decade and drop the rest of the log.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 from pmwatch.index.join import NEVER, SampleJoin
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Piece
+from pmwatch.timebase import SEGMENT_MS
 
 
 @dataclass
@@ -35,15 +44,26 @@ class TimeGuard:
 
     join: SampleJoin
     max_jump_ms: int
-    last_t: int = NEVER  # time of the last value handed to the join, in file order
+    last_t: int = NEVER  # time key of the last value handed to the join, in file order
     held: Piece | None = None
+    segment: int = 0  # the time segment of the values handed to the join
+    op_segment: int = 0  # the operation log's, as the indexer last said
+    op_ms: int = NEVER  # and the time key of its latest record
+    #: pieces from a clock set back on, waiting for the operation log to reach the next segment
+    waiting: list[Piece] = field(default_factory=list)
 
     def add(self, pieces: list[Piece]) -> tuple[int, list[tuple[Piece, int]]]:
-        """Hand ``pieces`` (in file order) on to the join, holding or dropping as the module
-        docstring says. Returns the values the join found late, and each piece dropped with the
-        time of the values it stood apart from."""
+        """Hand ``pieces`` (in file order, their times the clock's) on to the join, holding,
+        dropping or keeping them waiting as the module docstring says. Returns the values the join
+        found late, and each piece dropped with the time of the values it stood apart from."""
+        return self._add([_keyed(p, self.segment * SEGMENT_MS) for p in pieces])
+
+    def _add(self, pieces: list[Piece]) -> tuple[int, list[tuple[Piece, int]]]:
         late, dropped = 0, []
         for piece in pieces:
+            if self.waiting and self.held is None:
+                self.waiting.append(piece)
+                continue
             held = self.held
             if held is not None:
                 self.held = None
@@ -67,6 +87,29 @@ class TimeGuard:
             late += self._pass(piece)
         return late, dropped
 
+    def op_at(self, segment: int, op_ms: int, ended: bool = False) -> int:
+        """Note where the operation log is (its time segment and latest time key, or that it has
+        ``ended``) and let waiting pieces go on as the module docstring says. Returns the values
+        the join found late."""
+        self.op_segment, self.op_ms = segment, op_ms
+        if not self.waiting:
+            return 0
+        if segment > self.segment:
+            shift = SEGMENT_MS
+        elif ended or op_ms > self.last_t + self.max_jump_ms:
+            shift = 0
+        else:
+            return 0
+        pieces, self.waiting = self.waiting, []
+        if shift:
+            self.segment += 1
+            return self._add([_keyed(p, shift) for p in pieces])[0]
+        late = 0
+        for p in pieces:  # in the segment they are in: the join takes them (most are late)
+            self.last_t = p.last_t
+            late += self.join.add(p.samples)
+        return late
+
     def flush(self) -> int:
         """Hand on a held piece as it is (the sensing log has ended: no piece comes after it).
         Returns the values the join found late."""
@@ -74,24 +117,64 @@ class TimeGuard:
         return 0 if held is None else self._pass(held)
 
     def _pass(self, piece: Piece) -> int:
+        if self.waiting:
+            self.waiting.append(piece)
+            return 0
+        if self.last_t != NEVER and piece.first_t < self.last_t - self.max_jump_ms:  # a clock set back
+            if self.op_segment > self.segment:
+                self.segment += 1
+                piece = _keyed(piece, SEGMENT_MS)
+            elif self.op_ms <= self.last_t + self.max_jump_ms:
+                self.waiting.append(piece)
+                return 0
         self.last_t = piece.last_t
         return self.join.add(piece.samples)
 
     # --- state ----------------------------------------------------------------------------------
     def state(self) -> tuple[dict, Samples]:
-        """The guard's part of a checkpoint: JSON-able fields and the held piece's values."""
-        held = self.held
-        fields = (
-            None if held is None else {"first_t": held.first_t, "last_t": held.last_t, "file": held.file, "offset": held.offset}
-        )
-        return {"last_t": self.last_t, "held": fields}, held.samples if held is not None else Samples.empty()
+        """The guard's part of a checkpoint: JSON-able fields and the values of the held and the
+        waiting pieces, one after the other."""
+        pieces = ([] if self.held is None else [self.held]) + self.waiting
+        fields = [_piece_state(p) for p in pieces]
+        state = {
+            "last_t": self.last_t,
+            "held": None if self.held is None else fields[0],
+            "waiting": fields[self.held is not None :],
+            "segment": self.segment,
+            "op_segment": self.op_segment,
+            "op_ms": self.op_ms,
+        }
+        return state, Samples.concat([p.samples for p in pieces])
 
     def restore(self, state: dict | None, samples: Samples) -> None:
-        """Continue from :meth:`state` (``None``: a checkpoint from before the guard)."""
+        """Continue from :meth:`state` (``None``: a checkpoint from before the guard; one without
+        ``waiting``, from before time segments)."""
         state = state or {"last_t": self.join.sense_wm, "held": None}
         self.last_t = state["last_t"]
-        h = state["held"]
-        self.held = None if h is None else Piece(samples, h["first_t"], h["last_t"], True, h["file"], h["offset"])
+        self.segment, self.op_segment = state.get("segment", 0), state.get("op_segment", 0)
+        self.op_ms = state.get("op_ms", NEVER)
+        at = 0
+        pieces = []
+        for h in ([] if state["held"] is None else [state["held"]]) + state.get("waiting", []):
+            n = h.get("n", len(samples) - at)
+            pieces.append(
+                Piece(samples.take(slice(at, at + n)), h["first_t"], h["last_t"], h.get("single", True), h["file"], h["offset"])
+            )
+            at += n
+        self.held = pieces.pop(0) if state["held"] is not None else None
+        self.waiting = pieces
+
+
+def _piece_state(p: Piece) -> dict:
+    return {"first_t": p.first_t, "last_t": p.last_t, "single": p.single, "file": p.file, "offset": p.offset, "n": len(p.samples)}
+
+
+def _keyed(p: Piece, by: int) -> Piece:
+    """``p`` with its times ``by`` ms later (keyed in a later time segment)."""
+    if not by:
+        return p
+    samples = Samples(p.samples.t + by, p.samples.ch, p.samples.val)
+    return replace(p, samples=samples, first_t=p.first_t + by, last_t=p.last_t + by)
 
 
 def _joined(a: Piece, b: Piece, reorder_ms: int) -> tuple[Piece, int]:

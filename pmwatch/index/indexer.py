@@ -13,7 +13,7 @@ that goes back in time is moved to the previous boundary, so executions never ov
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 from pmwatch.index.guard import TimeGuard
@@ -23,6 +23,7 @@ from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Piece
 from pmwatch.problems import Problem, ProblemLog
+from pmwatch.timebase import SEGMENT_MS, clock_ms
 
 
 @dataclass
@@ -106,6 +107,7 @@ class DeviceIndexer:
         self.device = device
         self.problems = problems
         self.max_jump_ms = max_jump_ms
+        self.segment = 0  # the operation log's time segment (a clock set back starts the next)
         #: a record whose time jumped more than max_jump_ms ahead, until the next one decides (see take)
         self.held: tuple[OpEvent, Action | None] | None = None
         self.applied_ms = NEVER  # time of the latest record applied
@@ -148,39 +150,70 @@ class DeviceIndexer:
 
     # --- operation events ---------------------------------------------------------------------
     def take(self, event: OpEvent, action: Action | None) -> list[tuple[OpEvent, dict | None]]:
-        """:meth:`apply` ``event``, unless its time jumps more than ``max_jump_ms`` ahead of the
-        record before it: such a record is held until the next one says what it was. A next
-        record on the new time (after it, or at most ``max_jump_ms`` before it) means the clock
-        moved — a robot off for a while, a clock set forward — and the held record is applied as
-        it is; a next record back on the old time means one record was stamped wrong, and it is
-        applied at the next record's time, counted as ``bad_time``. Returns each record applied
-        now with its events-table row (see :meth:`apply`)."""
+        """:meth:`apply` ``event`` (its time keyed by the current time segment, see
+        :data:`~pmwatch.timebase.SEGMENT_MS`), unless its time jumps more than ``max_jump_ms``
+        ahead of or behind the record before it: such a record is held until the next one says
+        what it was. A next record on the new time (within ``max_jump_ms`` of it) means the
+        clock moved: set forward (or a robot off for a while), the held record is applied as it
+        is; set back, a new time segment starts with it. A next record back on the old time
+        means one record was stamped wrong, and it is applied at the next record's time,
+        counted as ``bad_time``. Returns each record applied now with its events-table row (see
+        :meth:`apply`)."""
         done = []
+        event = _shifted(event, self.segment * SEGMENT_MS)
         if self.held is not None:
             held, held_action = self.held
             self.held = None
-            if event.t_ms < held.t_ms - self.max_jump_ms:
+            ahead = held.t_ms > self.applied_ms
+            if abs(event.t_ms - held.t_ms) <= self.max_jump_ms:  # the clock moved
+                if not ahead:
+                    self.segment = self.guard.op_segment = self.segment + 1
+                    held, event = _shifted(held, SEGMENT_MS), _shifted(event, SEGMENT_MS)
+            elif abs(event.t_ms - self.applied_ms) <= self.max_jump_ms or (ahead and event.t_ms < held.t_ms):
                 moved = max(event.t_ms, self.applied_ms)
+                hours = (held.t_ms - self.applied_ms) / 3_600_000
                 self._problem(
                     "bad_time",
                     held,
-                    f"time {held.t_ms} jumps {(held.t_ms - self.applied_ms) / 3_600_000:.1f} h ahead of the "
-                    f"records before and after it; taken as {moved}, the next record's",
+                    f"time {clock_ms(held.t_ms)} jumps {abs(hours):.1f} h {'ahead of' if ahead else 'behind'} the "
+                    f"records before and after it; taken as {clock_ms(moved)}, the next record's",
                 )
-                held = OpEvent(moved, held.level, held.identifier, held.message, held.file, held.offset)
+                held = _shifted(held, moved - held.t_ms)
             done.append((held, self.apply(held, held_action)))
-        if self.applied_ms != NEVER and event.t_ms > self.applied_ms + self.max_jump_ms:
+        if self.applied_ms != NEVER and abs(event.t_ms - self.applied_ms) > self.max_jump_ms:
             self.held = (event, action)
-            return done
-        done.append((event, self.apply(event, action)))
+        else:
+            done.append((event, self.apply(event, action)))
+        if done:
+            self._op_at()
         return done
 
+    def _op_at(self, ended: bool = False) -> None:
+        """Tell the guard where the operation log is, so that the sensing values that wait for it
+        to reach their time segment go on once it has, or has gone on (or ``ended``) without a
+        step back of its own."""
+        first = self.guard.waiting[0] if self.guard.waiting else None
+        late = self.guard.op_at(self.segment, self.applied_ms, ended)
+        if late and first is not None:
+            self.problems.add(
+                Problem(
+                    "late_sample",
+                    first.file,
+                    first.offset,
+                    f"{late} values arrived more than {self.join.reorder_ms} ms out of order and were dropped",
+                ),
+                late,
+            )
+
     def release_held(self) -> list[tuple[OpEvent, dict | None]]:
-        """Apply a held record as it is (its log has ended: no next record will come)."""
-        if self.held is None:
-            return []
-        (event, action), self.held = self.held, None
-        return [(event, self.apply(event, action))]
+        """Apply a held record as it is (its log has ended: no next record will come); sensing
+        values that wait for a step back of the operation log go on without it."""
+        done = []
+        if self.held is not None:
+            (event, action), self.held = self.held, None
+            done.append((event, self.apply(event, action)))
+        self._op_at(ended=True)
+        return done
 
     def apply(self, event: OpEvent, action: Action | None) -> dict | None:
         """Advance the state machine by one operation event (``action`` None for events).
@@ -619,6 +652,7 @@ class DeviceIndexer:
             "has_sensing": self.has_sensing,
             "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
             "applied_ms": self.applied_ms,
+            "segment": self.segment,
             "before_ms": self.before_ms,
             "join": {
                 "sense_wm": self.join.sense_wm,
@@ -647,6 +681,7 @@ class DeviceIndexer:
         self.held = (OpEvent(**record[0]), Action(**record[1]) if record[1] else None) if record else None
         self.applied_ms = state.get("applied_ms", self.last_ms)
         self.before_ms = state.get("before_ms", self.applied_ms)
+        self.segment = state.get("segment", 0)
         j = state["join"]
         n = j["released"]
         self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
@@ -654,6 +689,11 @@ class DeviceIndexer:
         self.join.released = coalesce([held.take(slice(0, n))])
         self.join.pending = coalesce([held.take(slice(n, m))])
         self.guard.restore(j.get("guard"), held.take(slice(m, None)))
+
+
+def _shifted(e: OpEvent, by: int) -> OpEvent:
+    """``e`` with its time ``by`` ms later."""
+    return replace(e, t_ms=e.t_ms + by) if by else e
 
 
 def _event_state(e: OpEvent) -> dict[str, Any]:

@@ -181,9 +181,12 @@ class DevicePipeline:
             op, sense = self._next(follower, OPERATION, now), self._next(follower, SENSING, now)
             got = 0
             op_time, sense_time = self.indexer.last_ms, self.indexer.join.sense_wm
-            if op and (not sense or op_time <= sense_time + self.max_lead_ms):
+            # sensing values after a clock set back wait for the operation log to reach its next
+            # time segment (pmwatch.index.guard): it reads on while the sensing log waits
+            waiting = bool(self.indexer.guard.waiting)
+            if op and (not sense or waiting or op_time <= sense_time + self.max_lead_ms):
                 got += self._read(follower, op, min(chunk, 1 << 20))
-            if sense and (not op or sense_time <= op_time + self.max_lead_ms):
+            if sense and (not op or not waiting and sense_time <= op_time + self.max_lead_ms):
                 got += self._read(follower, sense, chunk)
             if not got:
                 break

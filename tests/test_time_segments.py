@@ -1,0 +1,123 @@
+"""A clock set back for good: the next time segment, on the operation side and in the join.
+
+The operation log's step back is confirmed by the record after it (one record stamped behind is a
+``bad_time``); the sensing values after the step wait for the operation log to reach the next
+segment, then are keyed in it (``segment × SEGMENT_MS + t``). What the join gets depends on the
+order of the values and records only: not on the chunks, a restart, or which log reached the step
+first."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pmwatch.index.guard import TimeGuard
+from pmwatch.index.indexer import DeviceIndexer
+from pmwatch.index.join import NEVER, SampleJoin
+from pmwatch.parse.operation import OpEvent
+from pmwatch.parse.rules import Action
+from pmwatch.parse.sensing import Samples
+from pmwatch.parse.sensing_reader import cut
+from pmwatch.problems import ProblemLog
+from pmwatch.timebase import SEGMENT_MS, iso_utc
+
+pytestmark = pytest.mark.unit
+
+REORDER_MS, JUMP_MS = 30, 3_600_000
+T0 = 1_600_000_000_000
+
+
+def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | None) -> tuple[Samples, int]:
+    """``samples`` read in the chunks ``cuts`` makes, through the reader's cut and the guard into
+    a join, the operation log reaching the next segment before chunk ``op_step`` (and before it
+    keeping pace with the values read); a restart from the state after chunk ``restart_at``.
+    Every value released and how many were late."""
+    join = SampleJoin(REORDER_MS)
+    guard = TimeGuard(join, JUMP_MS)
+    released, late = [], 0
+    bounds = [0, *cuts, len(samples)]
+    for i, (lo, hi) in enumerate(zip(bounds, bounds[1:])):
+        if i == op_step:
+            late += guard.op_at(1, SEGMENT_MS + int(samples.t[lo:].max()))
+        elif i < op_step and guard.last_t != NEVER:
+            late += guard.op_at(0, guard.last_t)
+        pieces, early = cut(samples.take(slice(lo, hi)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
+        gone, _ = guard.add(pieces)
+        late += early + gone
+        released += join.release()
+        if i == restart_at:
+            state, held = guard.state()
+            pending = Samples.concat(join.pending)
+            join = SampleJoin(REORDER_MS, join.sense_wm, join.released_upto, [], [pending] if len(pending) else [])
+            guard = TimeGuard(join, JUMP_MS)
+            guard.restore(state, held)
+    if op_step >= len(bounds) - 1:
+        late += guard.op_at(1, SEGMENT_MS + int(samples.t.max()))
+    late += guard.flush()
+    released += join.release(upto=join.sense_wm)
+    return Samples.concat(released), late
+
+
+@settings(max_examples=150, deadline=None, derandomize=True)
+@given(st.integers(4, 300), st.integers(2, 298), st.integers(2, 30), st.data())
+def test_values_after_a_clock_set_back_join_the_next_segment_however_chunked_or_restarted(n, at, hours, data):
+    at = min(at, n - 2)  # two values on either side of the step (one alone is a frame stamped wrong)
+    t = T0 + np.arange(n, dtype=np.int64) * 10
+    t[at:] -= hours * JUMP_MS
+    t += np.array(data.draw(st.lists(st.integers(0, 20), min_size=n, max_size=n)), np.int64)
+    samples = Samples(t, (np.arange(n) % 6).astype(np.int32), np.arange(n, dtype=float))
+    cuts = sorted(set(data.draw(st.lists(st.integers(1, n - 1), max_size=10))))
+    op_step = data.draw(st.integers(0, len(cuts) + 1))
+    restart = data.draw(st.none() | st.integers(0, len(cuts)))
+    whole, late = _guarded(samples, [], 0, None)
+    chunked, late_chunked = _guarded(samples, cuts, op_step, restart)
+    assert late == 0 and len(whole) == n  # every value kept, none late
+    assert np.array_equal(whole.t, np.sort(t + SEGMENT_MS * (np.arange(n) >= at)))  # the values set back, in segment 1
+    assert np.array_equal(chunked.t, whole.t) and np.array_equal(chunked.val, whole.val) and late_chunked == late
+
+
+def test_values_wait_for_the_operation_log_and_go_on_late_if_it_has_no_step_back():
+    t = T0 + np.arange(100, dtype=np.int64) * 10
+    t[50:] -= 3 * JUMP_MS
+    join = SampleJoin(REORDER_MS)
+    guard = TimeGuard(join, JUMP_MS)
+    pieces, _ = cut(Samples(t, np.zeros(100, np.int32), np.arange(100.0)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
+    guard.add(pieces)
+    assert len(guard.waiting) == 1 and join.sense_wm == int(t[49])
+    assert guard.op_at(0, int(t[49]) + JUMP_MS) == 0 and guard.waiting  # the operation log is not past them yet
+    assert guard.op_at(0, int(t[49]) + JUMP_MS + 1) == 50 and not guard.waiting  # it went on without a step: late
+
+
+def _op(t_ms: int, message: str, identifier: str = "#BOOT") -> OpEvent:
+    return OpEvent(t_ms, 1, identifier, message, "OperationData.xml", t_ms - T0)
+
+
+def _boot(indexer: DeviceIndexer, t_ms: int) -> None:
+    indexer.take(_op(t_ms, "Boot:ON"), Action("boot_on"))
+    indexer.take(_op(t_ms + 1000, "Prog:ON", "#PROGRAM"), Action("program_on", name="Prog"))
+
+
+def test_a_boot_stamped_before_the_last_one_starts_the_next_segment():
+    problems = ProblemLog()
+    indexer = DeviceIndexer("1", REORDER_MS, problems)
+    _boot(indexer, T0)
+    indexer.take(_op(T0 + 50_000, "Prog:OFF", "#PROGRAM"), Action("program_off", name="Prog"))
+    indexer.take(_op(T0 + 60_000, "Boot:OFF"), Action("boot_off"))
+    _boot(indexer, T0 - 2 * JUMP_MS)
+    assert indexer.segment == 1 and indexer.boot is not None
+    assert indexer.boot.start_ms == SEGMENT_MS + T0 - 2 * JUMP_MS and iso_utc(indexer.boot.start_ms) == iso_utc(T0 - 2 * JUMP_MS)
+    assert problems.counts == {}
+
+
+def test_one_record_stamped_hours_behind_is_counted_and_taken_at_the_next_records_time():
+    problems = ProblemLog()
+    indexer = DeviceIndexer("1", REORDER_MS, problems)
+    _boot(indexer, T0)
+    indexer.take(_op(T0 + 50_000, "Prog:OFF", "#PROGRAM"), Action("program_off", name="Prog"))
+    indexer.take(_op(T0 + 60_000, "Boot:OFF"), Action("boot_off"))
+    indexer.take(_op(T0 - 5 * JUMP_MS, "Boot:ON"), Action("boot_on"))
+    indexer.take(_op(T0 + 70_000, "Prog:ON", "#PROGRAM"), Action("program_on", name="Prog"))
+    assert indexer.segment == 0 and indexer.boot is not None and indexer.boot.start_ms == T0 + 70_000
+    assert problems.counts == {"bad_time": 1}
