@@ -211,9 +211,14 @@ def stage_fault_samples(p: DevicePipeline) -> None:
 
 
 def _retention(p: DevicePipeline, raw_days: int) -> None:
-    days = sorted({e["name"].split("/", 1)[0][5:] for e in p.store.segments("raw")})
+    """Forget raw days more than ``raw_days`` before the newest day of the newest time segment
+    (a day ``YYYY-MM-DD+k`` is one of segment ``k``, see :func:`pmwatch.store.tables.raw_days`)."""
+    days = sorted(
+        (int(segment or 0), day)
+        for day, _, segment in (e["name"].split("/", 1)[0][5:].partition("+") for e in p.store.segments("raw"))
+    )
     if days:
-        newest = datetime.strptime(days[-1], "%Y-%m-%d").replace(tzinfo=UTC)
+        newest = datetime.strptime(days[-1][1], "%Y-%m-%d").replace(tzinfo=UTC)
         cutoff = datetime.fromordinal(newest.toordinal() - raw_days + 1).strftime("%Y-%m-%d")
         p.store.drop_raw_before(cutoff)
 

@@ -12,6 +12,7 @@ from pmwatch.channels import Channels
 from pmwatch.index.join import coalesce
 from pmwatch.parse.sensing import Samples
 from pmwatch.tables import PARAMETER, SCHEMAS, TS
+from pmwatch.timebase import SEGMENT_MS
 
 #: Raw samples are handed to the store's writer this many at a time. The batch is held several
 #: times over while it is partitioned, built and compressed beside the next one: on a 4-day log
@@ -82,20 +83,32 @@ def samples_table(name: str, device: str, channels: Channels, samples: Samples, 
 
 
 def raw_days(parts: list[Samples]) -> list[tuple[str, list[Samples]]]:
-    """Raw samples (in time order, as the indexer releases them, in parts) split by UTC day
-    (YYYY-MM-DD), as views of the parts: a part that spans midnight is cut where the day ends
-    (found by bisection), and none is copied."""
+    """Raw samples (in time order, as the indexer releases them, in parts) split by UTC day of the
+    clock (YYYY-MM-DD; ``YYYY-MM-DD+k`` in the time segment ``k`` after a clock set back, see
+    :data:`~pmwatch.timebase.SEGMENT_MS`), in time order, as views of the parts: a part that
+    spans midnight or a segment's start is cut there (found by bisection), and none is copied."""
     day_ms = 86_400_000
-    days: dict[int, list[Samples]] = {}
+    days: dict[tuple[int, int], list[Samples]] = {}
     for part in parts:
         if not len(part):
             continue
-        first, last = int(part.t[0]) // day_ms, int(part.t[-1]) // day_ms
-        edges = np.searchsorted(part.t, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left").tolist()
-        for day, lo, hi in zip(range(first, last + 1), [0, *edges], [*edges, len(part)]):
-            if hi > lo:
-                days.setdefault(day, []).append(part if hi - lo == len(part) else part.take(slice(lo, hi)))
-    return [(datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d"), ps) for day, ps in sorted(days.items())]
+        for segment in range(int(part.t[0]) // SEGMENT_MS, int(part.t[-1]) // SEGMENT_MS + 1):
+            base = segment * SEGMENT_MS
+            lo, hi = np.searchsorted(part.t, [base, base + SEGMENT_MS], side="left").tolist()
+            if hi <= lo:
+                continue
+            clock = part.t[lo:hi] - base
+            first, last = int(clock[0]) // day_ms, int(clock[-1]) // day_ms
+            edges = (lo + np.searchsorted(clock, np.arange(first + 1, last + 1, dtype=np.int64) * day_ms, side="left")).tolist()
+            for day, a, b in zip(range(first, last + 1), [lo, *edges], [*edges, hi]):
+                if b > a:
+                    days.setdefault((segment, day), []).append(part if b - a == len(part) else part.take(slice(a, b)))
+    return [(_day_name(segment, day), ps) for (segment, day), ps in sorted(days.items())]
+
+
+def _day_name(segment: int, day: int) -> str:
+    name = datetime.fromtimestamp(day * 86_400, UTC).strftime("%Y-%m-%d")
+    return f"{name}+{segment}" if segment else name
 
 
 def raw_table(device: str, channels: Channels, parts: list[Samples]) -> pa.Table:
