@@ -62,7 +62,9 @@ def stepped_back(src: Path, dst: Path) -> int:
 def logs(tmp_path_factory) -> tuple[Path, Path, int]:
     """(a clean log pair of three boots, its copy with the clock set back at boot 2, the step)."""
     root = tmp_path_factory.mktemp("clock")
-    options = SimOptions(seed=5, boots_per_day=(3, 3), runs_per_boot=(1, 1), iterations=(2, 2), programs=2, power_loss_rate=0.0)
+    options = SimOptions(
+        seed=5, boots_per_day=(3, 3), runs_per_boot=(1, 1), iterations=(2, 2), programs=2, power_loss_rate=0.0, fault_rate=0.1
+    )
     simulate(root / "clean", options)
     (root / "clean" / "truth.json").unlink()
     return root / "clean", root / "back", stepped_back(root / "clean", root / "back")

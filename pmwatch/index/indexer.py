@@ -323,8 +323,9 @@ class DeviceIndexer:
         self.boot = None
 
     def last_seen(self) -> int:
-        """The last time seen in the logs of this device (operation or sensing)."""
-        return max(self.last_ms, self.join.sense_wm)
+        """The last time seen in the logs of this device (operation or sensing), as its clock
+        showed it (:func:`~pmwatch.timebase.clock_ms`)."""
+        return clock_ms(max(self.last_ms, self.join.sense_wm))
 
     # --- program runs ------------------------------------------------------------------------
     def _program_on(self, event: OpEvent, action: Action) -> None:
