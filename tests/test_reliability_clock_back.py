@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import re
+import shutil
 import subprocess
 import sys
 from datetime import datetime, timedelta
@@ -68,6 +69,22 @@ def logs(tmp_path_factory) -> tuple[Path, Path, int]:
     simulate(root / "clean", options)
     (root / "clean" / "truth.json").unlink()
     return root / "clean", root / "back", stepped_back(root / "clean", root / "back")
+
+
+@pytest.fixture(scope="module")
+def late_off(logs, tmp_path_factory) -> Path:
+    """The stepped-back copy with boot 1's Boot:OFF three minutes after its last sensing value:
+    the sensing log reaches its step back while the operation log is more than the lead behind
+    its own, and waits for it."""
+    folder = tmp_path_factory.mktemp("late") / "logs"
+    shutil.copytree(logs[1], folder)
+    op = next(folder.glob("OperationData*.xml"))
+    text = op.read_text()
+    stamp = _STAMP.search(text, text.rindex("<DataFrame>", 0, text.index("Boot:OFF")))
+    assert stamp is not None
+    later = f"<DateTime>{_when(stamp[1]) + timedelta(minutes=3):%Y-%m-%d %H:%M:%S.%f}"[:-3] + "</DateTime>"
+    op.write_text(text[: stamp.start()] + later + text[stamp.end() :])
+    return folder
 
 
 @pytest.fixture(scope="module")
@@ -144,20 +161,21 @@ def _judging(logs: Path, store: Path) -> Ingest:
 
 def _in_boot_2(ingest: Ingest, where: str) -> bool:
     """Is the reading where the restart is to be: the operation log in boot 2's segment, the
-    sensing log not yet (``stepped``), or the sensing values of boot 2 being joined to its
-    executions (``joining``)? (Sensing values waiting for the operation log are restarted in
-    tests/test_time_segments.py: in this log the operation log reaches the step first.)"""
+    sensing log not yet (``stepped``), the sensing values of boot 2 waiting for the operation
+    log to get there (``waiting``), or being joined to its executions (``joining``)?"""
     if not ingest.pipelines:
         return False
     indexer = next(iter(ingest.pipelines.values())).indexer
     if where == "stepped":
         return indexer.segment == 1 and indexer.guard.segment == 0
+    if where == "waiting":
+        return bool(indexer.guard.waiting)
     return indexer.guard.segment == 1 and any(c.motion.boot_idx == 2 for c in indexer.awaiting)
 
 
-@pytest.mark.parametrize("where", ["stepped", "joining"])
-def test_a_restart_in_the_middle_of_boot_2_reports_what_one_run_does(where, logs, clean_read, tmp_path):
-    _, back, _ = logs
+@pytest.mark.parametrize("where", ["stepped", "waiting", "joining"])
+def test_a_restart_in_the_middle_of_boot_2_reports_what_one_run_does(where, logs, late_off, clean_read, tmp_path):
+    back = late_off if where == "waiting" else logs[1]
     problems, samples = clean_read
     whole = _judging(back, tmp_path / "whole")
     try:
@@ -171,7 +189,7 @@ def test_a_restart_in_the_middle_of_boot_2_reports_what_one_run_does(where, logs
     ingest.scan()
     try:
         while not _in_boot_2(ingest, where):
-            assert ingest.pump(budget=1 << 16), f"the reading never got to {where}"
+            assert ingest.pump(budget=4096), f"the reading never got to {where}"
         ingest.commit()  # what the indexer holds is in the checkpoint
     finally:
         ingest.close()
@@ -185,3 +203,22 @@ def test_a_restart_in_the_middle_of_boot_2_reports_what_one_run_does(where, logs
     assert _verdicts(doc) == expected
     assert sorted(a["start_ms"] for a in doc["anomalies"]) == sorted(a["start_ms"] for a in whole_doc["anomalies"])
     assert _samples_per_execution(tmp_path / "store") == _samples_per_execution(tmp_path / "whole") == samples
+
+
+def test_the_operation_log_reads_on_while_the_sensing_log_waits_for_it(late_off, tmp_path):
+    """The sensing log at its step back, the operation log more than the lead behind its own: the
+    next pass reads the operation log (which reaches the step and lets the values go on) and not
+    the sensing log (whose values would pile up while they wait)."""
+    ingest = _judging(late_off, tmp_path / "store")
+    ingest.scan()
+    try:
+        while not _in_boot_2(ingest, "waiting"):
+            assert ingest.pump(budget=4096), "the sensing values never waited"
+        pipeline = next(iter(ingest.pipelines.values()))
+        read = {s.kind: s.read_pos for s in pipeline.streams}
+        ingest.pump(budget=4096)
+        assert {s.kind: s.read_pos for s in pipeline.streams}["sensing"] == read["sensing"]
+        assert {s.kind: s.read_pos for s in pipeline.streams}["operation"] > read["operation"]
+        assert not pipeline.indexer.guard.waiting and pipeline.indexer.guard.segment == 1
+    finally:
+        ingest.close()
