@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from pmwatch.index.guard import TimeGuard
 from pmwatch.index.indexer import DeviceIndexer
-from pmwatch.index.join import NEVER, SampleJoin
+from pmwatch.index.join import SampleJoin
 from pmwatch.parse.operation import OpEvent
 from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
@@ -32,7 +32,7 @@ T0 = 1_600_000_000_000
 def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | None) -> tuple[Samples, int]:
     """``samples`` read in the chunks ``cuts`` makes, through the reader's cut and the guard into
     a join, the operation log reaching the next segment before chunk ``op_step`` (and before it
-    keeping pace with the values read); a restart from the state after chunk ``restart_at``.
+    at the sensing log's start); a restart from the state after chunk ``restart_at``.
     Every value released and how many were late."""
     join = SampleJoin(REORDER_MS)
     guard = TimeGuard(join, JUMP_MS)
@@ -41,8 +41,8 @@ def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | 
     for i, (lo, hi) in enumerate(zip(bounds, bounds[1:])):
         if i == op_step:
             late += guard.op_at(1, SEGMENT_MS + int(samples.t[lo:].max()))
-        elif i < op_step and guard.last_t != NEVER:
-            late += guard.op_at(0, guard.last_t)
+        elif i < op_step:  # behind: at the start of the sensing log
+            late += guard.op_at(0, T0)
         pieces, early = cut(samples.take(slice(lo, hi)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
         gone, _ = guard.add(pieces)
         late += early + gone
@@ -84,10 +84,19 @@ def test_values_wait_for_the_operation_log_and_go_on_late_if_it_has_no_step_back
     join = SampleJoin(REORDER_MS)
     guard = TimeGuard(join, JUMP_MS)
     pieces, _ = cut(Samples(t, np.zeros(100, np.int32), np.arange(100.0)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
+    guard.op_at(0, T0)
     guard.add(pieces)
     assert len(guard.waiting) == 1 and join.sense_wm == int(t[49])
     assert guard.op_at(0, int(t[49]) + JUMP_MS) == 0 and guard.waiting  # the operation log is not past them yet
     assert guard.op_at(0, int(t[49]) + JUMP_MS + 1) == 50 and not guard.waiting  # it went on without a step: late
+
+
+def test_without_an_operation_record_the_values_set_back_go_on_late_at_once():
+    t = T0 + np.arange(100, dtype=np.int64) * 10
+    t[50:] -= 3 * JUMP_MS
+    guard = TimeGuard(SampleJoin(REORDER_MS), JUMP_MS)
+    pieces, _ = cut(Samples(t, np.zeros(100, np.int32), np.arange(100.0)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
+    assert guard.add(pieces) == (50, []) and not guard.waiting  # nothing to join them to: nothing held for it
 
 
 def _op(t_ms: int, message: str, identifier: str = "#BOOT") -> OpEvent:

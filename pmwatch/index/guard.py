@@ -19,8 +19,9 @@ as one frame) is a clock set back. Its values belong to the operation log's next
 (:data:`pmwatch.timebase.SEGMENT_MS`): once the operation log has reached that segment (a
 confirmed step back of its own, :meth:`pmwatch.index.indexer.DeviceIndexer.take`), the piece and
 every piece after it are keyed in the next segment; until then they *wait*. Should the operation
-log go on more than ``max_jump_ms`` past the sensing values without a step back, or end, the
-waiting values go on in the segment they are in (and are late, as a clock set back was before).
+log go on more than ``max_jump_ms`` past the sensing values without a step back, or end, or have
+given no record yet, the values go on in the segment they are in (and are late, as a clock set
+back was before).
 
 The decision depends on the order of the values in the files only, never on how they were cut
 into chunks or when pmwatch restarted (the held piece is part of the checkpoint), so every reader
@@ -124,7 +125,7 @@ class TimeGuard:
             if self.op_segment > self.segment:
                 self.segment += 1
                 piece = _keyed(piece, SEGMENT_MS)
-            elif self.op_ms <= self.last_t + self.max_jump_ms:
+            elif self.op_ms != NEVER and self.op_ms <= self.last_t + self.max_jump_ms:
                 self.waiting.append(piece)
                 return 0
         self.last_t = piece.last_t

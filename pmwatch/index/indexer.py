@@ -690,6 +690,8 @@ class DeviceIndexer:
         self.join.released = coalesce([held.take(slice(0, n))])
         self.join.pending = coalesce([held.take(slice(n, m))])
         self.guard.restore(j.get("guard"), held.take(slice(m, None)))
+        if self.guard.op_ms == NEVER:  # a checkpoint from before time segments
+            self.guard.op_ms, self.guard.op_segment = self.applied_ms, self.segment
 
 
 def _shifted(e: OpEvent, by: int) -> OpEvent:
