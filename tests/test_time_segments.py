@@ -29,23 +29,23 @@ REORDER_MS, JUMP_MS = 30, 3_600_000
 T0 = 1_600_000_000_000
 
 
-def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | None) -> tuple[Samples, int]:
+def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | None) -> tuple[Samples, int, int]:
     """``samples`` read in the chunks ``cuts`` makes, through the reader's cut and the guard into
     a join, the operation log reaching the next segment before chunk ``op_step`` (and before it
     at the sensing log's start); a restart from the state after chunk ``restart_at``.
-    Every value released and how many were late."""
+    Every value released, how many were late, how many frames dropped."""
     join = SampleJoin(REORDER_MS)
     guard = TimeGuard(join, JUMP_MS)
-    released, late = [], 0
+    released, late, dropped = [], 0, 0
     bounds = [0, *cuts, len(samples)]
     for i, (lo, hi) in enumerate(zip(bounds, bounds[1:])):
         if i == op_step:
-            late += guard.op_at(1, SEGMENT_MS + int(samples.t[lo:].max()))
-        elif i < op_step:  # behind: at the start of the sensing log
-            late += guard.op_at(0, T0)
+            gone, lost = guard.op_at(1, SEGMENT_MS + int(samples.t[lo:].max()))
+        else:  # before: at the start of the sensing log
+            gone, lost = guard.op_at(0, T0) if i < op_step else (0, [])
         pieces, early = cut(samples.take(slice(lo, hi)), REORDER_MS, JUMP_MS, "f", lambda t: 0, -1)
-        gone, _ = guard.add(pieces)
-        late += early + gone
+        more, lost_more = guard.add(pieces)
+        late, dropped = late + gone + early + more, dropped + len(lost) + len(lost_more)
         released += join.release()
         if i == restart_at:
             state, held = guard.state()
@@ -54,28 +54,37 @@ def _guarded(samples: Samples, cuts: list[int], op_step: int, restart_at: int | 
             guard = TimeGuard(join, JUMP_MS)
             guard.restore(state, held)
     if op_step >= len(bounds) - 1:
-        late += guard.op_at(1, SEGMENT_MS + int(samples.t.max()))
+        gone, lost = guard.op_at(1, SEGMENT_MS + int(samples.t.max()))
+        late, dropped = late + gone, dropped + len(lost)
     late += guard.flush()
     released += join.release(upto=join.sense_wm)
-    return Samples.concat(released), late
+    return Samples.concat(released), late, dropped
 
 
 @settings(max_examples=150, deadline=None, derandomize=True)
 @given(st.integers(4, 300), st.integers(2, 298), st.integers(2, 30), st.data())
 def test_values_after_a_clock_set_back_join_the_next_segment_however_chunked_or_restarted(n, at, hours, data):
+    """One frame stamped far off, before or after the step, is dropped whichever way."""
     at = min(at, n - 2)  # two values on either side of the step (one alone is a frame stamped wrong)
     t = T0 + np.arange(n, dtype=np.int64) * 10
     t[at:] -= hours * JUMP_MS
     t += np.array(data.draw(st.lists(st.integers(0, 20), min_size=n, max_size=n)), np.int64)
+    spots = [g for g in range(2, n - 2) if abs(g - at) >= 3]  # two values on either side of it too
+    glitch = data.draw(st.none() | st.sampled_from(spots)) if spots else None
+    if glitch is not None:
+        t[glitch] += 50 * JUMP_MS
     samples = Samples(t, (np.arange(n) % 6).astype(np.int32), np.arange(n, dtype=float))
     cuts = sorted(set(data.draw(st.lists(st.integers(1, n - 1), max_size=10))))
     op_step = data.draw(st.integers(0, len(cuts) + 1))
     restart = data.draw(st.none() | st.integers(0, len(cuts)))
-    whole, late = _guarded(samples, [], 0, None)
-    chunked, late_chunked = _guarded(samples, cuts, op_step, restart)
-    assert late == 0 and len(whole) == n  # every value kept, none late
-    assert np.array_equal(whole.t, np.sort(t + SEGMENT_MS * (np.arange(n) >= at)))  # the values set back, in segment 1
-    assert np.array_equal(chunked.t, whole.t) and np.array_equal(chunked.val, whole.val) and late_chunked == late
+    whole, late, dropped = _guarded(samples, [], 0, None)
+    chunked, late_chunked, dropped_chunked = _guarded(samples, cuts, op_step, restart)
+    kept = np.arange(n) != glitch
+    assert (late, dropped) == (0, int(glitch is not None)) and len(whole) == kept.sum()  # every other value kept, none late
+    keyed = t + SEGMENT_MS * (np.arange(n) >= at)  # the values set back, in segment 1
+    assert np.array_equal(whole.t, np.sort(keyed[kept]))
+    assert np.array_equal(chunked.t, whole.t) and np.array_equal(chunked.val, whole.val)
+    assert (late_chunked, dropped_chunked) == (late, dropped)
 
 
 def test_values_wait_for_the_operation_log_and_go_on_late_if_it_has_no_step_back():
@@ -87,8 +96,8 @@ def test_values_wait_for_the_operation_log_and_go_on_late_if_it_has_no_step_back
     guard.op_at(0, T0)
     guard.add(pieces)
     assert len(guard.waiting) == 1 and join.sense_wm == int(t[49])
-    assert guard.op_at(0, int(t[49]) + JUMP_MS) == 0 and guard.waiting  # the operation log is not past them yet
-    assert guard.op_at(0, int(t[49]) + JUMP_MS + 1) == 50 and not guard.waiting  # it went on without a step: late
+    assert guard.op_at(0, int(t[49]) + JUMP_MS) == (0, []) and guard.waiting  # the operation log is not past them yet
+    assert guard.op_at(0, int(t[49]) + JUMP_MS + 1) == (50, []) and not guard.waiting  # it went on without a step: late
 
 
 def test_without_an_operation_record_the_values_set_back_go_on_late_at_once():

@@ -21,7 +21,8 @@ confirmed step back of its own, :meth:`pmwatch.index.indexer.DeviceIndexer.take`
 every piece after it are keyed in the next segment; until then they *wait*. Should the operation
 log go on more than ``max_jump_ms`` past the sensing values without a step back, or end, or have
 given no record yet, the values go on in the segment they are in (and are late, as a clock set
-back was before).
+back was before). The guard keeps the clock's times (of the held and the waiting pieces, and
+of the last value handed on); a value gets its time key as it is handed to the join.
 
 The decision depends on the order of the values in the files only, never on how they were cut
 into chunks or when pmwatch restarted (the held piece is part of the checkpoint), so every reader
@@ -45,11 +46,12 @@ class TimeGuard:
 
     join: SampleJoin
     max_jump_ms: int
-    last_t: int = NEVER  # time key of the last value handed to the join, in file order
+    last_t: int = NEVER  # clock time of the last value handed to the join, in file order
     held: Piece | None = None
     segment: int = 0  # the time segment of the values handed to the join
     op_segment: int = 0  # the operation log's, as the indexer last said
     op_ms: int = NEVER  # and the time key of its latest record
+    op_ended: bool = False  # and whether its newest file has ended since
     #: pieces from a clock set back on, waiting for the operation log to reach the next segment
     waiting: list[Piece] = field(default_factory=list)
 
@@ -57,9 +59,6 @@ class TimeGuard:
         """Hand ``pieces`` (in file order, their times the clock's) on to the join, holding,
         dropping or keeping them waiting as the module docstring says. Returns the values the join
         found late, and each piece dropped with the time of the values it stood apart from."""
-        return self._add([_keyed(p, self.segment * SEGMENT_MS) for p in pieces])
-
-    def _add(self, pieces: list[Piece]) -> tuple[int, list[tuple[Piece, int]]]:
         late, dropped = 0, []
         for piece in pieces:
             if self.waiting and self.held is None:
@@ -88,34 +87,28 @@ class TimeGuard:
             late += self._pass(piece)
         return late, dropped
 
-    def op_at(self, segment: int, op_ms: int, ended: bool = False) -> int:
-        """Note where the operation log is (its time segment and latest time key, or that it has
-        ``ended``) and let waiting pieces go on as the module docstring says. Returns the values
-        the join found late."""
-        self.op_segment, self.op_ms = segment, op_ms
-        if not self.waiting:
-            return 0
-        if segment > self.segment:
-            shift = SEGMENT_MS
-        elif ended or op_ms > self.last_t + self.max_jump_ms:
-            shift = 0
-        else:
-            return 0
+    def op_at(self, segment: int, op_ms: int, ended: bool = False) -> tuple[int, list[tuple[Piece, int]]]:
+        """Note where the operation log is (its time segment and latest time key, or that its
+        newest file has ``ended``) and let waiting pieces go on as the module docstring says.
+        Returns what :meth:`add` does for them."""
+        self.op_segment, self.op_ms, self.op_ended = segment, op_ms, ended
+        if not self.waiting or self._wait():
+            return 0, []
         pieces, self.waiting = self.waiting, []
-        if shift:
-            self.segment += 1
-            return self._add([_keyed(p, shift) for p in pieces])[0]
-        late = 0
-        for p in pieces:  # in the segment they are in: the join takes them (most are late)
-            self.last_t = p.last_t
-            late += self.join.add(p.samples)
-        return late
+        return self.add(pieces)
 
     def flush(self) -> int:
         """Hand on a held piece as it is (the sensing log has ended: no piece comes after it).
         Returns the values the join found late."""
         held, self.held = self.held, None
         return 0 if held is None else self._pass(held)
+
+    def _wait(self) -> bool:
+        """Do values set back wait for the operation log (it has records, is in the same segment,
+        not past them by more than ``max_jump_ms`` and not ended)?"""
+        if self.op_ms == NEVER or self.op_ended or self.op_segment != self.segment:
+            return False
+        return self.op_ms - self.segment * SEGMENT_MS <= self.last_t + self.max_jump_ms
 
     def _pass(self, piece: Piece) -> int:
         if self.waiting:
@@ -124,12 +117,14 @@ class TimeGuard:
         if self.last_t != NEVER and piece.first_t < self.last_t - self.max_jump_ms:  # a clock set back
             if self.op_segment > self.segment:
                 self.segment += 1
-                piece = _keyed(piece, SEGMENT_MS)
-            elif self.op_ms != NEVER and self.op_ms <= self.last_t + self.max_jump_ms:
+            elif self._wait():
                 self.waiting.append(piece)
                 return 0
         self.last_t = piece.last_t
-        return self.join.add(piece.samples)
+        samples = piece.samples
+        if self.segment:
+            samples = Samples(samples.t + self.segment * SEGMENT_MS, samples.ch, samples.val)
+        return self.join.add(samples)
 
     # --- state ----------------------------------------------------------------------------------
     def state(self) -> tuple[dict, Samples]:
@@ -144,6 +139,7 @@ class TimeGuard:
             "segment": self.segment,
             "op_segment": self.op_segment,
             "op_ms": self.op_ms,
+            "op_ended": self.op_ended,
         }
         return state, Samples.concat([p.samples for p in pieces])
 
@@ -153,7 +149,7 @@ class TimeGuard:
         state = state or {"last_t": self.join.sense_wm, "held": None}
         self.last_t = state["last_t"]
         self.segment, self.op_segment = state.get("segment", 0), state.get("op_segment", 0)
-        self.op_ms = state.get("op_ms", NEVER)
+        self.op_ms, self.op_ended = state.get("op_ms", NEVER), state.get("op_ended", False)
         at = 0
         pieces = []
         for h in ([] if state["held"] is None else [state["held"]]) + state.get("waiting", []):
@@ -168,14 +164,6 @@ class TimeGuard:
 
 def _piece_state(p: Piece) -> dict:
     return {"first_t": p.first_t, "last_t": p.last_t, "single": p.single, "file": p.file, "offset": p.offset, "n": len(p.samples)}
-
-
-def _keyed(p: Piece, by: int) -> Piece:
-    """``p`` with its times ``by`` ms later (keyed in a later time segment)."""
-    if not by:
-        return p
-    samples = Samples(p.samples.t + by, p.samples.ch, p.samples.val)
-    return replace(p, samples=samples, first_t=p.first_t + by, last_t=p.last_t + by)
 
 
 def _joined(a: Piece, b: Piece, reorder_ms: int) -> tuple[Piece, int]:

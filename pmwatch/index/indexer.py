@@ -193,7 +193,8 @@ class DeviceIndexer:
         to reach their time segment go on once it has, or has gone on (or ``ended``) without a
         step back of its own."""
         first = self.guard.waiting[0] if self.guard.waiting else None
-        late = self.guard.op_at(self.segment, self.applied_ms, ended)
+        late, dropped = self.guard.op_at(self.segment, self.applied_ms, ended)
+        self._guarded(dropped)
         if late and first is not None:
             self.problems.add(
                 Problem(
@@ -541,6 +542,11 @@ class DeviceIndexer:
         return how many were too late (outside the reorder window). A frame stamped far from the
         values before and after it is dropped here, counted as ``bad_time``."""
         late, dropped = self.guard.add(pieces)
+        self._guarded(dropped)
+        return late
+
+    def _guarded(self, dropped: list[tuple[Piece, int]]) -> None:
+        """Count the frames the guard dropped (each with the time of the values around it)."""
         for p, neighbour in dropped:
             hours = (p.first_t - neighbour) / 3_600_000
             self.problems.add(
@@ -548,11 +554,10 @@ class DeviceIndexer:
                     "bad_time",
                     p.file,
                     p.offset,
-                    f"time {p.first_t} jumps {abs(hours):.1f} h {'ahead of' if hours > 0 else 'behind'} "
+                    f"time {clock_ms(p.first_t)} jumps {abs(hours):.1f} h {'ahead of' if hours > 0 else 'behind'} "
                     f"the values before and after it; its {len(p.samples)} values are dropped",
                 )
             )
-        return late
 
     @property
     def expects_sensing(self) -> bool:
