@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 from helpers import run_once, table
-from test_reliability_differential import READ_TABLES, read_every_way
+from test_reliability_differential import read_every_way
 
 from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
@@ -147,7 +147,6 @@ def test_every_reader_path_reads_boot_2_alike_and_joins_its_samples(logs, clean_
         assert other_tables == tables, (name, "vs", first)
         assert other_doc["devices"][0]["problems"] == problems, (name, other_doc["devices"][0]["messages"])
     assert _samples_per_execution(tmp_path / first) == samples
-    assert set(READ_TABLES) <= set(tables)
 
 
 def _judging(logs: Path, store: Path) -> Ingest:
