@@ -48,6 +48,20 @@ def _fraction(text: str) -> float:
     return value
 
 
+def _faults(text: str) -> tuple[str, ...]:
+    """A comma-separated list of fault families (``pmwatch.sim.scenario.ALL_FAULTS``), or ``all``."""
+    from pmwatch.sim.scenario import ALL_FAULTS
+
+    if text.strip() == "all":
+        return ALL_FAULTS
+    names = tuple(dict.fromkeys(n.strip().replace("-", "_") for n in text.split(",") if n.strip()))
+    unknown = [n for n in names if n not in ALL_FAULTS]
+    if unknown or not names:
+        named = ", ".join(unknown) if unknown else repr(text)
+        raise argparse.ArgumentTypeError(f"unknown fault family {named}; expected some of {', '.join(ALL_FAULTS)}, or all")
+    return names
+
+
 def _rotation(text: str) -> str:
     """logrotate's directives, checked (:class:`pmwatch.sim.rotation.Rotation`)."""
     from pmwatch.sim.rotation import Rotation
@@ -88,6 +102,22 @@ def _simulate_parser(sub: argparse._SubParsersAction) -> None:
         type=_fraction,
         default=0.0,
         help="fraction of program runs in which a heavier tool is fitted from some iteration on (default 0)",
+    )
+    p.add_argument(
+        "--faults",
+        type=_faults,
+        default=None,
+        metavar="LIST",
+        help="fault families in the mix, comma-separated, or all (default: the first seven). Execution faults, "
+        "drawn at --fault-rate: overload, interrupted, vibration, position_error, rushed, stretched, stop_and_go, "
+        "start_offset, collision_spike, sensor_dropout; run faults, in --run-fault-rate of the program runs from "
+        "some iteration on: payload_loss, tool_change, drift",
+    )
+    p.add_argument(
+        "--run-fault-rate",
+        type=_fraction,
+        default=0.1,
+        help="fraction of program runs with a run fault, when --faults names one (default 0.1)",
     )
     p.add_argument(
         "--wear-per-day",
@@ -154,6 +184,8 @@ def _run_simulate(args: argparse.Namespace) -> int:
         revision_rate=args.revision_rate,
         quirks=not args.no_quirks,
         gzip_archives=args.gzip_archives,
+        run_fault_rate=args.run_fault_rate,
+        **({"faults": args.faults} if args.faults else {}),
     )
     if args.days < 1 or args.programs < 1:
         raise PmwatchError("--days and --programs must be at least 1")

@@ -43,6 +43,8 @@ COULOMB = np.array([0.12, 0.15, 0.12, 0.02, 0.02, 0.01])
 TORQUE_PER_AMP = np.array([1.6, 2.2, 1.8, 0.35, 0.30, 0.20])
 # Current drawn at standstill by the drives (A), on top of the load.
 HOLDING_CURRENT = np.array([0.10, 0.12, 0.10, 0.04, 0.04, 0.03])
+# The controller samples its sensors every SAMPLE_MS milliseconds (100 Hz).
+SAMPLE_MS = 10.0
 
 
 def _rot_z(a: np.ndarray) -> np.ndarray:
@@ -200,15 +202,22 @@ def inertia(q: np.ndarray, payload: np.ndarray | float) -> np.ndarray:
 
 
 def joint_currents(
-    q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, payload: np.ndarray | float, friction: np.ndarray | float = 1.0
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    payload: np.ndarray | float,
+    friction: np.ndarray | float = 1.0,
+    tool_inertia: np.ndarray | None = None,
 ) -> np.ndarray:
     """Signed motor current (n, 6) in A for motion ``q, qd, qdd`` carrying ``payload`` kg.
 
     Torque = inertia * acceleration + gravity + viscous and Coulomb friction (times ``friction``
     per joint: a worn joint has more); the drive adds a holding current in the direction of the
-    torque.
+    torque. ``tool_inertia`` (n,) adds a tool's own inertia (kg m^2) about the wrist joints 4-6.
     """
     tau = inertia(q, payload) * qdd + gravity_torque(q, payload)
+    if tool_inertia is not None:
+        tau[:, 3:] += tool_inertia[:, None] * qdd[:, 3:]
     tau += friction * (VISCOUS * qd + COULOMB * np.tanh(qd / 0.02))
     current = tau / TORQUE_PER_AMP
     return current + HOLDING_CURRENT * np.tanh(current / 0.05)

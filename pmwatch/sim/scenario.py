@@ -20,6 +20,13 @@ from pmwatch.sim.trajectory import Execution, quintic
 from pmwatch.timebase import zone
 
 FAULT_KINDS = ("overload", "interrupted", "vibration", "position_error", "rushed", "stretched", "stop_and_go")
+#: Further families of one execution, drawn only when named in ``SimOptions.faults``.
+EXECUTION_FAULTS = FAULT_KINDS + ("start_offset", "collision_spike", "sensor_dropout")
+#: Families that change a program run from some iteration to its end (``SimOptions.run_fault_rate``).
+RUN_FAULTS = ("payload_loss", "tool_change", "drift")
+ALL_FAULTS = EXECUTION_FAULTS + RUN_FAULTS
+#: Families that can strike a command that holds the arm still (a dwell).
+STILL_FAULTS = ("vibration", "collision_spike", "sensor_dropout")
 # Probability that the controller logs an event for a fault of this kind, and at which level.
 FAULT_LOGGING = {
     "overload": (0.4, "WARN", "Overcurrent warning on J{joint}: {value:.2f} A"),
@@ -29,6 +36,9 @@ FAULT_LOGGING = {
     "rushed": (0.0, "WARN", ""),
     "stretched": (0.0, "WARN", ""),
     "stop_and_go": (0.5, "WARN", "Motion paused: obstacle in safety zone"),
+    "start_offset": (0.0, "WARN", ""),
+    "collision_spike": (0.3, "WARN", "Torque spike on J{joint}"),
+    "sensor_dropout": (0.5, "ERROR", "Encoder communication lost on J{joint}"),
 }
 SPURIOUS_WARN_RATE = 0.003
 SPURIOUS_WARNINGS = ("Communication latency {value:.0f} ms", "Gripper sensor reading unstable")
@@ -61,6 +71,10 @@ class SimOptions:
     revision_rate: float = 0.1
     quirks: bool = True
     gzip_archives: bool = False
+    #: The fault families in the mix: execution faults drawn at ``fault_rate`` among those named,
+    #: run faults (``RUN_FAULTS``) in a share ``run_fault_rate`` of the program runs.
+    faults: tuple[str, ...] = FAULT_KINDS
+    run_fault_rate: float = 0.1
 
 
 @dataclass
@@ -99,6 +113,10 @@ class ProgramRun:
     overloaded: float = 0.0  # extra payload (kg) from iteration ``overload_from`` on, 0 if none
     overload_from: int = 0
     cut: bool = False
+    #: A run fault (``RUN_FAULTS``) from iteration ``fault_from`` to the run's end, "" if none.
+    run_fault: str = ""
+    fault_from: int = 0
+    fault_params: dict[str, float] = field(default_factory=dict)
 
 
 @dataclass
@@ -111,10 +129,13 @@ class Boot:
     records: slice = field(default_factory=lambda: slice(0, 0))
     #: Pieces covering the boot: (t0, t1, joints of absolute ms).
     pieces: list[tuple[float, float, Joints]] = field(default_factory=list)
-    #: Intervals with extra physics: ("lag", t0, t1, tau_ms), ("vibration", t0, t1, joint, amp, hz, phase).
+    #: Intervals with extra physics: ("lag", t0, t1, tau_ms), ("vibration", t0, t1, joint, amp, hz, phase),
+    #: ("drift", t0, t1, joint, rad_per_ms), ("spike", t0, t1, joint, factor, m0, m1) and
+    #: ("dropout", t0, t1, joint, frozen); see ``sensing``.
     effects: list[tuple] = field(default_factory=list)
-    #: Payload changes (t_ms, kg) and pump state changes (t_ms, on).
+    #: Payload changes (t_ms, kg), tool inertia changes (t_ms, kg m^2) and pump state changes (t_ms, on).
     payload_steps: list[tuple[float, float]] = field(default_factory=list)
+    inertia_steps: list[tuple[float, float]] = field(default_factory=list)
     pump_steps: list[tuple[float, bool]] = field(default_factory=list)
     #: Friction per joint over the new robot's (wear grows it slowly, boot after boot).
     friction: np.ndarray = field(default_factory=lambda: np.ones(6))
@@ -229,6 +250,9 @@ class _Builder:
                 # an operator fits a heavier tool during the run: from some iteration on
                 run.overloaded = float(self.rng.uniform(0.15, 0.30))
                 run.overload_from = int(self.rng.integers(2, iterations + 1)) if iterations > 1 else 1
+            run_kinds = [k for k in RUN_FAULTS if k in self.o.faults]
+            if run_kinds and self.rng.random() < self.o.run_fault_rate:
+                self._draw_run_fault(run, run_kinds)
             t, q = self._run(boot, run, t, q)
             boot.runs.append(run)
             idle = float(self.rng.integers(3000, 20000))
@@ -281,10 +305,20 @@ class _Builder:
         commands = run.program.commands
         payload, pumping = 0.0, False
         cause: str | None = None  # an interrupted motion leaves the next move off its start
+        drift_t0 = 0.0
         for it in range(1, run.iterations + 1):
             heavy = run.overloaded if run.overloaded and it >= run.overload_from else 0.0
             if run.overloaded and it == run.overload_from:
                 boot.payload_steps.append((t, payload + heavy))
+            shifted = bool(run.run_fault) and it >= run.fault_from
+            if shifted and it == run.fault_from:
+                drift_t0 = t
+                heavy += run.fault_params.get("payload_change_kg", 0.0)
+                boot.payload_steps.append((t, payload + heavy))
+                if "tool_inertia_change" in run.fault_params:
+                    boot.inertia_steps.append((t, run.fault_params["tool_inertia_change"]))
+            elif shifted:
+                heavy += run.fault_params.get("payload_change_kg", 0.0)
             for pos, cmd in enumerate(commands):
                 nominal_start = np.asarray(commands[pos - 1].q_target if pos else home_q())
                 fault = self._draw_fault(cmd.moves)
@@ -294,11 +328,16 @@ class _Builder:
                     joints = [j + 1 for j in range(6) if off[j] > 0.02] or [int(np.argmax(off)) + 1]
                     fault = Fault("position_error", joints, {"offset_rad": round(float(off.max()), 4)}, cause=cause)
                     cause = None
+                elif fault is None and shifted:  # every motion from the run fault's iteration on
+                    fault = Fault(
+                        run.run_fault, [], dict(run.fault_params), cause=f"{run.run_fault} from iteration {run.fault_from}"
+                    )
                 elif fault is None and heavy > 0:  # held still, the heavier tool still loads the joints
                     fault = Fault("overload", [], {"extra_payload_kg": round(heavy, 3)}, cause="overloaded program run")
-                if fault is not None and fault.kind == "position_error" and fault.cause is None:
+                if fault is not None and fault.kind in ("position_error", "start_offset") and fault.cause is None:
                     joint = int(self.rng.integers(1, 4))
-                    delta = float(self.rng.choice([-1, 1]) * self.rng.uniform(0.06, 0.15))
+                    low, high = (0.06, 0.15) if fault.kind == "position_error" else (0.01, 0.05)
+                    delta = float(self.rng.choice([-1, 1]) * self.rng.uniform(low, high))
                     nudged = q.copy()
                     nudged[joint - 1] = np.clip(q[joint - 1] + delta, robot.LOWER[joint - 1], robot.UPPER[joint - 1])
                     fault.joints, fault.params = [joint], {"offset_rad": round(abs(float(nudged[joint - 1] - q[joint - 1])), 4)}
@@ -340,8 +379,14 @@ class _Builder:
             pause = float(self.rng.integers(150, 300))
             boot.pieces.append((t, t + pause, _hold(q)))
             t += pause
-        if run.overloaded:
+        if run.overloaded or run.run_fault:
             boot.payload_steps.append((t, payload))
+        if run.run_fault == "tool_change":
+            boot.inertia_steps.append((t, 0.0))
+        elif run.run_fault == "drift" and t > drift_t0:
+            p = run.fault_params
+            rate = p["rad_per_iteration"] * (run.iterations - run.fault_from + 1) / (t - drift_t0)
+            boot.effects.append(("drift", drift_t0, t, int(p["joint"]), rate))
         run.off_ms = int(t)
         self._program_off(run)
         return t, q
@@ -349,8 +394,29 @@ class _Builder:
     def _draw_fault(self, moves: bool) -> Fault | None:
         if self.rng.random() >= self.o.fault_rate:
             return None
-        kinds = FAULT_KINDS if moves else ("vibration",)
+        if self.o.faults == FAULT_KINDS:
+            kinds: tuple[str, ...] = FAULT_KINDS if moves else ("vibration",)
+        else:
+            kinds = tuple(k for k in self.o.faults if k in EXECUTION_FAULTS and (moves or k in STILL_FAULTS))
+            if not kinds:
+                return None
         return Fault(kinds[int(self.rng.integers(0, len(kinds)))], [], {})
+
+    def _draw_run_fault(self, run: ProgramRun, kinds: list[str]) -> None:
+        """A run fault from some iteration on: a lighter load, another tool, or a joint drifting."""
+        rng = self.rng
+        run.run_fault = kinds[int(rng.integers(0, len(kinds)))]
+        run.fault_from = int(rng.integers(1, run.iterations + 1))
+        if run.run_fault == "payload_loss":
+            run.fault_params = {"payload_change_kg": -round(float(rng.uniform(0.3, 0.6)) * robot.MASS_TOOL, 4)}
+        elif run.run_fault == "tool_change":
+            sign = float(rng.choice([-1, 1]))
+            run.fault_params = {
+                "payload_change_kg": round(sign * float(rng.uniform(0.3, 0.8)) * robot.MASS_TOOL, 4),
+                "tool_inertia_change": round(sign * float(rng.uniform(0.3, 1.0)) * float(robot.ROTOR_INERTIA[5]), 6),
+            }
+        else:
+            run.fault_params = {"joint": int(rng.integers(1, 4)), "rad_per_iteration": round(float(rng.uniform(0.004, 0.012)), 4)}
 
     def _shape_fault(self, boot: Boot, motion: Motion, t: float) -> float:
         """Apply the fault to the execution; return the extra payload (kg) it brings."""
@@ -382,17 +448,37 @@ class _Builder:
             frac, pause = float(rng.uniform(0.3, 0.7)), float(rng.uniform(400, 1000))
             ex.stop_and_go(frac, pause)
             f.params, f.joints = {"paused_at_fraction": round(frac, 3), "pause_ms": round(pause, 1)}, moving
+        elif f.kind == "collision_spike":
+            joints = sorted({int(j) for j in rng.integers(1, 7, size=int(rng.integers(1, 3)))})
+            at = t + float(rng.uniform(0.15, 0.85)) * ex.duration_ms
+            length = float(rng.integers(2, 6)) * robot.SAMPLE_MS
+            factor = float(rng.uniform(1.0, 2.0))
+            f.joints, f.params = joints, {"samples": round(length / robot.SAMPLE_MS), "relative_amplitude": round(factor, 3)}
+            for j in joints:
+                sign = float(rng.choice([-1, 1]))
+                boot.effects.append(("spike", at, at + length, j, sign * factor, t, t + ex.duration_ms))
+        elif f.kind == "sensor_dropout":
+            joint = int(rng.integers(1, 7))
+            frac, share = float(rng.uniform(0.0, 0.5)), float(rng.uniform(0.3, 0.5))
+            frozen = bool(rng.random() < 0.5)
+            t0 = t + frac * ex.duration_ms
+            f.joints = [joint]
+            f.params = {"from_fraction": round(frac, 3), "share": round(share, 3), "frozen": float(frozen)}
+            boot.effects.append(("dropout", t0, t0 + share * ex.duration_ms, joint, frozen))
         return 0.0
 
     def _label(self, motion: Motion, extra: float) -> None:
         """Name the joints an overload loads (from the physics); maybe log the fault as an event."""
         f, rng = motion.fault, self.rng
         assert f is not None
-        if f.kind == "overload":
+        if f.kind in ("overload", "payload_loss", "tool_change"):
             qs = motion.execution.joints(np.linspace(0, motion.execution.plan_ms, 50))
             base = np.abs(robot.gravity_torque(qs, motion.payload - extra)).mean(0)
             loaded = np.abs(robot.gravity_torque(qs, motion.payload)).mean(0)
-            f.joints = [j + 1 for j in range(6) if loaded[j] - base[j] > 0.1 * max(base[j], 0.05)] or [2]
+            change = loaded - base if f.kind == "overload" else np.abs(loaded - base)
+            f.joints = [j + 1 for j in range(6) if change[j] > 0.1 * max(base[j], 0.05)] or [2]
+        elif f.kind == "drift":
+            f.joints = [int(f.params["joint"])]
         if f.cause is not None:
             return
         probability, level, text = FAULT_LOGGING[f.kind]

@@ -15,7 +15,7 @@ import numpy as np
 from pmwatch.sim import robot
 from pmwatch.sim.scenario import Boot
 
-SAMPLE_MS = 10.0
+SAMPLE_MS = robot.SAMPLE_MS
 SENSING_DELAY_MS = 300  # the controller starts sensing shortly after Boot:ON
 JOINT_PARAMETERS = ("angle", "current", "voltage", "temperature")
 POSE_PARAMETERS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -78,9 +78,21 @@ def _commanded(boot: Boot, t: np.ndarray) -> np.ndarray:
     return q
 
 
+DRIFT_RETURN_MS = 1000.0  # a drifted joint is brought back within a second after its run
+
+
 def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
+    """Change the arm's actual angles ``q`` in place: tracking lag, vibration, drift."""
     for effect in boot.effects:
         kind, t0, t1 = effect[0], effect[1], effect[2]
+        if kind in ("spike", "dropout"):
+            continue
+        if kind == "drift":
+            lo, hi = np.searchsorted(t, [t0, t1 + DRIFT_RETURN_MS])
+            tt = t[lo:hi]
+            ramp = np.where(tt <= t1, tt - t0, (t1 - t0) * (1.0 - (tt - t1) / DRIFT_RETURN_MS))
+            q[lo:hi, effect[3] - 1] += effect[4] * ramp
+            continue
         lo, hi = np.searchsorted(t, [t0, t1])
         if hi <= lo:
             continue
@@ -95,6 +107,34 @@ def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
             tt = t[lo:hi]
             envelope = np.sin(np.pi * (tt - t0) / (t1 - t0)) ** 2
             q[lo:hi, joint - 1] += amp * envelope * np.sin(2 * np.pi * hz * (tt - t0) / 1000.0 + phase)
+
+
+def _apply_spikes(boot: Boot, t: np.ndarray, current: np.ndarray) -> None:
+    """A collision's short current pulse, sized from the joint's largest current in the motion."""
+    for effect in boot.effects:
+        if effect[0] != "spike":
+            continue
+        _, t0, t1, joint, factor, m0, m1 = effect
+        lo, hi = np.searchsorted(t, [t0, t1])
+        mlo, mhi = np.searchsorted(t, [m0, m1])
+        if hi <= lo or mhi <= mlo:
+            continue
+        peak = max(float(np.abs(current[mlo:mhi, joint - 1]).max()), 0.2)
+        bump = np.sin(np.pi * (t[lo:hi] - t0) / (t1 - t0)) ** 2
+        current[lo:hi, joint - 1] += factor * peak * bump
+
+
+def _apply_dropouts(boot: Boot, t: np.ndarray, values: np.ndarray) -> None:
+    """A joint's sensors lost for a while: its four values missing, or frozen at the last reading."""
+    for effect in boot.effects:
+        if effect[0] != "dropout":
+            continue
+        _, t0, t1, joint, frozen = effect
+        lo, hi = np.searchsorted(t, [t0, t1])
+        cols = slice(4 * (joint - 1), 4 * joint)
+        if hi <= lo:
+            continue
+        values[lo:hi, cols] = values[max(lo - 1, 0), cols] if frozen else np.nan
 
 
 def _temperatures(current: np.ndarray, t: np.ndarray, thermal: Thermal) -> np.ndarray:
@@ -132,10 +172,13 @@ def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> Boot
     payload = _steps(boot.payload_steps, t)
     pump = _steps([(a, float(b)) for a, b in boot.pump_steps], t)
 
+    tool = _steps(boot.inertia_steps, t) if boot.inertia_steps else None
     current = np.empty((n, 6))
     for lo in range(0, n, 20_000):
         hi = min(n, lo + 20_000)
-        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction)
+        extra = None if tool is None else tool[lo:hi]
+        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction, extra)
+    _apply_spikes(boot, t, current)
     temps = _temperatures(current, t, thermal)
 
     drift = 0.04 * np.sin(2 * np.pi * (t / 3_600_000.0) / 7.0)
@@ -156,4 +199,5 @@ def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> Boot
     for j in range(6):
         values[:, 4 * j : 4 * j + 4] = np.column_stack([angle_m[:, j], current_m[:, j], voltage_m[:, j], temp_m[:, j]])
     values[:, 24:] = pose_m
+    _apply_dropouts(boot, t, values)
     return BootSignals(t_nominal, t, values)
