@@ -1,4 +1,4 @@
-"""The simulator's further fault families, read back from the written logs by an independent reader."""
+"""The simulator's further fault families and robot models, read back from the logs by an independent reader."""
 
 from __future__ import annotations
 
@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 from reference import motion_sections, operation_records, sensing_samples
 
-from pmwatch.sim import SimOptions, simulate
+from pmwatch.sim import SimOptions, robot, simulate
+from pmwatch.sim.programs import program
+from pmwatch.sim.robot import MODELS
 from pmwatch.sim.scenario import ALL_FAULTS, FAULT_KINDS, build_history
 
 
@@ -170,3 +172,44 @@ def test_an_unknown_family_is_refused_in_one_line(tmp_path):
     )
     assert done.returncode != 0
     assert "unknown fault family spike" in done.stderr and "Traceback" not in done.stderr
+
+
+# --- robot models ----------------------------------------------------------------------------
+
+
+@pytest.mark.unit
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_program_is_reachable_by_every_model(name):
+    model = MODELS[name]
+    for index in range(7):
+        for command in program(index, 2, model).commands:
+            q = np.asarray(command.q_target)
+            assert np.all(q >= model.lower) and np.all(q <= model.upper), (name, index, command)
+            if command.xyz is not None:
+                assert np.allclose(robot.pose(q[None, :], model)[0, :3], command.xyz, atol=1e-9)
+
+
+def test_the_simulate_command_offers_every_model():
+    done = subprocess.run([sys.executable, "-m", "pmwatch", "simulate", "--help"], capture_output=True, text=True, check=True)
+    assert "{" + ",".join(MODELS) + "}" in done.stdout
+
+
+@pytest.mark.parametrize(("name", "tick"), [("medium", "1ms"), ("compact", "10ms")])
+def test_another_model_samples_at_its_own_rate_with_its_own_physics(tmp_path, name, tick):
+    out = tmp_path / name
+    args = ["--seed", "4", "--boots", "1-1", "--runs", "2-2", "--iterations", "3-3", "--tick-unit", tick, "--style", "B"]
+    subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(out), "--robot", name, *args], check=True)
+    subprocess.run([sys.executable, "-m", "pmwatch", "simulate", str(tmp_path / "niryo"), *args], check=True)
+    t, current = sensing_samples(sorted(out.glob("Sensing*")))[(2, "current")]
+    t0, current0 = sensing_samples(sorted((tmp_path / "niryo").glob("Sensing*")))[(2, "current")]
+    period = np.median(np.diff(t))
+    assert period == pytest.approx(MODELS[name].sample_ms, abs=1.0)
+    assert not np.isclose(np.abs(current).mean(), np.abs(current0).mean(), rtol=0.05)
+    assert "<Message>START: move_" in "".join(p.read_text() for p in out.glob("Operation*"))
+
+
+def test_a_model_whose_period_is_not_a_whole_number_of_ticks_is_refused(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-m", "pmwatch", "simulate", str(tmp_path / "x"), "--robot", "medium"], capture_output=True, text=True
+    )
+    assert done.returncode != 0 and "add --tick-unit 1ms" in done.stderr and "Traceback" not in done.stderr

@@ -85,6 +85,13 @@ def _simulate_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--days", type=int, default=1, help="days of operation (default 1)")
     p.add_argument("--programs", type=int, default=5, help="number of different programs (default 5)")
     p.add_argument("--fault-rate", type=_fraction, default=0.03, help="fraction of executions with a fault (default 0.03)")
+    p.add_argument(
+        "--robot",
+        choices=("niryo", "medium", "compact"),
+        default="niryo",
+        help="robot model: niryo (desktop arm, 100 Hz, the default), medium (a 5 kg-class cobot, 125 Hz: "
+        "needs --tick-unit 1ms), compact (a light arm, 50 Hz); see docs/formats.md",
+    )
     p.add_argument("--style", choices=("A", "B"), default="A", help="operation message style (default A)")
     p.add_argument("--shape", choices=("frame", "value"), default="frame", help="sensing record shape (default frame)")
     p.add_argument("--device", default="1", help="device name written into the logs (default 1)")
@@ -185,10 +192,18 @@ def _run_simulate(args: argparse.Namespace) -> int:
         quirks=not args.no_quirks,
         gzip_archives=args.gzip_archives,
         run_fault_rate=args.run_fault_rate,
+        robot=args.robot,
         **({"faults": args.faults} if args.faults else {}),
     )
     if args.days < 1 or args.programs < 1:
         raise PmwatchError("--days and --programs must be at least 1")
+    from pmwatch.sim.robot import MODELS
+
+    period = MODELS[args.robot].sample_ms
+    if period % options.tick_unit_ms:
+        raise PmwatchError(
+            f"--robot {args.robot} samples every {period:g} ms, not a whole number of {args.tick_unit} ticks; add --tick-unit 1ms"
+        )
     try:
         truth = simulate(
             args.outdir, options, live=args.live, speed=args.speed, rotate_bytes=args.rotate_size, rotation=args.rotation

@@ -15,10 +15,10 @@ from typing import BinaryIO
 
 import numpy as np
 
-from pmwatch.sim import xmlwrite
+from pmwatch.sim import robot, xmlwrite
 from pmwatch.sim.rotation import Rotation
 from pmwatch.sim.scenario import Boot, History
-from pmwatch.sim.sensing import SAMPLE_MS, Thermal, boot_signals
+from pmwatch.sim.sensing import Thermal, boot_signals
 from pmwatch.sim.truth import truth_document
 from pmwatch.timebase import zone
 
@@ -68,7 +68,7 @@ def render(history: History) -> Iterator[BootOutput]:
         odd = writer_rng.random(len(records)) < (0.01 if o.quirks else 0.0)
         tags = writer_rng.integers(0, 5, len(records))
         texts = [xmlwrite.operation_record(r, tz, int(t) if q else -1) for r, q, t in zip(records, odd, tags)]
-        signals = boot_signals(boot, physics_rng, thermal)
+        signals = boot_signals(boot, physics_rng, thermal, robot.MODELS[o.robot])
         if o.tick_unit_ms == 1:
             ticks = np.round(signals.t_sampled).astype(np.int64)  # a 1 ms clock shows the jitter
         else:
@@ -275,7 +275,7 @@ def write_live(
             sense_due = out.ticks.astype(np.float64) * o.tick_unit_ms
             sense_due = np.maximum.accumulate(sense_due) if len(sense_due) else sense_due
             i = j = 0
-            step = SAMPLE_MS
+            step = robot.MODELS[o.robot].sample_ms
             t = float(out.boot.on_ms)
             end = max(op_due[-1] if len(op_due) else t, sense_due[-1] if len(sense_due) else t)
             while (i < len(op_due) or j < len(sense_due)) and not (stop and stop.is_set()):

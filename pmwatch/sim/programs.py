@@ -96,42 +96,55 @@ class Program:
         return self.name_a if style == "A" else self.name_b
 
 
-def _ik(xyz: tuple[float, float, float]) -> tuple[float, ...]:
-    return tuple(float(v) for v in robot.inverse_tool_down(np.array([xyz]))[0])
+def _at(xyz: tuple[float, float, float], m: robot.Model) -> tuple[float, float, float]:
+    """A point of the desktop arm's layout, scaled to model ``m``'s workspace."""
+    return (xyz[0] * m.workspace, xyz[1] * m.workspace, xyz[2] * m.workspace)
 
 
-def home_q() -> tuple[float, ...]:
+def _ik(xyz: tuple[float, float, float], m: robot.Model) -> tuple[float, ...]:
+    return tuple(float(v) for v in robot.inverse_tool_down(np.array([xyz]), m=m)[0])
+
+
+def home_q(m: robot.Model = robot.NIRYO) -> tuple[float, ...]:
     """Joint angles of the home pose every program starts and ends at."""
-    return _ik(HOME_XYZ)
+    return _ik(_at(HOME_XYZ, m), m)
 
 
-def _outline(corners: list[tuple[float, float]]) -> list[Command]:
+def _move(kind: str, xyz: tuple[float, float, float], m: robot.Model) -> Command:
+    at = _at(xyz, m)
+    return Command(kind, _ik(at, m), at)
+
+
+def _still(kind: str, xyz: tuple[float, float, float], m: robot.Model) -> Command:
+    return Command(kind, _ik(_at(xyz, m), m))
+
+
+def _outline(corners: list[tuple[float, float]], m: robot.Model) -> list[Command]:
     """Approach, descend, glue along the closed outline, lift off and return home."""
     start = corners[0]
     above = (start[0], start[1], APPROACH_HEIGHT)
     down = (start[0], start[1], GLUE_HEIGHT)
-    cmds = [Command("pose", _ik(above), above), Command("linear", _ik(down), down)]
-    cmds.append(Command("pump_on", _ik(down)))
+    cmds = [_move("pose", above, m), _move("linear", down, m)]
+    cmds.append(_still("pump_on", down, m))
     for x, y in corners[1:] + corners[:1]:
-        p = (x, y, GLUE_HEIGHT)
-        cmds.append(Command("linear", _ik(p), p))
-    cmds.append(Command("pump_off", _ik(down)))
-    cmds.append(Command("joints", home_q()))
+        cmds.append(_move("linear", (x, y, GLUE_HEIGHT), m))
+    cmds.append(_still("pump_off", down, m))
+    cmds.append(Command("joints", home_q(m)))
     return cmds
 
 
-def _pick_and_place(stack: tuple[float, float], fixture: tuple[float, float]) -> list[Command]:
+def _pick_and_place(stack: tuple[float, float], fixture: tuple[float, float], m: robot.Model) -> list[Command]:
     s_up, s_down = (*stack, APPROACH_HEIGHT + 0.02), (*stack, 0.07)
     f_up, f_down = (*fixture, APPROACH_HEIGHT + 0.02), (*fixture, 0.07)
     return [
-        Command("pose", _ik(s_up), s_up),
-        Command("linear", _ik(s_down), s_down),
-        Command("grip_close", _ik(s_down)),
-        Command("linear", _ik(s_up), s_up),
-        Command("pose", _ik(f_up), f_up),
-        Command("linear", _ik(f_down), f_down),
-        Command("grip_open", _ik(f_down)),
-        Command("joints", home_q()),
+        _move("pose", s_up, m),
+        _move("linear", s_down, m),
+        _still("grip_close", s_down, m),
+        _move("linear", s_up, m),
+        _move("pose", f_up, m),
+        _move("linear", f_down, m),
+        _still("grip_open", f_down, m),
+        Command("joints", home_q(m)),
     ]
 
 
@@ -144,26 +157,32 @@ def _trapezoid(cx: float, cy: float, w: float, h: float, cut: float) -> list[tup
 
 
 _CATALOG = (
-    ("front", "GlueMatFront", "glue_mat_front", lambda dx: _outline(_rect(0.25 + dx, 0.07, 0.14, 0.09))),
-    ("rear", "GlueMatRear", "glue_mat_rear", lambda dx: _outline(_rect(0.26 + dx, -0.09, 0.11, 0.08))),
-    ("driver", "GlueMatDriver", "glue_mat_driver", lambda dx: _outline(_trapezoid(0.23 + dx, 0.13, 0.12, 0.08, 0.04))),
-    ("passenger", "GlueMatPassenger", "glue_mat_passenger", lambda dx: _outline(_trapezoid(0.23 + dx, -0.15, 0.12, 0.07, 0.03))),
-    ("place", "PlaceMat", "place_mat", lambda dx: _pick_and_place((0.16, -0.20 + dx), (0.30 + dx, 0.0))),
+    ("front", "GlueMatFront", "glue_mat_front", lambda dx, m: _outline(_rect(0.25 + dx, 0.07, 0.14, 0.09), m)),
+    ("rear", "GlueMatRear", "glue_mat_rear", lambda dx, m: _outline(_rect(0.26 + dx, -0.09, 0.11, 0.08), m)),
+    ("driver", "GlueMatDriver", "glue_mat_driver", lambda dx, m: _outline(_trapezoid(0.23 + dx, 0.13, 0.12, 0.08, 0.04), m)),
+    (
+        "passenger",
+        "GlueMatPassenger",
+        "glue_mat_passenger",
+        lambda dx, m: _outline(_trapezoid(0.23 + dx, -0.15, 0.12, 0.07, 0.03), m),
+    ),
+    ("place", "PlaceMat", "place_mat", lambda dx, m: _pick_and_place((0.16, -0.20 + dx), (0.30 + dx, 0.0), m)),
 )
 
 
-def program(index: int, revision: int = 0) -> Program:
-    """Program number ``index`` (0-based) at ``revision`` (0 is version 1.0.0).
+def program(index: int, revision: int = 0, m: robot.Model = robot.NIRYO) -> Program:
+    """Program number ``index`` (0-based) at ``revision`` (0 is version 1.0.0), for robot model ``m``.
 
-    The first five are the catalogue above; further ones are rectangles placed around the table.
+    The first five are the catalogue above; further ones are rectangles placed around the table
+    (the layout is the desktop arm's, scaled to the model's workspace).
     """
     dx = 0.008 * revision
     version = f"1.{revision}.0"
     if index < len(_CATALOG):
         key, name_a, name_b, build = _CATALOG[index]
-        return Program(key, name_a, name_b, version, tuple(build(dx)))
+        return Program(key, name_a, name_b, version, tuple(build(dx, m)))
     k = index - len(_CATALOG) + 1
     angle = 0.6 * k
     cx, cy = 0.25 + 0.03 * np.cos(angle) + dx, 0.10 * np.sin(angle)
     corners = _rect(cx, cy, 0.08 + 0.01 * (k % 3), 0.06 + 0.01 * (k % 2))
-    return Program(f"extra{k}", f"GlueMatExtra{k}", f"glue_mat_extra{k}", version, tuple(_outline(corners)))
+    return Program(f"extra{k}", f"GlueMatExtra{k}", f"glue_mat_extra{k}", version, tuple(_outline(corners, m)))

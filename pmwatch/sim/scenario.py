@@ -75,6 +75,7 @@ class SimOptions:
     #: run faults (``RUN_FAULTS``) in a share ``run_fault_rate`` of the program runs.
     faults: tuple[str, ...] = FAULT_KINDS
     run_fault_rate: float = 0.1
+    robot: str = "niryo"  # a name of ``robot.MODELS``
 
 
 @dataclass
@@ -182,6 +183,7 @@ class _Builder:
 
     def __init__(self, options: SimOptions) -> None:
         self.o = options
+        self.m = robot.MODELS[options.robot]
         self.rng = np.random.default_rng(options.seed)
         self.tz = zone(options.timezone)
         self.revisions = [0] * options.programs
@@ -233,7 +235,7 @@ class _Builder:
         if self.booted and self.rng.random() < self.o.revision_rate:
             edited = int(self.rng.integers(0, self.o.programs))
             self.revisions[edited] += 1
-        q = np.asarray(home_q())
+        q = np.asarray(home_q(self.m))
         t = float(on_ms + self.rng.integers(2000, 5000))
         boot.pieces.append((float(on_ms), t, _hold(q)))
         boot.payload_steps.append((float(on_ms), 0.0))
@@ -242,7 +244,7 @@ class _Builder:
         n_runs = int(self.rng.integers(self.o.runs_per_boot[0], self.o.runs_per_boot[1] + 1))
         for _ in range(n_runs):
             idx = int(self.rng.integers(0, self.o.programs))
-            prog = program(idx, self.revisions[idx])
+            prog = program(idx, self.revisions[idx], self.m)
             runs_in_boot[prog.key] = runs_in_boot.get(prog.key, 0) + 1
             iterations = int(self.rng.integers(self.o.iterations[0], self.o.iterations[1] + 1))
             run = ProgramRun(prog, runs_in_boot[prog.key], iterations, int(t))
@@ -320,7 +322,7 @@ class _Builder:
             elif shifted:
                 heavy += run.fault_params.get("payload_change_kg", 0.0)
             for pos, cmd in enumerate(commands):
-                nominal_start = np.asarray(commands[pos - 1].q_target if pos else home_q())
+                nominal_start = np.asarray(commands[pos - 1].q_target if pos else home_q(self.m))
                 fault = self._draw_fault(cmd.moves)
                 gap = float(self.rng.integers(30, 80))
                 if cause is not None and cmd.moves:
@@ -339,7 +341,7 @@ class _Builder:
                     low, high = (0.06, 0.15) if fault.kind == "position_error" else (0.01, 0.05)
                     delta = float(self.rng.choice([-1, 1]) * self.rng.uniform(low, high))
                     nudged = q.copy()
-                    nudged[joint - 1] = np.clip(q[joint - 1] + delta, robot.LOWER[joint - 1], robot.UPPER[joint - 1])
+                    nudged[joint - 1] = np.clip(q[joint - 1] + delta, self.m.lower[joint - 1], self.m.upper[joint - 1])
                     fault.joints, fault.params = [joint], {"offset_rad": round(abs(float(nudged[joint - 1] - q[joint - 1])), 4)}
                     gap = max(gap, 200.0)
                     boot.pieces.append((t, t + gap, _blend(q, nudged, t, t + gap)))
@@ -347,7 +349,7 @@ class _Builder:
                 else:
                     boot.pieces.append((t, t + gap, _hold(q)))
                 t += gap
-                ex = Execution.plan(cmd, q, glue=pumping and cmd.kind == "linear")
+                ex = Execution.plan(cmd, q, glue=pumping and cmd.kind == "linear", model=self.m)
                 motion = Motion(pos, it, ex, int(round(t)), 0, fault)
                 extra = heavy
                 if fault is not None and fault.cause is None:
@@ -408,12 +410,12 @@ class _Builder:
         run.run_fault = kinds[int(rng.integers(0, len(kinds)))]
         run.fault_from = int(rng.integers(1, run.iterations + 1))
         if run.run_fault == "payload_loss":
-            run.fault_params = {"payload_change_kg": -round(float(rng.uniform(0.3, 0.6)) * robot.MASS_TOOL, 4)}
+            run.fault_params = {"payload_change_kg": -round(float(rng.uniform(0.3, 0.6)) * self.m.mass_tool, 4)}
         elif run.run_fault == "tool_change":
             sign = float(rng.choice([-1, 1]))
             run.fault_params = {
-                "payload_change_kg": round(sign * float(rng.uniform(0.3, 0.8)) * robot.MASS_TOOL, 4),
-                "tool_inertia_change": round(sign * float(rng.uniform(0.3, 1.0)) * float(robot.ROTOR_INERTIA[5]), 6),
+                "payload_change_kg": round(sign * float(rng.uniform(0.3, 0.8)) * self.m.mass_tool, 4),
+                "tool_inertia_change": round(sign * float(rng.uniform(0.3, 1.0)) * float(self.m.rotor_inertia[5]), 6),
             }
         else:
             run.fault_params = {"joint": int(rng.integers(1, 4)), "rad_per_iteration": round(float(rng.uniform(0.004, 0.012)), 4)}
@@ -451,9 +453,9 @@ class _Builder:
         elif f.kind == "collision_spike":
             joints = sorted({int(j) for j in rng.integers(1, 7, size=int(rng.integers(1, 3)))})
             at = t + float(rng.uniform(0.15, 0.85)) * ex.duration_ms
-            length = float(rng.integers(2, 6)) * robot.SAMPLE_MS
+            length = float(rng.integers(2, 6)) * self.m.sample_ms
             factor = float(rng.uniform(1.0, 2.0))
-            f.joints, f.params = joints, {"samples": round(length / robot.SAMPLE_MS), "relative_amplitude": round(factor, 3)}
+            f.joints, f.params = joints, {"samples": round(length / self.m.sample_ms), "relative_amplitude": round(factor, 3)}
             for j in joints:
                 sign = float(rng.choice([-1, 1]))
                 boot.effects.append(("spike", at, at + length, j, sign * factor, t, t + ex.duration_ms))
@@ -473,8 +475,8 @@ class _Builder:
         assert f is not None
         if f.kind in ("overload", "payload_loss", "tool_change"):
             qs = motion.execution.joints(np.linspace(0, motion.execution.plan_ms, 50))
-            base = np.abs(robot.gravity_torque(qs, motion.payload - extra)).mean(0)
-            loaded = np.abs(robot.gravity_torque(qs, motion.payload)).mean(0)
+            base = np.abs(robot.gravity_torque(qs, motion.payload - extra, self.m)).mean(0)
+            loaded = np.abs(robot.gravity_torque(qs, motion.payload, self.m)).mean(0)
             change = loaded - base if f.kind == "overload" else np.abs(loaded - base)
             f.joints = [j + 1 for j in range(6) if change[j] > 0.1 * max(base[j], 0.05)] or [2]
         elif f.kind == "drift":

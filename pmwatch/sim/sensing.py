@@ -1,4 +1,4 @@
-"""Sensing signals of one boot, sampled at 100 Hz: angles, currents, voltages, temperatures, pose.
+"""Sensing signals of one boot, sampled at the robot model's rate: angles, currents, voltages, temperatures, pose.
 
 The arm follows the boot's trajectory pieces; overload adds payload and a tracking lag,
 vibration a smooth oscillation. Currents come from the rigid-body model (inertia, gravity,
@@ -15,7 +15,6 @@ import numpy as np
 from pmwatch.sim import robot
 from pmwatch.sim.scenario import Boot
 
-SAMPLE_MS = robot.SAMPLE_MS
 SENSING_DELAY_MS = 300  # the controller starts sensing shortly after Boot:ON
 JOINT_PARAMETERS = ("angle", "current", "voltage", "temperature")
 POSE_PARAMETERS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -81,7 +80,7 @@ def _commanded(boot: Boot, t: np.ndarray) -> np.ndarray:
 DRIFT_RETURN_MS = 1000.0  # a drifted joint is brought back within a second after its run
 
 
-def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
+def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray, sample_ms: float) -> None:
     """Change the arm's actual angles ``q`` in place: tracking lag, vibration, drift."""
     for effect in boot.effects:
         kind, t0, t1 = effect[0], effect[1], effect[2]
@@ -97,7 +96,7 @@ def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
         if hi <= lo:
             continue
         if kind == "lag":
-            alpha = SAMPLE_MS / (effect[3] + SAMPLE_MS)
+            alpha = sample_ms / (effect[3] + sample_ms)
             out = q[lo:hi].copy()
             for k in range(1, hi - lo):
                 out[k] = out[k - 1] + alpha * (q[lo + k] - out[k - 1])
@@ -156,16 +155,16 @@ def _temperatures(current: np.ndarray, t: np.ndarray, thermal: Thermal) -> np.nd
     return temps[np.searchsorted(starts, np.arange(len(t)), side="right") - 1]
 
 
-def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> BootSignals:
-    """Everything the sensing log records for ``boot``."""
-    first = int(np.ceil((boot.on_ms + SENSING_DELAY_MS) / SAMPLE_MS))
-    last = int((boot.off_ms - 1) // SAMPLE_MS)
-    t_nominal = np.arange(first, last + 1, dtype=np.int64) * int(SAMPLE_MS)
+def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal, m: robot.Model = robot.NIRYO) -> BootSignals:
+    """Everything the sensing log records for ``boot`` of a robot ``m``."""
+    first = int(np.ceil((boot.on_ms + SENSING_DELAY_MS) / m.sample_ms))
+    last = int((boot.off_ms - 1) // m.sample_ms)
+    t_nominal = np.arange(first, last + 1, dtype=np.int64) * int(m.sample_ms)
     n = len(t_nominal)
     t = t_nominal + np.clip(rng.normal(0.0, 0.8, n), -2.5, 2.5)
 
     q = _commanded(boot, t)
-    _apply_effects(boot, t, q)
+    _apply_effects(boot, t, q, m.sample_ms)
     seconds = t / 1000.0
     qd = np.gradient(q, seconds, axis=0)
     qdd = np.gradient(qd, seconds, axis=0)
@@ -177,7 +176,7 @@ def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> Boot
     for lo in range(0, n, 20_000):
         hi = min(n, lo + 20_000)
         extra = None if tool is None else tool[lo:hi]
-        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction, extra)
+        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction, extra, m)
     _apply_spikes(boot, t, current)
     temps = _temperatures(current, t, thermal)
 
@@ -185,14 +184,14 @@ def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> Boot
     supply = SUPPLY_VOLTS + drift - BUS_OHMS * (np.abs(current).sum(1) + PUMP_AMPS * pump)
     voltage = supply[:, None] - LINE_OHMS * np.abs(current)
 
-    angle_m = q + rng.normal(0.0, 2e-4, (n, 6))
-    current_m = current + rng.normal(0.0, 1.0, (n, 6)) * (0.012 + 0.02 * np.abs(current))
-    voltage_m = voltage + rng.normal(0.0, 0.008, (n, 6))
+    angle_m = q + rng.normal(0.0, m.angle_noise, (n, 6))
+    current_m = current + rng.normal(0.0, 1.0, (n, 6)) * (m.current_noise + m.current_noise_share * np.abs(current))
+    voltage_m = voltage + rng.normal(0.0, m.voltage_noise, (n, 6))
     temp_m = np.round((temps + rng.normal(0.0, 0.03, (n, 6))) / TEMPERATURE_STEP) * TEMPERATURE_STEP
     pose_m = np.empty((n, 6))
     for lo in range(0, n, 20_000):
         hi = min(n, lo + 20_000)
-        pose_m[lo:hi] = robot.pose(angle_m[lo:hi])
+        pose_m[lo:hi] = robot.pose(angle_m[lo:hi], m)
     pose_m[:, :3] += rng.normal(0.0, 5e-5, (n, 3))
 
     values = np.empty((n, N_VALUES))

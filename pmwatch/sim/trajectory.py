@@ -28,10 +28,10 @@ def quintic(tau: np.ndarray) -> np.ndarray:
     return t * t * t * (10.0 - 15.0 * t + 6.0 * t * t)
 
 
-def _joint_move_ms(delta: np.ndarray) -> float:
+def _joint_move_ms(delta: np.ndarray, m: robot.Model) -> float:
     d = np.abs(delta)
-    by_speed = 1.875 * d / robot.MAX_SPEED
-    by_accel = np.sqrt(5.7735 * d / robot.MAX_ACCEL)
+    by_speed = 1.875 * d / m.max_speed
+    by_accel = np.sqrt(5.7735 * d / m.max_accel)
     return max(MIN_MOVE_MS, 1000.0 * float(np.max(np.maximum(by_speed, by_accel))))
 
 
@@ -55,6 +55,7 @@ class Execution:
     stop_fraction: float | None = None
     pause: tuple[float, float] | None = None  # (fraction, pause ms)
     nudge: np.ndarray | None = None  # start offset applied just before START (rad)
+    model: robot.Model = robot.NIRYO
     _lin: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
@@ -62,18 +63,18 @@ class Execution:
             self.duration_ms = self.plan_ms
 
     @classmethod
-    def plan(cls, command: Command, qa: np.ndarray, glue: bool) -> Execution:
-        """The nominal execution of ``command`` starting at joint angles ``qa``."""
+    def plan(cls, command: Command, qa: np.ndarray, glue: bool, model: robot.Model = robot.NIRYO) -> Execution:
+        """The nominal execution of ``command`` by robot ``model``, starting at joint angles ``qa``."""
         qb = np.asarray(command.q_target)
         if command.kind == "linear":
-            pa = robot.pose(qa[None, :])[0, :3]
+            pa = robot.pose(qa[None, :], model)[0, :3]
             length = float(np.linalg.norm(np.asarray(command.xyz) - pa))
             ms = _linear_move_ms(length, GLUE_SPEED if glue else TRAVEL_SPEED)
         elif command.moves:
-            ms = _joint_move_ms(qb - qa)
+            ms = _joint_move_ms(qb - qa, model)
         else:
             ms = 1000.0 * DWELL_SECONDS[command.kind]
-        return cls(command, qa.copy(), glue, ms)
+        return cls(command, qa.copy(), glue, ms, model=model)
 
     # --- faults that change the motion itself -------------------------------------------
     def scale(self, factor: float) -> None:
@@ -122,12 +123,12 @@ class Execution:
             return self.qa + (qb - self.qa) * s
         # Straight tool path; a start that is off the nominal path is pulled in smoothly.
         if self._lin is None:
-            pa = robot.pose(self.qa[None, :])[0, :3]
-            nominal_start = robot.inverse_tool_down(pa[None, :], tool_roll=float(qb[5]))[0]
+            pa = robot.pose(self.qa[None, :], self.model)[0, :3]
+            nominal_start = robot.inverse_tool_down(pa[None, :], tool_roll=float(qb[5]), m=self.model)[0]
             self._lin = (pa, np.asarray(self.command.xyz), self.qa - nominal_start)
         pa, pb, offset = self._lin
         path = pa + (pb - pa) * s
-        q = robot.inverse_tool_down(path, tool_roll=float(qb[5]))
+        q = robot.inverse_tool_down(path, tool_roll=float(qb[5]), m=self.model)
         return q + offset * (1.0 - s)
 
     def end_joints(self) -> np.ndarray:
