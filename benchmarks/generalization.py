@@ -39,11 +39,16 @@ DEFAULT_GRID = ("history_residual.threshold=6,4,8", "spread_residual.threshold=3
 COUNTS = ("tp", "fp", "fn", "family_caught", "family_faults", "normal", "runs", "runs_right")
 
 
+def style_of(robot: str, seed: int) -> str:
+    """The message style of a set: A and B in turn over seeds and robot models."""
+    return "AB"[(seed + list(MODELS).index(robot)) % 2]
+
+
 def simulate_args(family: str, robot: str, seed: int, quick: bool) -> list[str]:
     """``pmwatch simulate`` options of one log set (without the output directory)."""
     size = ["--days", "1", "--boots", "2-3"] if quick else ["--days", "2", "--boots", "2-3"]
     rates = ["--fault-rate", "0", "--run-fault-rate", "0.35"] if family in RUN_FAULTS else ["--fault-rate", "0.05"]
-    style = "AB"[(seed + list(MODELS).index(robot)) % 2]
+    style = style_of(robot, seed)
     tick = ["--tick-unit", "1ms"] if MODELS[robot].sample_ms % 10 else []
     return ["--seed", str(seed), "--faults", family, "--robot", robot, "--style", style, *size, *rates, *tick]
 
@@ -148,10 +153,12 @@ def report(cells: dict[tuple[str, str, int], list[dict]], points: list[dict[str,
     detectors = list(next(iter(cells.values()))[0])
     by_family: dict[str, dict] = {f: {} for f in families}
     by_robot: dict[str, dict] = {r: {} for r in robots}
+    by_style: dict[str, dict] = {}
     per_point: list[dict[str, dict]] = [{f: {} for f in families} for _ in points]
-    for (family, robot, _), results in cells.items():
+    for (family, robot, seed), results in cells.items():
         _add(by_family[family], results[0])
         _add(by_robot[robot], results[0])
+        _add(by_style.setdefault(style_of(robot, seed), {}), results[0])
         for i, counts in enumerate(results):
             _add(per_point[i][family], counts)
     normal = sum(by_family[f][detectors[0]]["normal"] for f in families)
@@ -212,6 +219,23 @@ def report(cells: dict[tuple[str, str, int], list[dict]], points: list[dict[str,
             ],
         )
     )
+    print(
+        _table(
+            "Per message style at the shipped defaults",
+            ["style", *(f"{d} {m}" for d in (select, "pm_method") for m in ("precision", "PMI recall", "FA rate"))],
+            [
+                [
+                    style,
+                    *(
+                        _f(figures(by_style[style][d])[k], 4 if k == "false_alarm_rate" else 3)
+                        for d in (select, "pm_method")
+                        for k in ("precision", "pmi_recall", "false_alarm_rate")
+                    ),
+                ]
+                for style in sorted(by_style)
+            ],
+        )
+    )
     lofo = []
     for held in families:
         train = [f for f in families if f != held]
@@ -252,6 +276,7 @@ def report(cells: dict[tuple[str, str, int], list[dict]], points: list[dict[str,
         "points": points,
         "by_family": {f: {d: figures(c) for d, c in by_family[f].items()} for f in families},
         "by_robot": {r: {d: figures(c) for d, c in by_robot[r].items()} for r in robots},
+        "by_style": {st: {d: figures(c) for d, c in by_style[st].items()} for st in sorted(by_style)},
         "overall": {d: figures(total[d]) for d in detectors},
         "per_point": [{f: {d: figures(c) for d, c in per_point[i][f].items()} for f in families} for i in range(len(points))],
         "leave_one_family_out": lofo,
