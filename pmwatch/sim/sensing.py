@@ -1,4 +1,4 @@
-"""Sensing signals of one boot, sampled at 100 Hz: angles, currents, voltages, temperatures, pose.
+"""Sensing signals of one boot, sampled at the robot model's rate: angles, currents, voltages, temperatures, pose.
 
 The arm follows the boot's trajectory pieces; overload adds payload and a tracking lag,
 vibration a smooth oscillation. Currents come from the rigid-body model (inertia, gravity,
@@ -15,7 +15,6 @@ import numpy as np
 from pmwatch.sim import robot
 from pmwatch.sim.scenario import Boot
 
-SAMPLE_MS = 10.0
 SENSING_DELAY_MS = 300  # the controller starts sensing shortly after Boot:ON
 JOINT_PARAMETERS = ("angle", "current", "voltage", "temperature")
 POSE_PARAMETERS = ("x", "y", "z", "roll", "pitch", "yaw")
@@ -78,14 +77,26 @@ def _commanded(boot: Boot, t: np.ndarray) -> np.ndarray:
     return q
 
 
-def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
+DRIFT_RETURN_MS = 1000.0  # a drifted joint is brought back within a second after its run
+
+
+def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray, sample_ms: float) -> None:
+    """Change the arm's actual angles ``q`` in place: tracking lag, vibration, drift."""
     for effect in boot.effects:
         kind, t0, t1 = effect[0], effect[1], effect[2]
+        if kind in ("spike", "dropout"):
+            continue
+        if kind == "drift":
+            lo, hi = np.searchsorted(t, [t0, t1 + DRIFT_RETURN_MS])
+            tt = t[lo:hi]
+            ramp = np.where(tt <= t1, tt - t0, (t1 - t0) * (1.0 - (tt - t1) / DRIFT_RETURN_MS))
+            q[lo:hi, effect[3] - 1] += effect[4] * ramp
+            continue
         lo, hi = np.searchsorted(t, [t0, t1])
         if hi <= lo:
             continue
         if kind == "lag":
-            alpha = SAMPLE_MS / (effect[3] + SAMPLE_MS)
+            alpha = sample_ms / (effect[3] + sample_ms)
             out = q[lo:hi].copy()
             for k in range(1, hi - lo):
                 out[k] = out[k - 1] + alpha * (q[lo + k] - out[k - 1])
@@ -95,6 +106,34 @@ def _apply_effects(boot: Boot, t: np.ndarray, q: np.ndarray) -> None:
             tt = t[lo:hi]
             envelope = np.sin(np.pi * (tt - t0) / (t1 - t0)) ** 2
             q[lo:hi, joint - 1] += amp * envelope * np.sin(2 * np.pi * hz * (tt - t0) / 1000.0 + phase)
+
+
+def _apply_spikes(boot: Boot, t: np.ndarray, current: np.ndarray) -> None:
+    """A collision's short current pulse, sized from the joint's largest current in the motion."""
+    for effect in boot.effects:
+        if effect[0] != "spike":
+            continue
+        _, t0, t1, joint, factor, m0, m1 = effect
+        lo, hi = np.searchsorted(t, [t0, t1])
+        mlo, mhi = np.searchsorted(t, [m0, m1])
+        if hi <= lo or mhi <= mlo:
+            continue
+        peak = max(float(np.abs(current[mlo:mhi, joint - 1]).max()), 0.2)
+        bump = np.sin(np.pi * (t[lo:hi] - t0) / (t1 - t0)) ** 2
+        current[lo:hi, joint - 1] += factor * peak * bump
+
+
+def _apply_dropouts(boot: Boot, t: np.ndarray, values: np.ndarray) -> None:
+    """A joint's sensors lost for a while: its four values missing, or frozen at the last reading."""
+    for effect in boot.effects:
+        if effect[0] != "dropout":
+            continue
+        _, t0, t1, joint, frozen = effect
+        lo, hi = np.searchsorted(t, [t0, t1])
+        cols = slice(4 * (joint - 1), 4 * joint)
+        if hi <= lo:
+            continue
+        values[lo:hi, cols] = values[max(lo - 1, 0), cols] if frozen else np.nan
 
 
 def _temperatures(current: np.ndarray, t: np.ndarray, thermal: Thermal) -> np.ndarray:
@@ -116,44 +155,48 @@ def _temperatures(current: np.ndarray, t: np.ndarray, thermal: Thermal) -> np.nd
     return temps[np.searchsorted(starts, np.arange(len(t)), side="right") - 1]
 
 
-def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal) -> BootSignals:
-    """Everything the sensing log records for ``boot``."""
-    first = int(np.ceil((boot.on_ms + SENSING_DELAY_MS) / SAMPLE_MS))
-    last = int((boot.off_ms - 1) // SAMPLE_MS)
-    t_nominal = np.arange(first, last + 1, dtype=np.int64) * int(SAMPLE_MS)
+def boot_signals(boot: Boot, rng: np.random.Generator, thermal: Thermal, m: robot.Model = robot.NIRYO) -> BootSignals:
+    """Everything the sensing log records for ``boot`` of a robot ``m``."""
+    first = int(np.ceil((boot.on_ms + SENSING_DELAY_MS) / m.sample_ms))
+    last = int((boot.off_ms - 1) // m.sample_ms)
+    t_nominal = np.arange(first, last + 1, dtype=np.int64) * int(m.sample_ms)
     n = len(t_nominal)
     t = t_nominal + np.clip(rng.normal(0.0, 0.8, n), -2.5, 2.5)
 
     q = _commanded(boot, t)
-    _apply_effects(boot, t, q)
+    _apply_effects(boot, t, q, m.sample_ms)
     seconds = t / 1000.0
     qd = np.gradient(q, seconds, axis=0)
     qdd = np.gradient(qd, seconds, axis=0)
     payload = _steps(boot.payload_steps, t)
     pump = _steps([(a, float(b)) for a, b in boot.pump_steps], t)
 
+    tool = _steps(boot.inertia_steps, t) if boot.inertia_steps else None
     current = np.empty((n, 6))
     for lo in range(0, n, 20_000):
         hi = min(n, lo + 20_000)
-        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction)
+        extra = None if tool is None else tool[lo:hi]
+        current[lo:hi] = robot.joint_currents(q[lo:hi], qd[lo:hi], qdd[lo:hi], payload[lo:hi], boot.friction, extra, m)
+    _apply_spikes(boot, t, current)
     temps = _temperatures(current, t, thermal)
 
     drift = 0.04 * np.sin(2 * np.pi * (t / 3_600_000.0) / 7.0)
     supply = SUPPLY_VOLTS + drift - BUS_OHMS * (np.abs(current).sum(1) + PUMP_AMPS * pump)
     voltage = supply[:, None] - LINE_OHMS * np.abs(current)
 
-    angle_m = q + rng.normal(0.0, 2e-4, (n, 6))
-    current_m = current + rng.normal(0.0, 1.0, (n, 6)) * (0.012 + 0.02 * np.abs(current))
-    voltage_m = voltage + rng.normal(0.0, 0.008, (n, 6))
+    angle_m = q + rng.normal(0.0, m.angle_noise, (n, 6))
+    current_m = current + rng.normal(0.0, 1.0, (n, 6)) * (m.current_noise + m.current_noise_share * np.abs(current))
+    voltage_m = voltage + rng.normal(0.0, m.voltage_noise, (n, 6))
     temp_m = np.round((temps + rng.normal(0.0, 0.03, (n, 6))) / TEMPERATURE_STEP) * TEMPERATURE_STEP
     pose_m = np.empty((n, 6))
     for lo in range(0, n, 20_000):
         hi = min(n, lo + 20_000)
-        pose_m[lo:hi] = robot.pose(angle_m[lo:hi])
+        pose_m[lo:hi] = robot.pose(angle_m[lo:hi], m)
     pose_m[:, :3] += rng.normal(0.0, 5e-5, (n, 3))
 
     values = np.empty((n, N_VALUES))
     for j in range(6):
         values[:, 4 * j : 4 * j + 4] = np.column_stack([angle_m[:, j], current_m[:, j], voltage_m[:, j], temp_m[:, j]])
     values[:, 24:] = pose_m
+    _apply_dropouts(boot, t, values)
     return BootSignals(t_nominal, t, values)
