@@ -76,6 +76,36 @@ def test_warn_and_error_executions_never_represent():
     assert not MedianResidual().judge(g_all_warn, None).anomalous.any()
 
 
+def test_a_truncated_execution_is_not_judged_as_a_motion():
+    """A power loss cut the fourth execution: its features are not a motion's (issue 31 saw it
+    reported as a 30 % current fault), so no channel of it is judged and the others are judged
+    as if it were not there."""
+    whole = group([[1.0, 5.0], [1.1, 5.1], [0.9, 4.9], [3.0, 0.1]])
+    cut = PMGroup(
+        whole.context,
+        whole.channels,
+        whole.pmi_idx,
+        whole.iteration,
+        whole.start_ms,
+        whole.end_ms,
+        whole.duration_ms,
+        whole.n_warn,
+        whole.n_error,
+        np.array([False, False, False, True]),
+        whole.mean,
+        whole.std,
+        whole.count,
+        whole.minimum,
+        whole.maximum,
+    )
+    assert MedianResidual().judge(whole, None).anomalous[3].all()
+    v = MedianResidual().judge(cut, None)
+    assert not v.anomalous[3].any() and np.isnan(v.details["residual"][3]).all()
+    first_three = MedianResidual().judge(group([[1.0, 5.0], [1.1, 5.1], [0.9, 4.9]]), None)
+    assert np.array_equal(v.details["residual"][:3], first_three.details["residual"])
+    assert whole.mean[3, 0] == 3.0  # the arrays handed in are left as they were
+
+
 def test_relative_residual_uses_the_floor_near_zero():
     g = group([[0.5, 0.003], [0.5, 0.004], [0.5, 0.0035], [0.5, 0.012]])
     v = MedianResidual(threshold=0.15, floors={"angle": 0.05, "current": 0.1}).judge(g, None)

@@ -368,3 +368,23 @@ def test_compiled_features_refuse_what_would_write_outside_their_outputs():
             np.zeros(2, np.int64),
             np.zeros(2),
         )
+
+
+@pytest.mark.parametrize("off_ms", [60_000, 5 * 3_600_000 + 12 * 60_000])
+def test_an_execution_cut_by_a_power_loss_ends_at_its_last_record_not_at_the_next_boot(tmp_path, off_ms):
+    """The Boot:ON that cuts a motion short belongs to the next boot: the motion's duration is
+    what was seen of it (issue 31: a 5 h 12 min "execution"), however long the robot was off."""
+    t = T0
+    recs = [
+        op_record(t, "#BOOT", "Boot:ON"),
+        op_record(t + 20, "#PROGRAM", "P:ON"),
+        op_record(t + 21, "#PROGRAM", "P:INFO, programName=P, programVersion=1"),
+        op_record(t + 30, "#MOTION", "Motion1:START"),
+        op_record(t + 31, "#MOTION", "Motion1:INFO, motion=movePose(1,0,0,0,0,0)"),
+        op_record(t + off_ms, "#BOOT", "Boot:ON"),
+        op_record(t + off_ms + 10, "#PROGRAM", "P:ON"),
+    ]
+    d = _run_records(tmp_path, recs)
+    assert d["problems"]["truncated_motion"] == 1
+    (pmi,) = table(tmp_path / "store", "pmis").to_pylist()
+    assert pmi["truncated"] and pmi["duration_ms"] == 1

@@ -97,7 +97,9 @@ class PMGroup:
 
     Arrays have one row per execution, in PMI_idx order; per-channel arrays have one column per
     entry of ``channels`` ((joint, parameter) pairs; joint 0 is the pose), NaN where the channel
-    has no sample. ``results`` holds the verdicts of the detectors this one requires.
+    has no sample and on every channel of a truncated execution (cut by a power loss or without
+    END: not a complete motion, so detectors find nothing there to judge). ``results`` holds the
+    verdicts of the detectors this one requires.
     """
 
     context: Context
@@ -157,10 +159,17 @@ class PMGroup:
             duration_ms,
         )
         self.n_warn, self.n_error, self.truncated = n_warn, n_error, truncated
-        self.mean, self.std, self.count, self.minimum, self.maximum = mean, std, count, minimum, maximum
         n, c = mean.shape
-        self.rough = np.full((n, c), np.nan) if rough is None else rough
-        self.profile = np.full((n, c, 1), np.nan) if profile is None else profile
+        rough = np.full((n, c), np.nan) if rough is None else rough
+        profile = np.full((n, c, 1), np.nan) if profile is None else profile
+        if truncated.any():  # an interrupted execution is not a complete motion: no channel of it is judged
+            cut = truncated[:, None]
+            mean, std, count, minimum, maximum, rough = (
+                np.where(cut, np.nan, x) for x in (mean, std, count, minimum, maximum, rough)
+            )
+            profile = np.where(cut[:, :, None], np.nan, profile).astype(profile.dtype)
+        self.mean, self.std, self.count, self.minimum, self.maximum = mean, std, count, minimum, maximum
+        self.rough, self.profile = rough, profile
         self.closed, self.history, self.curve_source = closed, history, curve_source
         self.results = {} if results is None else results
 

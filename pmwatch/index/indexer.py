@@ -193,7 +193,9 @@ class DeviceIndexer:
         if self.boot is None and action.kind != "boot_on":
             self._open_boot(event, implicit=True)
         starts = action.kind == "motion_start"
-        if self.motion is not None and not starts:
+        # a record that opens a section belongs to it, not to the motion it may cut short: a Boot:ON
+        # after a power loss would otherwise stretch that motion over the hours the robot was off
+        if self.motion is not None and action.kind not in ("motion_start", "program_on", "boot_on"):
             self._touch(self.motion, event)
         row = None
         if event.level > 1 and not starts:  # an abnormal END belongs to the motion it ends
