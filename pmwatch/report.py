@@ -260,6 +260,16 @@ def live_lines(ingest: Ingest, printed: dict[str, int], all_detectors: bool = Tr
     return lines
 
 
+def interruption(t: dict[str, Any]) -> str:
+    """What a truncated execution (a power loss, a missing END) is: an interruption, not a motion."""
+    return f"interrupted (power loss / no END), boot {t['boot_idx']}, last sample at {t['end']}; not judged as a motion"
+
+
+def reason_lines(t: dict[str, Any]) -> list[str]:
+    """One line per reason behind a traceback's combined verdict, with the figures ``--once`` prints."""
+    return [finding({"reasons": [r]}) for r in t.get("reasons") or ()]
+
+
 def trace_text(t: dict[str, Any]) -> str:
     """The chain of one PMI as a table, in the spirit of the paper's Fig. 27."""
     rows = [
@@ -271,8 +281,10 @@ def trace_text(t: dict[str, Any]) -> str:
         ("boot_idx", str(t["boot_idx"])),
         ("device", t["device"]),
         ("time", f"{t['start']} .. {t['end']}  ({t['duration_ms']} ms, ticks {t['start_tick']}..{t['end_tick']})"),
-        ("section", f"{t['n_warn']} WARN, {t['n_error']} ERROR" + (", truncated" if t["truncated"] else "")),
+        ("section", f"{t['n_warn']} WARN, {t['n_error']} ERROR"),
     ]
+    if t["truncated"]:
+        rows.append(("interrupted", interruption(t)))
     rows += [
         (
             f"verdict {name}",
@@ -280,6 +292,7 @@ def trace_text(t: dict[str, Any]) -> str:
         )
         for name, v in t["verdicts"].items()
     ]
+    rows += [("why", line) for line in reason_lines(t)]
     width = max(len(k) for k, _ in rows)
     lines = [f"{k:<{width}}  {v}" for k, v in rows]
     lines.append("")

@@ -355,7 +355,8 @@ def score_records(engine: DetectionEngine) -> list[dict[str, Any]]:
 
 def trace(engine: DetectionEngine, pmi_idx: int, before_ms: int, after_ms: int) -> dict[str, Any] | None:
     """The whole chain of one PMI (paper Fig. 27): index, names, every channel's E_PMI and E_rep,
-    each detector's verdict, and the events near it."""
+    each detector's verdict, the reasons behind an anomalous one (see :func:`reasons`), and the
+    events near it."""
     g = engine.pm_idx_of(pmi_idx)
     if g is None:
         return None
@@ -412,6 +413,7 @@ def trace(engine: DetectionEngine, pmi_idx: int, before_ms: int, after_ms: int) 
         "n_warn": int(group.n_warn[i]),
         "n_error": int(group.n_error[i]),
         "verdicts": verdicts,
+        "reasons": reasons(engine, g, pmi_idx) if g in engine.groups else [],
         "channels": channels,
         "events": events_near(engine, start, end, before_ms, after_ms, pmi_idx),
     }
