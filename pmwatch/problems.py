@@ -20,7 +20,7 @@ KINDS = {
     "unmatched_info": "an INFO record that belongs to no open section",
     "truncated_boot": "a boot that ended without Boot:OFF (power loss) was closed at its last operation record",
     "truncated_program": "a program run that ended without OFF was closed at its last operation record",
-    "truncated_motion": "a motion that ended without END was closed at the last time seen",
+    "truncated_motion": "a motion interrupted (power loss, no END) was closed at its last sample and not judged",
     "implicit_boot": "records arrived before any Boot:ON; a boot was opened for them",
     "motion_outside_program": "a motion started while no program was running and was not indexed",
     "non_monotonic_time": "a section boundary went back in time and was moved to the previous boundary",

@@ -388,3 +388,5 @@ def test_an_execution_cut_by_a_power_loss_ends_at_its_last_record_not_at_the_nex
     assert d["problems"]["truncated_motion"] == 1
     (pmi,) = table(tmp_path / "store", "pmis").to_pylist()
     assert pmi["truncated"] and pmi["duration_ms"] == 1
+    (message,) = [m for m in d["messages"] if "motion execution" in m]
+    assert "OperationData.xml:" in message and "interrupted (power loss / no END), boot 1, last sample at 20" in message

@@ -23,6 +23,7 @@ from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Piece
 from pmwatch.problems import Problem, ProblemLog
+from pmwatch.timebase import iso_utc
 
 
 @dataclass
@@ -496,10 +497,6 @@ class DeviceIndexer:
         m = self.motion
         assert m is not None
         self._resolve(m)
-        if truncated:
-            self._problem(
-                "truncated_motion", event, f"motion execution {m.pmi_idx} ({m.name}) had no END; closed at the last time seen"
-            )
         self.awaiting.append(ClosedMotion(m, max(at, m.start_ms), truncated))
         self.motion = None
 
@@ -574,6 +571,16 @@ class DeviceIndexer:
         end = closed.end_ms
         if closed.truncated:
             end = max(m.start_ms, m.last_op_ms, feats.last_t)
+            # counted once its samples are in, to name the last one; at its START, which never ended
+            self.problems.add(
+                Problem(
+                    "truncated_motion",
+                    m.file,
+                    m.offset,
+                    f"motion execution {m.pmi_idx} ({m.name}) interrupted (power loss / no END), boot {m.boot_idx}, "
+                    f"last sample at {iso_utc(end)}; not judged",
+                )
+            )
         self.out.pmis.append(
             {
                 "pmi_idx": m.pmi_idx,
