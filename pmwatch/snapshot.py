@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import time
 import weakref
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 import pyarrow.compute as pc
 
 from pmwatch.detect.base import Detector, StreamDetector
-from pmwatch.detect.records import reasons, settled_anomalies_of, trace
+from pmwatch.detect.records import events_near_each, reasons, settled_anomalies_of, trace
 from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.pipeline import DevicePipeline, Ingest
 from pmwatch.tables import table_rows
@@ -57,6 +57,9 @@ class AnomalyRow:
     boot_idx: int | None
     program_idx: int | None
     reasons: tuple[str, ...] = ()  # the detectors behind a combined verdict
+    relatives: tuple[float, ...] = ()  # their relative residuals (those that have one)
+    end_ms: int | None = None
+    error_near: bool = False  # an ERROR event inside the execution or in its fault window
 
 
 @dataclass(frozen=True)
@@ -164,7 +167,7 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
         current_program,
         current_motion,
         tuple(pm_rows),
-        tuple(anomalies[:MAX_ANOMALY_ROWS]),
+        tuple(_mark_errors(p, ingest, anomalies[:MAX_ANOMALY_ROWS])),
         anomalous_pmis,
         dict(p.problems.counts),
         tuple(str(m) for m in p.problems.messages[-50:]),
@@ -202,13 +205,14 @@ def _anomalies_of(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
                         ctx.command,
                         ctx.boot_idx,
                         ctx.program_idx,
+                        end_ms=int(group.end_ms[i]),
                     )
                 )
             continue
         for i in np.flatnonzero(verdict.anomalous):
             pmi = int(group.pmi_idx[i])
             why = reasons(engine, g, pmi)
-            top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
+            top = _top(why)
             anomalies.append(
                 AnomalyRow(
                     main,
@@ -224,9 +228,40 @@ def _anomalies_of(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
                     ctx.boot_idx,
                     ctx.program_idx,
                     tuple(r["detector"] for r in why),
+                    _relatives(why),
+                    int(group.end_ms[i]),
                 )
             )
     return anomalies, anomalous_pmis
+
+
+def _top(why: list[dict[str, Any]] | None) -> dict[str, Any]:
+    """The reason whose channel a combined verdict's row names: the strongest with a channel (as
+    in the ``--once`` report), else the strongest."""
+    with_channel = [r for r in why or () if r.get("joint") is not None]
+    return max(with_channel or why or [{}], key=lambda r: r.get("over_cut") or 0)
+
+
+def _relatives(why: list[dict[str, Any]] | None) -> tuple[float, ...]:
+    return tuple(float(r["relative_residual"]) for r in why or () if r.get("relative_residual") is not None)
+
+
+def _mark_errors(p: DevicePipeline, ingest: Ingest, rows: list[AnomalyRow]) -> list[AnomalyRow]:
+    """``rows`` with ``error_near`` set on those with an ERROR event inside or in the fault window."""
+    engine = p.engine
+    if engine is None or not any(e["level"] >= 3 for e in engine.events):
+        return rows
+    spans: list[tuple[int, int, int | None]] = [
+        (a.t_ms, a.end_ms, a.pmi_idx) for a in rows if a.pmi_idx is not None and a.end_ms is not None
+    ]
+    before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
+    near = iter(events_near_each(engine, spans, before, after))
+    return [
+        replace(a, error_near=any(e["level"] == "ERROR" for e in next(near)))
+        if a.pmi_idx is not None and a.end_ms is not None
+        else a
+        for a in rows
+    ]
 
 
 def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:
@@ -238,7 +273,7 @@ def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], 
     table = view.newest(main)
     rows = []
     for a, why in settled_anomalies_of(table.slice(0, MAX_ANOMALY_ROWS)) if table is not None else []:
-        top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
+        top = _top(why)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
         rows.append(
@@ -256,6 +291,8 @@ def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], 
                 a["boot_idx"],
                 a["program_idx"],
                 tuple(r["detector"] for r in why or ()),
+                _relatives(why),
+                a["end_ms"],
             )
         )
     return rows, view.flagged.get(main, 0)
@@ -350,7 +387,8 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
 
 @dataclass(frozen=True)
 class TraceView:
-    """A traceback (see :func:`pmwatch.detect.records.trace`) with the curves to plot."""
+    """A traceback (see :func:`pmwatch.detect.records.trace`) with the curves to plot: the
+    execution's and a reference (``reference`` names it)."""
 
     chain: dict[str, Any]
     joint: int
@@ -358,10 +396,13 @@ class TraceView:
     curve: tuple[np.ndarray, np.ndarray]
     rep_pmi_idx: int | None
     rep_curve: tuple[np.ndarray, np.ndarray] | None
+    reference: str = ""
 
 
 def trace_view(ingest: Ingest, device: str, pmi_idx: int, joint: int, parameter: str) -> TraceView | None:
-    """The traceback of one PMI and its curve against the representative's, on one channel."""
+    """The traceback of one PMI and its curve on one channel against a reference: the
+    representative's; when the PMI is its own, another INFO-only execution of its PM_idx (the
+    nearest); without one, the median curve of its PM_id's history."""
     p = ingest.pipelines.get(device)
     if p is None or p.engine is None:
         return None
@@ -377,6 +418,23 @@ def trace_view(ingest: Ingest, device: str, pmi_idx: int, joint: int, parameter:
     curve = p.curve(rows[pmi_idx]["start_ms"], rows[pmi_idx]["end_ms"], channel, joint)
     entry: dict[str, Any] = next((c for c in chain["channels"] if (c["joint"], c["parameter"]) == (joint, parameter)), {})
     rep = entry.get("rep_pmi_idx")
-    # an execution that is its own representative has nothing to be drawn against
-    rep_curve = p.curve(rows[rep]["start_ms"], rows[rep]["end_ms"], channel, joint) if rep in rows and rep != pmi_idx else None
-    return TraceView(chain, joint, parameter, curve, rep, rep_curve)
+    if rep in rows and rep != pmi_idx:
+        rep_curve = p.curve(rows[rep]["start_ms"], rows[rep]["end_ms"], channel, joint)
+        return TraceView(chain, joint, parameter, curve, rep, rep_curve, f"representative PMI {rep}")
+    group = p.engine.group(chain["pm_idx"])
+    others = [int(x) for x in group.pmi_idx[group.info_only] if int(x) != pmi_idx and int(x) in rows]
+    if others:
+        other = min(others, key=lambda x: abs(x - pmi_idx))
+        rep_curve = p.curve(rows[other]["start_ms"], rows[other]["end_ms"], channel, joint)
+        return TraceView(
+            chain, joint, parameter, curve, rep, rep_curve, f"PMI {other} (another execution; this one is its own representative)"
+        )
+    h = group.history
+    if h is not None and h.n and np.isfinite(h.duration_median):
+        median = h.profile_median[channel]
+        if np.isfinite(median).any():
+            bins = len(median)
+            times = (np.arange(bins) + 0.5) * h.duration_median / bins
+            label = f"median of PM_id {chain['pm_id']}'s last {h.n} executions"
+            return TraceView(chain, joint, parameter, curve, rep, (times, median.astype(float)), label)
+    return TraceView(chain, joint, parameter, curve, rep, None)

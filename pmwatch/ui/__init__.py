@@ -31,7 +31,8 @@ def make_app(
         ingest = Ingest(logdir, store, config, detectors)
         return PipelineThread(ingest, config, publish, interval_s=interval_s, follow=follow, selected=selected)
 
-    return PmwatchApp(pipeline, live=follow)
+    glossary = [(d.short_name(), d.description) for d in [*detectors.pm, *detectors.stream]]
+    return PmwatchApp(pipeline, config, glossary, live=follow)
 
 
 def run(app: PmwatchApp) -> tuple[int, str | None]:

@@ -4,10 +4,12 @@ anomalous and, one key away, why."""
 from __future__ import annotations
 
 import io
+from functools import lru_cache
 from typing import Any
 
 from rich.console import Console
 from rich.text import Text
+from textual import events
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Container
@@ -15,12 +17,13 @@ from textual.css.query import NoMatches
 from textual.widgets import DataTable, Footer, Input, ProgressBar, Static
 
 from pmwatch import package_files
+from pmwatch.config import Config
 from pmwatch.snapshot import DeviceView, Snapshot, TraceView
 from pmwatch.ui.messages import PipelineNews
 from pmwatch.ui.pipeline import PipelineFailed, PipelineThread, ThresholdApplied, TraceUnavailable
 from pmwatch.ui.screens.help import HelpScreen
 from pmwatch.ui.screens.trace import TraceScreen
-from pmwatch.ui.widgets.anomaly_table import AnomalyTable
+from pmwatch.ui.widgets.anomaly_table import AnomalyTable, channel_text, row_key, severity
 from pmwatch.ui.widgets.pm_table import SORTS, PMTable
 from pmwatch.ui.widgets.status import StatusBar
 from pmwatch.ui.widgets.timeline import Timeline
@@ -56,10 +59,20 @@ class PmwatchApp(App):
         Binding("escape", "clear_filter", show=False),
     ]
 
-    def __init__(self, pipeline_factory: Any, live: bool = True) -> None:
+    def __init__(
+        self, pipeline_factory: Any, config: Config, glossary: list[tuple[str, str]] | None = None, live: bool = True
+    ) -> None:
+        """``glossary``: each detector's short name (a "why" word) and what it measures, for the help."""
         super().__init__()
         self._factory = pipeline_factory
+        self.config = config
+        self.glossary = glossary or []
         self.live = live
+        self.severity_of = lru_cache(maxsize=8192)(lambda a: severity(a, config))
+        # the critical anomalies on screen; None: take the next caught-up snapshot's as known (at
+        # start, and after a threshold change judged everything again), not as news
+        self._critical: set[tuple[str, str]] | None = None
+        self._caught_up = False  # the backlog was read once: the progress bar is gone for good
         self.pipeline: PipelineThread | None = None
         self.snapshot: Snapshot | None = None
         self._fresh = False
@@ -81,7 +94,7 @@ class PmwatchApp(App):
         yield ProgressBar(id="progress", show_eta=True)
         with Container(id="tables"):
             yield PMTable(id="pm")
-            yield AnomalyTable(id="anomalies")
+            yield AnomalyTable(self.severity_of, id="anomalies")
         yield Timeline(id="timeline")
         yield Static(id="problems")
         yield Input(placeholder="filter: program, motion, command, J2, current … (enter: keep, esc: clear)", id="filter")
@@ -93,8 +106,9 @@ class PmwatchApp(App):
         self.set_interval(0.2, self._render_snapshot)
         self.query_one("#anomalies", AnomalyTable).focus()
 
-    def on_resize(self) -> None:
-        self.query_one("#tables").set_class(self.size.width >= WIDE, "wide")
+    def on_resize(self, event: events.Resize) -> None:
+        # the event's size is the new one (the app's own may still be the old one here)
+        self.query_one("#tables").set_class(event.size.width >= WIDE, "wide")
 
     def on_unmount(self) -> None:
         if self.pipeline is not None:
@@ -111,6 +125,7 @@ class PmwatchApp(App):
             self.snapshot, self._fresh = p, True  # coalesced: only the newest is drawn
             if self.threshold is None:
                 self.threshold = p.threshold
+            self._note_critical(p)
         elif isinstance(p, TraceView):
             if not self.screen_stack:
                 return  # a traceback asked for just before the app closed
@@ -121,6 +136,7 @@ class PmwatchApp(App):
                 self.push_screen(TraceScreen(p, self.request_trace))
         elif isinstance(p, ThresholdApplied):
             self.threshold = p.threshold
+            self._critical = None  # everything was judged again: what is critical now is no news
             self.notify(f"threshold {p.threshold:.2f}: {p.anomalous} anomalous executions (was {p.before})", title="judged again")
         elif isinstance(p, TraceUnavailable):
             self.notify(p.message, severity="warning", timeout=5)
@@ -128,6 +144,40 @@ class PmwatchApp(App):
             self.failed = p.message
             self.notify(f"{p.message}\nmonitoring has stopped; q quits", title="pipeline error", severity="error", timeout=30)
             self._show_problems(True)
+
+    def _note_critical(self, snap: Snapshot) -> None:
+        """A notice (and the bell, with ``alerts.bell``) for critical anomalies that were not on
+        screen before, while following; those of the backlog read at start are not news."""
+        if not self.live:
+            return  # the logs are read once: nothing arrives
+        now = {
+            (v.device, row_key(a)): a
+            for v in snap.devices
+            for a in v.anomalies
+            if a.detector in snap.headline and self.severity_of(a) == "critical"
+        }
+        if self._critical is None:
+            if snap.backlog_bytes == 0:  # every record present at start is read and judged
+                self._critical = set(now)
+            return
+        new = [a for key, a in now.items() if key not in self._critical]
+        self._critical = set(now)
+        if not new:
+            return
+        newest = max(new, key=lambda a: a.t_ms)
+        more = f" (and {len(new) - 1} more)" if len(new) > 1 else ""
+        self.notify(
+            f"PMI {newest.pmi_idx} {channel_text(newest, snap.labels)} · {newest.program} {newest.motion}{more}",
+            title="new critical anomaly",
+            severity="error",
+            timeout=10,
+        )
+        if self.config.get("alerts.bell"):
+            self.bell()
+
+    def _is_caught_up(self, snap: Snapshot) -> bool:
+        """Is the reading no more behind the logs than the pipeline reads in one step?"""
+        return snap.backlog_bytes <= 2 * int(self.config.get("ingest.chunk_bytes"))
 
     def _handle_exception(self, error: Exception) -> None:
         """Keep the exception that stops the app for the crash report (Textual's hook)."""
@@ -164,10 +214,12 @@ class PmwatchApp(App):
         snap, view = self.snapshot, self._view()
         index, channel = self._channel(view)
         status.show(snap, view, self.device_no, channel, self.live)
-        if snap.backlog_bytes > 0:
-            progress.display = True
+        # the bar shows the first catch-up only: while following, a backlog comes and goes with
+        # every write, and the status line says how far behind the reading is
+        if not self._caught_up and not self._is_caught_up(snap):
             progress.update(total=snap.read_bytes + snap.backlog_bytes, progress=snap.read_bytes)
-        else:
+        elif not self._caught_up:
+            self._caught_up = True
             progress.display = False
         self.query_one(PMTable).show(view, index, self.sort, self.words)
         self.query_one(AnomalyTable).show(view, self.words, snap, self.show_baseline)
@@ -187,7 +239,7 @@ class PmwatchApp(App):
     def action_edge(self, bottom: bool) -> None:
         table = self._table()
         if table.row_count:
-            table.move_cursor(row=table.row_count - 1 if bottom else 0)
+            table.move_cursor(row=table.row_count - 1 if bottom else 0, scroll=True)
 
     def action_anomaly(self, step: int) -> None:
         table = self.query_one(AnomalyTable)
@@ -266,7 +318,7 @@ class PmwatchApp(App):
         pane.update(Text("\n").join(lines) if lines else "no problems")
 
     def action_help(self) -> None:
-        self.push_screen(HelpScreen())
+        self.push_screen(HelpScreen(self.glossary))
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         self.open_trace(event.data_table)

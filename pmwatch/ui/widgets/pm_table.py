@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 
 from rich.text import Text
-from textual.widgets import DataTable
 
 from pmwatch.snapshot import DeviceView, PMRow
+from pmwatch.ui.widgets.row_table import RowTable
 
 SORTS = ("sigma", "newest", "executions")
 
@@ -22,12 +22,11 @@ def matches(row: PMRow, words: list[str]) -> bool:
     return all(w in hay for w in words)
 
 
-class PMTable(DataTable):
+class PMTable(RowTable):
     """PM_idx, σ for the chosen channel, candidate mark, executions, PM_id, run, program, motion command."""
 
     def on_mount(self) -> None:
-        self.cursor_type = "row"
-        self.zebra_stripes = True
+        super().on_mount()
         self.add_columns("PM_idx", "σ", "cand", "PMIs", "PM_id", "run", "program", "motion command")
         self.border_title = "PM_idx variances"
 
