@@ -127,10 +127,11 @@ def test_duration_and_spread_catch_what_the_means_miss():
     assert not means_only.anomalous.any()
 
 
-def test_a_truncated_execution_has_no_duration():
+def test_a_truncated_execution_is_not_judged():
     rng = np.random.default_rng(6)
     v = judge(group(normal(5, rng), duration=[1000, 1000, 1000, 1000, 9_000_000], truncated=[False] * 4 + [True]))
-    assert not v.anomalous.any() and v.details["n_features"][4] == 2 * len(LEVEL)
+    # pmwatch gives a truncated execution (a power loss) no features at all: nothing of it to judge
+    assert not v.anomalous.any() and v.details["n_features"][4] == 0 and v.details["n_features"][0] > 0
 
 
 def test_threshold_is_the_knob():
