@@ -7,6 +7,7 @@ only renders it. Building one is cheap: per device, counts, what is running now,
 
 from __future__ import annotations
 
+import bisect
 import time
 import weakref
 from dataclasses import dataclass, field, replace
@@ -16,7 +17,7 @@ import numpy as np
 import pyarrow.compute as pc
 
 from pmwatch.detect.base import Detector, StreamDetector
-from pmwatch.detect.records import events_near_each, reasons, settled_anomalies_of, trace
+from pmwatch.detect.records import reasons, settled_anomalies_of, trace
 from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.pipeline import DevicePipeline, Ingest
 from pmwatch.tables import table_rows
@@ -246,22 +247,46 @@ def _relatives(why: list[dict[str, Any]] | None) -> tuple[float, ...]:
     return tuple(float(r["relative_residual"]) for r in why or () if r.get("relative_residual") is not None)
 
 
+#: per engine (by id, with a reference to tell a new engine at a reused id): how many of its events
+#: were looked at, and the times (sorted) and PMIs of the ERROR ones
+_ERRORS: dict[int, tuple[weakref.ref, int, list[int], set[int]]] = {}
+
+
+def _errors(engine: Any) -> tuple[list[int], set[int]]:
+    """The times and PMIs of an engine's ERROR events, kept up to date by looking at new events only
+    (its events only ever grow)."""
+    cached = _ERRORS.get(id(engine))
+    if cached is None or cached[0]() is not engine:
+        for key in [k for k, c in _ERRORS.items() if c[0]() is None]:
+            del _ERRORS[key]
+        cached = (weakref.ref(engine), 0, [], set())
+    ref, seen, times, pmis = cached
+    for e in engine.events[seen:]:
+        if e["level"] >= 3:
+            bisect.insort(times, e["t_ms"])
+            if e.get("pmi_idx") is not None:
+                pmis.add(e["pmi_idx"])
+    _ERRORS[id(engine)] = (ref, len(engine.events), times, pmis)
+    return times, pmis
+
+
 def _mark_errors(p: DevicePipeline, ingest: Ingest, rows: list[AnomalyRow]) -> list[AnomalyRow]:
-    """``rows`` with ``error_near`` set on those with an ERROR event inside or in the fault window."""
-    engine = p.engine
-    if engine is None or not any(e["level"] >= 3 for e in engine.events):
+    """``rows`` with ``error_near`` set on those with an ERROR event inside or in the fault window
+    (the events :func:`pmwatch.detect.records.events_near` gives an anomaly)."""
+    if p.engine is None:
         return rows
-    spans: list[tuple[int, int, int | None]] = [
-        (a.t_ms, a.end_ms, a.pmi_idx) for a in rows if a.pmi_idx is not None and a.end_ms is not None
-    ]
+    times, pmis = _errors(p.engine)
+    if not times:
+        return rows
     before, after = int(ingest.config.get("faults.before_ms")), int(ingest.config.get("faults.after_ms"))
-    near = iter(events_near_each(engine, spans, before, after))
-    return [
-        replace(a, error_near=any(e["level"] == "ERROR" for e in next(near)))
-        if a.pmi_idx is not None and a.end_ms is not None
-        else a
-        for a in rows
-    ]
+
+    def near(a: AnomalyRow) -> bool:
+        if a.pmi_idx is None or a.end_ms is None:
+            return False
+        at = bisect.bisect_left(times, a.t_ms - before)
+        return a.pmi_idx in pmis or (at < len(times) and times[at] < a.end_ms + after)
+
+    return [replace(a, error_near=True) if near(a) else a for a in rows]
 
 
 def _settled_anomalies(p: DevicePipeline, main: str) -> tuple[list[AnomalyRow], int]:

@@ -10,6 +10,7 @@ from rich.text import Text
 from textual.app import ComposeResult
 from textual.binding import Binding
 from textual.containers import Vertical
+from textual.css.query import NoMatches
 from textual.screen import Screen
 from textual.widgets import DataTable, Footer, Static
 from textual_plotext import PlotextPlot
@@ -104,17 +105,22 @@ class TraceScreen(Screen):
         yield Footer()
 
     def on_mount(self) -> None:
-        self.show(self.view)
+        if not self.show(self.view):
+            return
         self.query_one(ChannelTable).focus()
         # a verdict on the whole execution (its duration) was asked for σ's channel: plot a flagged one instead
         flagged = [(c["joint"], c["parameter"]) for c in self.view.chain["channels"] if c["flagged"]]
         if flagged and (self.view.joint, self.view.parameter) not in flagged:
             self._request_trace(self.view.chain["device"], self.view.chain["pmi_idx"], *flagged[0])
 
-    def show(self, view: TraceView) -> None:
+    def show(self, view: TraceView) -> bool:
+        """Show ``view``; False when the screen is closing (the app quit as the traceback arrived)."""
         self.view = view
         t = view.chain
-        self.query_one("#chain", Static).update(chain_table(t))
+        try:
+            self.query_one("#chain", Static).update(chain_table(t))
+        except NoMatches:
+            return False
         events = [
             f"{e['time']} {e['level']} {e['identifier']} {e['message']}" + ("  (inside)" if e["inside"] else "")
             for e in t["events"]
@@ -139,6 +145,7 @@ class TraceScreen(Screen):
             )
         plt.title(f"{channel_label(view.joint, view.parameter)} during the execution (s since START)")
         plot.refresh()
+        return True
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         event.stop()
