@@ -31,6 +31,7 @@ from pmwatch.config import load_config
 from pmwatch.detect.configure import build_detectors
 from pmwatch.evaluate import device_report
 from pmwatch.pipeline import Ingest
+from pmwatch.results import Results
 from pmwatch.sim.robot import MODELS
 from pmwatch.sim.scenario import ALL_FAULTS, RUN_FAULTS
 from pmwatch.store import Store
@@ -98,12 +99,12 @@ def judge(logdir: Path, family: str, points: list[dict[str, float]]) -> list[dic
         ingest = Ingest(logdir, Store(Path(store_dir), logdir), config, build_detectors(config), settle_after_runs=0)
         try:
             ingest.run_once()
-            engine = ingest.pipelines[truth["device"]].engine
             for i, point in enumerate(points):
                 if i:
-                    engine.replace_detectors(list(build_detectors(load_config(None, point)).pm))
-                    engine.run()
-                results.append(_counts(device_report(engine, truth), truth, family))
+                    ingest.set_detectors(build_detectors(load_config(None, point)))
+                found = Results(ingest).device(truth["device"])
+                assert found is not None, f"{logdir}: no judged device {truth['device']}"
+                results.append(_counts(device_report(found, truth), truth, family))
         finally:
             ingest.close()
     return results

@@ -95,7 +95,7 @@ def device_view(p: DevicePipeline, found: DeviceResults | None) -> DeviceView:
         current_program,
         current_motion,
         tuple(pm_rows),
-        tuple(anomalies[:MAX_ANOMALY_ROWS]),
+        tuple(found.mark_errors(anomalies[:MAX_ANOMALY_ROWS]) if found is not None else anomalies[:MAX_ANOMALY_ROWS]),
         anomalous_pmis,
         dict(p.problems.counts),
         tuple(str(m) for m in p.problems.messages[-50:]),
@@ -142,7 +142,8 @@ def build_snapshot(ingest: Ingest, meter: RateMeter, paused: bool = False) -> Sn
 
 @dataclass(frozen=True)
 class TraceView:
-    """A traceback (see :meth:`pmwatch.results.DeviceResults.trace`) with the curves to plot."""
+    """A traceback (see :meth:`pmwatch.results.DeviceResults.trace`) with the curves to plot: the
+    execution's and a reference (``reference`` names it)."""
 
     chain: dict[str, Any]
     joint: int
@@ -150,10 +151,13 @@ class TraceView:
     curve: tuple[np.ndarray, np.ndarray]
     rep_pmi_idx: int | None
     rep_curve: tuple[np.ndarray, np.ndarray] | None
+    reference: str = ""
 
 
 def trace_view(ingest: Ingest, device: str, pmi_idx: int, joint: int, parameter: str) -> TraceView | None:
-    """The traceback of one PMI and its curve against the representative's, on one channel."""
+    """The traceback of one PMI and its curve on one channel against a reference: the
+    representative's; when the PMI is its own, another INFO-only execution of its PM_idx (the
+    nearest); without one, the median curve of its PM_id's history."""
     p, found = ingest.pipelines.get(device), Results(ingest).device(device)
     if p is None or found is None:
         return None
@@ -169,6 +173,20 @@ def trace_view(ingest: Ingest, device: str, pmi_idx: int, joint: int, parameter:
     curve = p.curve(rows[pmi_idx]["start_ms"], rows[pmi_idx]["end_ms"], channel, joint)
     entry: dict[str, Any] = next((c for c in chain["channels"] if (c["joint"], c["parameter"]) == (joint, parameter)), {})
     rep = entry.get("rep_pmi_idx")
-    # an execution that is its own representative has nothing to be drawn against
-    rep_curve = p.curve(rows[rep]["start_ms"], rows[rep]["end_ms"], channel, joint) if rep in rows and rep != pmi_idx else None
-    return TraceView(chain, joint, parameter, curve, rep, rep_curve)
+    if rep in rows and rep != pmi_idx:
+        rep_curve = p.curve(rows[rep]["start_ms"], rows[rep]["end_ms"], channel, joint)
+        return TraceView(chain, joint, parameter, curve, rep, rep_curve, f"representative PMI {rep}")
+    other, h = found.reference_curve(chain["pm_idx"], pmi_idx)
+    if other is not None and other in rows:
+        rep_curve = p.curve(rows[other]["start_ms"], rows[other]["end_ms"], channel, joint)
+        return TraceView(
+            chain, joint, parameter, curve, rep, rep_curve, f"PMI {other} (another execution; this one is its own representative)"
+        )
+    if h is not None:
+        median = h.profile_median[channel]
+        if np.isfinite(median).any():
+            bins = len(median)
+            times = (np.arange(bins) + 0.5) * h.duration_median / bins
+            label = f"median of PM_id {chain['pm_id']}'s last {h.n} executions"
+            return TraceView(chain, joint, parameter, curve, rep, (times, median.astype(float)), label)
+    return TraceView(chain, joint, parameter, curve, rep, None)

@@ -23,7 +23,7 @@ from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Piece
 from pmwatch.problems import Problem, ProblemLog
-from pmwatch.timebase import SEGMENT_MS, clock_ms
+from pmwatch.timebase import SEGMENT_MS, clock_ms, iso_utc
 
 
 @dataclass
@@ -227,7 +227,9 @@ class DeviceIndexer:
         if self.boot is None and action.kind != "boot_on":
             self._open_boot(event, implicit=True)
         starts = action.kind == "motion_start"
-        if self.motion is not None and not starts:
+        # a record that opens a section belongs to it, not to the motion it may cut short: a Boot:ON
+        # after a power loss would otherwise stretch that motion over the hours the robot was off
+        if self.motion is not None and action.kind not in ("motion_start", "program_on", "boot_on"):
             self._touch(self.motion, event)
         row = None
         if event.level > 1 and not starts:  # an abnormal END belongs to the motion it ends
@@ -529,10 +531,6 @@ class DeviceIndexer:
         m = self.motion
         assert m is not None
         self._resolve(m)
-        if truncated:
-            self._problem(
-                "truncated_motion", event, f"motion execution {m.pmi_idx} ({m.name}) had no END; closed at the last time seen"
-            )
         self.awaiting.append(ClosedMotion(m, max(at, m.start_ms), truncated))
         self.motion = None
 
@@ -611,6 +609,16 @@ class DeviceIndexer:
         end = closed.end_ms
         if closed.truncated:
             end = max(m.start_ms, m.last_op_ms, feats.last_t)
+            # counted once its samples are in, to name the last one; at its START, which never ended
+            self.problems.add(
+                Problem(
+                    "truncated_motion",
+                    m.file,
+                    m.offset,
+                    f"motion execution {m.pmi_idx} ({m.name}) interrupted (power loss / no END), boot {m.boot_idx}, "
+                    f"last sample at {iso_utc(end)}; not judged",
+                )
+            )
         self.out.pmis.append(
             {
                 "pmi_idx": m.pmi_idx,

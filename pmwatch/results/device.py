@@ -6,6 +6,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 
 from pmwatch.detect import roles
@@ -156,6 +157,21 @@ class DeviceResults:
         """The paper's Table 2 of this device for ``detector`` (see :mod:`pmwatch.results.rates`):
         its rows, zeros included, and the overall rate."""
         return rates.device_rates(self.device, self._p.store, self.anomalies({detector}))
+
+    def mark_errors(self, rows: list[views.AnomalyRow]) -> list[views.AnomalyRow]:
+        """``rows`` with ``error_near`` set where an ERROR event is inside or in the fault window."""
+        return views.mark_errors(self._engine, rows, self.before_ms, self.after_ms)
+
+    def reference_curve(self, pm_idx: int, pmi_idx: int) -> tuple[int | None, Any]:
+        """What a traceback draws an execution that is its own representative against: the nearest
+        other INFO-only execution of its PM_idx (its PMI_idx, None), or else its PM_id history
+        (None, the history: ``n``, ``duration_median``, ``profile_median``), or (None, None)."""
+        group = self._engine.group(pm_idx)
+        others = [int(x) for x in group.pmi_idx[group.info_only] if int(x) != pmi_idx]
+        if others:
+            return min(others, key=lambda x: abs(x - pmi_idx)), None
+        h = group.history
+        return None, (h if h is not None and h.n and np.isfinite(h.duration_median) else None)
 
     def newest_intervals(self, limit: int) -> list[views.AnomalyRow]:
         """The stream detectors' newest ``limit`` intervals as rows of the views."""

@@ -3,8 +3,9 @@ of settled groups and of those in memory (plain data: no Textual here)."""
 
 from __future__ import annotations
 
+import bisect
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -51,6 +52,9 @@ class AnomalyRow:
     boot_idx: int | None
     program_idx: int | None
     reasons: tuple[str, ...] = ()  # the detectors behind a combined verdict
+    relatives: tuple[float, ...] = ()  # their relative residuals (those that have one)
+    end_ms: int | None = None
+    error_near: bool = False  # an ERROR event inside the execution or in its fault window
 
 
 def pm_rows(engine: DetectionEngine) -> list[PMRow]:
@@ -126,13 +130,14 @@ def shown_anomalies(
                         ctx.command,
                         ctx.boot_idx,
                         ctx.program_idx,
+                        end_ms=int(group.end_ms[i]),
                     )
                 )
             continue
         for i in np.flatnonzero(verdict.anomalous):
             pmi = int(group.pmi_idx[i])
             why = reasons(engine, g, pmi)
-            top = max(why, key=lambda r: r.get("over_cut") or 0) if why else {}
+            top = _top(why)
             anomalies.append(
                 AnomalyRow(
                     main,
@@ -148,9 +153,61 @@ def shown_anomalies(
                     ctx.boot_idx,
                     ctx.program_idx,
                     tuple(r["detector"] for r in why),
+                    _relatives(why),
+                    int(group.end_ms[i]),
                 )
             )
     return anomalies, anomalous_pmis
+
+
+def _top(why: list[dict[str, Any]] | None) -> dict[str, Any]:
+    """The reason whose channel a combined verdict's row names: the strongest with a channel (as
+    in the ``--once`` report), else the strongest."""
+    with_channel = [r for r in why or () if r.get("joint") is not None]
+    return max(with_channel or why or [{}], key=lambda r: r.get("over_cut") or 0)
+
+
+def _relatives(why: list[dict[str, Any]] | None) -> tuple[float, ...]:
+    return tuple(float(r["relative_residual"]) for r in why or () if r.get("relative_residual") is not None)
+
+
+#: per engine (by id, with a reference to tell a new engine at a reused id): how many of its events
+#: were looked at, and the times (sorted) and PMIs of the ERROR ones
+_ERRORS: dict[int, tuple[weakref.ref[DetectionEngine], int, list[int], set[int]]] = {}
+
+
+def _errors(engine: DetectionEngine) -> tuple[list[int], set[int]]:
+    """The times and PMIs of an engine's ERROR events, kept up to date by looking at new events only
+    (its events only ever grow)."""
+    cached = _ERRORS.get(id(engine))
+    if cached is None or cached[0]() is not engine:
+        for key in [k for k, c in _ERRORS.items() if c[0]() is None]:
+            del _ERRORS[key]
+        cached = (weakref.ref(engine), 0, [], set())
+    ref, seen, times, pmis = cached
+    for e in engine.events[seen:]:
+        if e["level"] >= 3:
+            bisect.insort(times, e["t_ms"])
+            if e.get("pmi_idx") is not None:
+                pmis.add(e["pmi_idx"])
+    _ERRORS[id(engine)] = (ref, len(engine.events), times, pmis)
+    return times, pmis
+
+
+def mark_errors(engine: DetectionEngine, rows: list[AnomalyRow], before_ms: int, after_ms: int) -> list[AnomalyRow]:
+    """``rows`` with ``error_near`` set on those with an ERROR event inside or in the fault window
+    (the events an anomaly's record lists)."""
+    times, pmis = _errors(engine)
+    if not times:
+        return rows
+
+    def near(a: AnomalyRow) -> bool:
+        if a.pmi_idx is None or a.end_ms is None:
+            return False
+        at = bisect.bisect_left(times, a.t_ms - before_ms)
+        return a.pmi_idx in pmis or (at < len(times) and times[at] < a.end_ms + after_ms)
+
+    return [replace(a, error_near=True) if near(a) else a for a in rows]
 
 
 def _settled_anomalies(
@@ -163,7 +220,7 @@ def _settled_anomalies(
     table = view.newest(main)
     rows = []
     for a, why in settled_anomalies_of(table.slice(0, limit)) if table is not None else []:
-        top = max(why or [{}], key=lambda r: r.get("over_cut") or 0)
+        top = _top(why)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
         rows.append(
@@ -181,6 +238,8 @@ def _settled_anomalies(
                 a["boot_idx"],
                 a["program_idx"],
                 tuple(r["detector"] for r in why or ()),
+                _relatives(why),
+                a["end_ms"],
             )
         )
     return rows, view.flagged.get(main, 0)
