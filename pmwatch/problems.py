@@ -28,6 +28,7 @@ KINDS = {
     "duplicate_file": "a copy of a file already read was ignored",
     "too_many_channels": "a sensing value of a channel past the device's 1,024 was dropped",
     "sensing_after_operation": "a device's first sensing log came after executions were indexed without samples",
+    "detector_error": "a detector raised (or returned no verdicts): it gave no verdict for that group, or was left out of the run; the others went on",
 }
 
 

@@ -58,6 +58,7 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
             last.add(_unix(d["last_record"]), device=d["device"])
     for kind, n in doc["problems"].items():
         problems.add(n, device="", kind=kind)
+    errors = _detector_errors(doc)
     status = _Family(
         "pmwatch_exit_status", "gauge", "Exit status of the last run: 0 nothing new, 1 warning, 2 critical, 3 unknown."
     )
@@ -66,8 +67,26 @@ def metrics(doc: dict[str, Any], current: list[dict[str, Any]]) -> str:
     finished.add(_unix(doc["finished"]))
     duration = _Family("pmwatch_last_run_duration_seconds", "gauge", "How long the last run took.")
     duration.add(_unix(doc["finished"]) - _unix(doc["started"]))
-    families = (anomalies, reported, pmis, problems, lag, last, status, finished, duration)
+    families = (anomalies, reported, pmis, problems, errors, lag, last, status, finished, duration)
     return "\n".join(line for f in families for line in f.lines) + "\n"
+
+
+def _detector_errors(doc: dict[str, Any]) -> _Family:
+    """Failures per detector: on each device (0 for every detector of the run), and of the run
+    (device ""), for a detector that failed when it was made."""
+    family = _Family(
+        "pmwatch_detector_errors_total",
+        "counter",
+        "Times a detector raised (or gave no verdicts) and was left out, for a PM group or for the run.",
+    )
+    names = sorted({d["name"] for d in doc.get("detectors", [])})
+    for d in doc["devices"]:
+        counts = d.get("detector_errors", {})
+        for name in sorted({*names, *counts}):
+            family.add(counts.get(name, 0), device=d["device"], detector=name)
+    for name, n in sorted(doc.get("detector_errors", {}).items()):
+        family.add(n, device="", detector=name)
+    return family
 
 
 def _unix(iso: str) -> float:

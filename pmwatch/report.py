@@ -11,6 +11,7 @@ import pyarrow as pa
 from pmwatch import __version__
 from pmwatch.arrow_json import TableRows
 from pmwatch.channels import channel_label
+from pmwatch.detect.isolation import problem_counts
 from pmwatch.detect.records import anomaly_records, default_detectors, score_records, variance_table, variance_texts
 from pmwatch.drift import drift_rows
 from pmwatch.pipeline import Ingest
@@ -56,8 +57,9 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
                 "style": p.style,
                 "counts": p.indexer.counts(),
                 "files": (files := p.files(ingest.follower)),
-                "problems": dict(sorted(p.problems.counts.items())),
-                "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
+                "problems": problem_counts(p.problems.counts, errors := p.engine.isolation if p.engine else None),
+                "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]] + (errors.messages if errors else []),
+                "detector_errors": dict(errors.counts) if errors else {},
                 "read_bytes": p.read_bytes,
                 "recovery": p.notes,
                 "coverage": coverage(files),
@@ -68,8 +70,9 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         "store": str(ingest.store.path),
         "recovery": ingest.store.notes,
         "devices": devices,
-        "problems": dict(sorted(ingest.problems.counts.items())),
-        "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
+        "problems": problem_counts(ingest.problems.counts, failed := ingest.detectors.isolation if ingest.detectors else None),
+        "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]] + (failed.messages if failed else []),
+        "detector_errors": dict(failed.counts) if failed else {},
         "waiting": list(ingest.waiting),
         "refused_files": refused_files(ingest),
     }

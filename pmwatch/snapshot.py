@@ -16,6 +16,7 @@ import numpy as np
 import pyarrow.compute as pc
 
 from pmwatch.detect.base import Detector, StreamDetector
+from pmwatch.detect.isolation import problem_counts
 from pmwatch.detect.records import reasons, settled_anomalies_of, trace
 from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.pipeline import DevicePipeline, Ingest
@@ -166,8 +167,8 @@ def device_view(p: DevicePipeline, ingest: Ingest) -> DeviceView:
         tuple(pm_rows),
         tuple(anomalies[:MAX_ANOMALY_ROWS]),
         anomalous_pmis,
-        dict(p.problems.counts),
-        tuple(str(m) for m in p.problems.messages[-50:]),
+        problem_counts(p.problems.counts, engine.isolation if engine else None),
+        tuple(str(m) for m in p.problems.messages[-50:]) + tuple(engine.isolation.messages if engine else ()),
         backlog,
         p.indexer.join.sense_wm,
     )

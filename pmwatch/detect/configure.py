@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from pmwatch.config import Config, check_type, did_you_mean
 from pmwatch.detect.base import Detector, DetectorClass, ParameterError, StreamDetector
 from pmwatch.detect.engine import dependency_order
+from pmwatch.detect.isolation import Isolation
+from pmwatch.detect.isolation import describe as describe_error
 from pmwatch.errors import PmwatchError
 from pmwatch.plugins import config_defaults, detector_classes, plugin_manager
 
@@ -18,6 +20,8 @@ class DetectorSet:
 
     pm: list[Detector]
     stream: list[StreamDetector]
+    #: the detectors left out of the run: one whose constructor raised, one requiring it
+    isolation: Isolation = field(default_factory=Isolation)
 
     @property
     def names(self) -> list[str]:
@@ -92,15 +96,28 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
                 + ("" if wanted_by else f" (available: {', '.join(sorted(classes))})")
                 + (", which is not enabled" if wanted_by else "")
             )
-        made[name] = _instantiate(classes[name], dict(settings.get(name, {})), floors, threshold, config.sources)
+        try:
+            made[name] = _instantiate(classes[name], dict(settings.get(name, {})), floors, threshold, config.sources)
+        except PmwatchError:
+            raise
+        except Exception as exc:  # a plugin's bug: the run goes on without it
+            isolation.note(name, f"raised {describe_error(exc)} when made; it is left out of the run")
+            failed.add(name)
+            return
         for req in getattr(made[name], "requires", ()):
             make(req, name)
 
+    isolation, failed = Isolation(), set[str]()
     for name in selected or sorted(classes):
         make(name)
+    while dropped := [n for n, d in made.items() if set(getattr(d, "requires", ())) & failed]:
+        for n in dropped:
+            missing = ", ".join(sorted(set(getattr(made.pop(n), "requires", ())) & failed))
+            isolation.note(n, f"left out of the run: it requires {missing}, which failed")
+            failed.add(n)
     pm_detectors = dependency_order([d for d in made.values() if not isinstance(d, StreamDetector)])
     streams = [d for d in made.values() if isinstance(d, StreamDetector)]
-    return DetectorSet(pm_detectors, streams)
+    return DetectorSet(pm_detectors, streams, isolation)
 
 
 def describe(cls: DetectorClass) -> dict[str, Any]:

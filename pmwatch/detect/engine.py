@@ -32,6 +32,7 @@ import numpy as np
 from pmwatch.channels import by_channel
 from pmwatch.detect.base import Detector, Interval, Population, StreamDetector, Verdicts, nan_median, quiet_nan
 from pmwatch.detect.group import Context, History, PMGroup, log_spread
+from pmwatch.detect.isolation import Isolation
 from pmwatch.detect.pmrows import PMRows
 from pmwatch.errors import PmwatchError
 from pmwatch.tables import RowLog
@@ -130,6 +131,7 @@ class DetectionEngine:
     #: fills in the features of executions given without them (``filled=False``), all at once
     #: when some are first needed: a restart whose verdicts were saved may need none
     features_source: Callable[[list[Execution]], None] | None = None
+    isolation: Isolation = field(default_factory=Isolation)  # the detectors' failures (see pmwatch.detect.isolation)
 
     def __post_init__(self) -> None:
         if self.history_window < 1 or self.profile_window < 1:
@@ -268,7 +270,8 @@ class DetectionEngine:
             joint, parameter = self.channels[c]
             for det in self.stream_detectors:
                 state = self.stream_state[det.name].setdefault(c, {"tick_ms": self.tick_ms})
-                for interval in det.feed(t_sorted[lo:hi], val_sorted[lo:hi], state, joint, parameter):
+                feed = partial(det.feed, t_sorted[lo:hi], val_sorted[lo:hi], state, joint, parameter)
+                for interval in self.isolation.feed(det, feed):
                     found.append((det.name, interval))
         self.intervals.extend(interval_rows(found))
         return found
@@ -455,27 +458,32 @@ class DetectionEngine:
             targets = set(dirty)
             for req in det.requires:
                 targets |= changed.get(req, set())
+            targets = self.isolation.judgeable(det, targets, self.results)  # those its requirements judged
             population = None
             if det.population:
                 store = self.measures[det.name]
-                for g, group in zip(targets, self._groups(targets)):
+                for group in self._groups(targets):
                     self._attach_requirements(det, group)
-                    store[g] = det.measure(group)
+                    self.isolation.measure(det, group, store)
                 population = Population(self._population(det.name, runs))
-                summary = det.summary(population)
+                summary = self.isolation.summary(det, population)
                 before = self.summaries.get(det.name)
-                if runs is None and (
-                    before is None or before.shape != summary.shape or not np.array_equal(before, summary, equal_nan=True)
+                if (
+                    summary is not None
+                    and runs is None
+                    and (before is None or before.shape != summary.shape or not np.array_equal(before, summary, equal_nan=True))
                 ):
-                    targets = set(self.groups)  # every group may be judged differently now
+                    # every group may be judged differently now
+                    targets = self.isolation.judgeable(det, self.groups, self.results)
                     self.summaries[det.name] = summary
             mine: set[int] = set()
             for g, group in zip(targets, self._groups(targets)):
                 self._attach_requirements(det, group)
-                verdict = det.judge(group, population)
-                previous = self.results[det.name].get(g)
-                self.results[det.name][g] = verdict
-                if previous is None or not _same(previous, verdict):
+                verdict = self.isolation.judge(det, group, population, self.measures.get(det.name))
+                previous = self.results[det.name].pop(g, None)
+                if verdict is not None:
+                    self.results[det.name][g] = verdict
+                if previous is None or verdict is None or not _same(previous, verdict):
                     mine.add(g)
             changed[det.name] = mine
             touched |= mine
