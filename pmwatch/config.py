@@ -223,6 +223,10 @@ def validate(config: Config) -> None:
             raise PmwatchError(f"{where}: {key} must be a number ({allowed}), got {value!r}")
         if value not in allowed:
             raise PmwatchError(f"{where}: {key} = {value!r} is out of range (allowed: {allowed})")
+    disabled = config.data.get("plugins", {}).get("disable", [])
+    if not all(isinstance(name, str) for name in disabled):
+        where = config.sources.get("plugins.disable", "defaults")
+        raise PmwatchError(f"{where}: plugins.disable must be a list of plugin names (strings), got {disabled!r}")
     for name, settings in config.data.get("devices", {}).items():
         if "timezone" in settings:
             zone(settings["timezone"])

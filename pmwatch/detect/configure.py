@@ -5,9 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from pmwatch.config import Config, check_type, did_you_mean
+from pmwatch.config import Config, check_type, did_you_mean, range_of
 from pmwatch.detect.base import Detector, DetectorClass, ParameterError, StreamDetector
 from pmwatch.detect.engine import dependency_order
+from pmwatch.detect.hints import described, fits, parameter_hints
 from pmwatch.detect.isolation import Isolation
 from pmwatch.detect.isolation import describe as describe_error
 from pmwatch.errors import PmwatchError
@@ -35,16 +36,26 @@ def _instantiate(
     unknown = set(settings) - set(params)
     if unknown:
         name = sorted(unknown)[0]
+        where = sources.get(f"detectors.{cls.name}.{name}", "the configuration")
         raise PmwatchError(
-            f"detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} (it takes: {', '.join(params) or 'none'})"
+            f"{where}: detectors.{cls.name}: unknown parameter {name!r}{did_you_mean(name, params)} "
+            f"(it takes: {', '.join(params) or 'none'})"
         )
-    # each value of the kind of its constructor default: a wrong one is one line naming the key,
-    # not an error deep in judging
-    defaults = cls.defaults()
+    # each value of the kind its constructor's hint (or default) names: a wrong one is one line
+    # naming the key, not an error deep in judging
+    defaults, hints = cls.defaults(), parameter_hints(cls)
     for key, value in settings.items():
+        dotted = f"detectors.{cls.name}.{key}"
+        where = sources.get(dotted) or next((v for k, v in sources.items() if k.startswith(dotted + ".")), "the configuration")
+        if key in hints and not fits(hints[key], value):
+            raise PmwatchError(f"{where}: {dotted} must be {described(hints[key])}, got {value!r}")
         if defaults.get(key) is not None:
-            dotted = f"detectors.{cls.name}.{key}"
-            check_type(dotted, defaults[key], value, sources.get(dotted, "the configuration"))
+            check_type(dotted, defaults[key], value, where)
+        if key == "floors" and isinstance(value, dict):  # as the [floors] table's
+            for parameter, floor in value.items():
+                allowed = range_of(f"floors.{parameter}")
+                if allowed is not None and isinstance(floor, (int, float)) and floor not in allowed:
+                    raise PmwatchError(f"{where}: {dotted}.{parameter} = {floor!r} is out of range (allowed: {allowed})")
     kwargs = dict(settings)
     if "floors" in params and "floors" not in kwargs:
         kwargs["floors"] = dict(floors)
