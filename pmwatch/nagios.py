@@ -35,11 +35,14 @@ def status_line(doc: dict[str, Any]) -> str:
     where = f"{len(devices)} devices" if len(devices) != 1 else f"device {devices[0]['device']}" if devices else "no device yet"
     if found:
         first = next((a for a in found if a["severity"] == "critical"), found[0])
-        text = f"{totals['reported']} new anomalies ({totals['critical']} critical) on {where}; first: {_headline(first)}"
+        n = totals["reported"]
+        noun = "anomaly" if n == 1 else "anomalies"
+        found_text = f"new {noun}" if doc["selection"]["mode"] == "new" else f"{noun} reported"
+        text = f"{n} {found_text} ({totals['critical']} critical) on {where}; first: {_headline(first)}"
     else:
         text = f"no new anomalies on {where}, {totals['current']} current"
-    if doc["selection"]["mode"] != "new":
-        text = text.replace("new anomalies", "anomalies reported", 1)
+        if doc["selection"]["mode"] != "new":
+            text = text.replace("new anomalies", "anomalies reported", 1)
     if doc.get("refused_files"):
         text += f"; input refused: {doc['refused_files'][0]}" + (
             f" and {len(doc['refused_files']) - 1} more" if len(doc["refused_files"]) > 1 else ""

@@ -93,8 +93,20 @@ def _unix(iso: str) -> float:
     return datetime.fromisoformat(iso.replace("Z", "+00:00")).timestamp()
 
 
+def check_writable(path: Path) -> None:
+    """Refuse a ``--prom`` path whose directory is not there (the textfile collector reads a
+    directory that exists; pmwatch does not make one up) or that names a directory."""
+    if path.is_dir():
+        raise PmwatchError(f"--prom {path}: is a directory; name the file to write (e.g. {path / 'pmwatch.prom'})")
+    if not path.parent.is_dir():
+        raise PmwatchError(
+            f"--prom {path}: no such directory {path.parent}; create it, or point --prom into the textfile collector's directory"
+        )
+
+
 def write(path: Path, text: str) -> None:
-    """Seal ``text`` at ``path``."""
+    """Seal ``text`` at ``path`` (in an existing directory: see :func:`check_writable`)."""
+    check_writable(path)
     try:
         seal_bytes(path, text.encode())
     except OSError as exc:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import atexit
 import contextlib
+import difflib
 import io
 import json
 import os
@@ -25,6 +26,7 @@ from pmwatch.cli.common import (
     ingested,
     open_store,
     outside,
+    parse_suggesting,
     resolve_logdir,
     start_reading_early,
     store_options,
@@ -129,6 +131,10 @@ def _run_once(args: argparse.Namespace) -> int:
     from pmwatch.config import load_config
 
     config = load_config(args.config)
+    if args.prom is not None:
+        from pmwatch.prometheus import check_writable
+
+        check_writable(args.prom)  # before the run: its anomalies are reported next run if the file cannot be written
     early = start_reading_early(args, config)  # before once and report, which load the rest of pmwatch
     try:
         from pmwatch import once, report
@@ -175,8 +181,6 @@ def _run_ui(args: argparse.Namespace) -> int:
     config = load_config(args.config)
     detectors = build_detectors(config, args.detector, args.threshold)
     logdir = resolve_logdir(args, config)
-    if not logdir.is_dir():
-        raise PmwatchError(f"{logdir}: no such log directory" if not logdir.exists() else f"{logdir}: not a directory")
     store = open_store(args, config, logdir)
     from pmwatch.ui import make_app, run
 
@@ -289,17 +293,30 @@ def _exit_without_teardown(status: list[int]) -> None:
 def _parse(args_list: list[str], usage: io.StringIO) -> argparse.Namespace:
     """The command line parsed as a subcommand when its first word names one, else as a log
     directory. A log directory named like a subcommand (``pmwatch export --once``) is read as the
-    directory when the words do not make the subcommand; ``./export`` always is."""
+    directory when the words do not make the subcommand; ``./export`` always is. A first word
+    that is no directory but close to a subcommand's name, and an unknown option close to one,
+    are refused with what was likely meant."""
     if not args_list or args_list[0] not in SUBCOMMANDS:
-        return _main_parser().parse_args(args_list)
+        _refuse_near_command(args_list)
+        return parse_suggesting(_main_parser(), args_list)
     try:
-        return sub_parser().parse_args(args_list)
+        return parse_suggesting(sub_parser(), args_list)
     except SystemExit as exc:
         if exc.code == 0 or not Path(args_list[0]).is_dir():
             raise
     usage.seek(0)
     usage.truncate()  # the subcommand's complaint does not apply to the directory
-    return _main_parser().parse_args(args_list)
+    return parse_suggesting(_main_parser(), args_list)
+
+
+def _refuse_near_command(args_list: list[str]) -> None:
+    """A first word like ``exprot``: neither a path nor a subcommand, but close to one."""
+    word = args_list[0] if args_list else ""
+    if not word or word.startswith("-") or "/" in word or Path(word).exists():
+        return
+    close = difflib.get_close_matches(word, SUBCOMMANDS, n=1, cutoff=0.75)
+    if close:
+        raise PmwatchError(f"{word}: no such log directory, nor a command (did you mean {close[0]}?)")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

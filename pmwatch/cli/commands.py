@@ -366,8 +366,14 @@ def _export_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_export(args: argparse.Namespace) -> int:
-    from pmwatch.export import export
+    from pmwatch.export import MARKER, export
 
+    out = args.out
+    if args.logdir is None and out.is_dir() and not (out / MARKER).is_file() and any(out.iterdir()):
+        raise PmwatchError(
+            f"export {out}: one directory given, taken as OUT, but it is neither empty nor an earlier export "
+            f"(a log directory?); give both: pmwatch export LOGDIR OUT"
+        )
     config, ingest = ingested(args, progress=True)
     try:
         outside(args.out, ingest.logdir, "the export")

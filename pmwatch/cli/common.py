@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import difflib
 import os
 import sys
 from pathlib import Path
@@ -28,6 +29,26 @@ def positive(text: str) -> float:
     if value <= 0:
         raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
     return value
+
+
+def parse_suggesting(parser: argparse.ArgumentParser, args_list: list[str]) -> argparse.Namespace:
+    """``parser.parse_args(args_list)``, where an unknown option close to one the (sub)command
+    takes is refused with that one: ``--onec`` (did you mean --once?)."""
+    args, extra = parser.parse_known_args(args_list)
+    if extra:
+        chosen = parser
+        for action in parser._actions:  # the subcommand's own parser, for its options
+            if isinstance(action, argparse._SubParsersAction) and getattr(args, action.dest, None) in action.choices:
+                chosen = action.choices[getattr(args, action.dest)]
+        options = [o for action in chosen._actions for o in action.option_strings]
+        hint = ""
+        for word in extra:
+            close = difflib.get_close_matches(word.partition("=")[0], options, n=1) if word.startswith("-") else []
+            if close:
+                hint = f" (did you mean {close[0]}?)"
+                break
+        chosen.error(f"unrecognized arguments: {' '.join(extra)}{hint}")
+    return args
 
 
 def store_options(p: argparse.ArgumentParser) -> None:
@@ -99,6 +120,27 @@ def resolve_logdir(args: argparse.Namespace, config) -> Path:
     return Path(config.get("logdir"))
 
 
+def require_logdir(args: argparse.Namespace, config, logdir: Path) -> None:
+    """Refuse a log directory that is not there (before any store is bound to it), saying where it
+    came from and, when none was given, how to give one."""
+    if logdir.is_dir():
+        return
+    what = "no such log directory" if not logdir.exists() else "not a directory"
+    if args.logdir is not None:
+        raise PmwatchError(f"{logdir}: {what}")
+    origin = (
+        "$PMWATCH_LOGDIR"
+        if os.environ.get("PMWATCH_LOGDIR")
+        else f"logdir in {config.sources['logdir']}"
+        if config.sources.get("logdir", "default") != "default"
+        else "the default"
+    )
+    raise PmwatchError(
+        f"{logdir} ({origin}): {what}; name one (pmwatch LOGDIR), or set PMWATCH_LOGDIR or logdir in the configuration; "
+        "to try pmwatch: pmwatch sample_logs (in its source tree), or pmwatch simulate DIR and then pmwatch DIR"
+    )
+
+
 LOCKS: list = []  # the store locks this call of main() holds, released when it returns
 
 
@@ -112,6 +154,7 @@ def open_store(args: argparse.Namespace, config, logdir: Path):
     from pmwatch.store import Store
     from pmwatch.store.lock import StoreLock
 
+    require_logdir(args, config, logdir)  # a store is bound to a log directory that is there
     path = store_path(args, config, logdir)
     resolved, root = path.resolve(), logdir.resolve()
     if resolved == root or root in resolved.parents:
