@@ -42,7 +42,7 @@ def _main_parser() -> argparse.ArgumentParser:
         epilog="commands:\n"
         "  simulate OUTDIR          write a simulated cobot log directory\n"
         "  trace LOGDIR PMI_IDX     the whole chain behind one motion execution\n"
-        "  plugins                  list the loaded plugins and detectors\n"
+        "  plugins [new|check]      list the loaded plugins and detectors; start a plugin; check installed ones\n"
         "  evaluate LOGDIR          compare verdicts with a truth file\n"
         "  import SOURCE CSV OUTDIR convert a real robot data set into pmwatch logs\n"
         "  export [LOGDIR] OUT      write the store's tables as Parquet or CSV (docs/querying.md)\n"

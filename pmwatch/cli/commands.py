@@ -24,6 +24,7 @@ from pmwatch.cli.common import (
     store_options,
     store_path,
 )
+from pmwatch.cli.plugins_cmd import plugins_parser
 
 
 def _range(text: str) -> tuple[int, int]:
@@ -168,50 +169,6 @@ def _run_simulate(args: argparse.Namespace) -> int:
         f"wrote {args.outdir}: {counts['boot_idx']} boots, {counts['program_idx']} program runs, "
         f"{counts['pmi_idx']} motion executions, {len(truth['devices'][0]['faults'])} faulty"
     )
-    return 0
-
-
-def _plugins_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "plugins",
-        help="list the loaded plugins and their detectors",
-        description="List the loaded plugins, their detectors, versions and parameters.",
-    )
-    p.add_argument("--json", action="store_true", help="as JSON")
-    p.add_argument("--config", type=Path, help="configuration file")
-    p.set_defaults(run=_run_plugins)
-
-
-def _run_plugins(args: argparse.Namespace) -> int:
-    from pmwatch.config import load_config
-    from pmwatch.detect.configure import build_detectors, describe
-    from pmwatch.plugins import plugin_infos, plugin_manager
-
-    config = load_config(args.config)
-    active = {d.name: d.params() for d in [*build_detectors(config).pm, *build_detectors(config).stream]}
-    infos = plugin_infos(plugin_manager(config.get("plugins.disable")))
-    doc: list[dict[str, Any]] = [
-        {
-            "name": i.name,
-            "source": i.source,
-            "version": i.version,
-            "detectors": [{**describe(c), "parameters": active.get(c.name, describe(c)["parameters"])} for c in i.detectors],
-        }
-        for i in infos
-    ]
-    if args.json:
-        output.write(json.dumps({"plugins": doc}, indent=1, default=str))
-        return 0
-    lines = []
-    for plugin in doc:
-        lines.append(f"{plugin['name']} ({plugin['source']} {plugin['version']})")
-        for d in plugin["detectors"]:
-            params = ", ".join(f"{k}={v}" for k, v in d["parameters"].items() if k != "floors")
-            requires = f" requires {', '.join(d['requires'])}" if d["requires"] else ""
-            lines.append(f"  {d['name']} [{d['kind']}] v{d['version']}: {d['description']}{requires}")
-            if params:
-                lines.append(f"    {params}")
-    output.write("\n".join(lines))
     return 0
 
 
@@ -476,7 +433,7 @@ SUBCOMMANDS: dict[str, Callable[[argparse._SubParsersAction], None]] = {
     "export": _export_parser,
     "simulate": _simulate_parser,
     "trace": _trace_parser,
-    "plugins": _plugins_parser,
+    "plugins": plugins_parser,
     "evaluate": _evaluate_parser,
     "schema": _schema_parser,
     "import": lambda sub: __import__("pmwatch.importers.cli", fromlist=["add_parser"]).add_parser(sub),

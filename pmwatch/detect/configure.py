@@ -133,12 +133,17 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
 
 def describe(cls: DetectorClass) -> dict[str, Any]:
     """A detector class's name, kind, requirements and parameter defaults (for listings)."""
-    params = cls.defaults()
+    error = {}
+    try:
+        requires = list(getattr(cls(), "requires", ()))  # (they may depend on the parameters)
+    except Exception as exc:  # a plugin's bug: listed all the same, with it
+        requires, error = [], {"error": f"raised {describe_error(exc)} when made with its defaults"}
     return {
         "name": cls.name,
         "kind": "stream" if issubclass(cls, StreamDetector) else "pm",
         "version": cls.version,
         "description": cls.description or (cls.__doc__ or "").strip().split("\n")[0],
-        "requires": list(getattr(cls(), "requires", ())),
-        "parameters": params,
+        "requires": requires,
+        "parameters": cls.defaults(),
+        **error,
     }
