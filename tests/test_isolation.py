@@ -6,13 +6,19 @@ and ``--once`` exits by the anomalies, never 3."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from pmwatch.detect import Detector, Population, Verdicts
+from pmwatch.detect.isolation import Isolation
+from pmwatch.testing import make_group
 
 PLUGIN = """
 import numpy as np
@@ -98,6 +104,7 @@ def test_a_raising_detector_leaves_every_other_detectors_anomalies_as_they_were(
     before, after = json.loads(without.stdout), json.loads(with_it.stdout)
     assert after["anomalies"], "the simulated faults are found"
     assert sorted(map(_key, after["anomalies"])) == sorted(map(_key, before["anomalies"]))
+    assert MINE - {"broken_constructor"} <= {d["name"] for d in after["detectors"]}, "the others ran"
 
     device = after["devices"][0]
     errors = device["detector_errors"]
@@ -121,3 +128,75 @@ def test_the_text_summary_shows_the_failure(simulated, site, tmp_path):
     assert run.returncode in (0, 1, 2), run.stderr
     assert "detector_error" in run.stdout
     assert "detector broken_constructor: raised RuntimeError: cannot start when made; it is left out of the run" in run.stdout
+
+
+class _Population(Detector):
+    """A population detector whose measure fails on groups of one execution and whose summary fails on demand."""
+
+    name = "pop"
+    population = True
+
+    def __init__(self, fail_summary: bool = False) -> None:
+        self.fail_summary = fail_summary
+
+    def measure(self, group):
+        if len(group) == 1:
+            raise ValueError("one is not a population")
+        return np.zeros(1)
+
+    def summary(self, population):
+        if self.fail_summary:
+            raise RuntimeError("no summary")
+        return np.zeros(1)
+
+    def judge(self, group, population):
+        n = len(group)
+        return Verdicts(np.zeros(n), np.zeros(n, bool))
+
+
+class _WrongShape(Detector):
+    """Gives one verdict too many."""
+
+    name = "wrong"
+
+    def judge(self, group, population):
+        return Verdicts(np.zeros(len(group) + 1), np.zeros(len(group) + 1, bool))
+
+
+def _group(n: int, pm_idx: int):
+    g = make_group([[1.0]] * n)
+    g.context = dataclasses.replace(g.context, pm_idx=pm_idx)
+    return g
+
+
+@pytest.mark.unit
+def test_a_failed_measure_or_summary_gives_no_verdict_and_is_counted():
+    iso, det, measures = Isolation(), _Population(), {}
+    one, three = _group(1, 1), _group(3, 2)
+    iso.measure(det, one, measures)
+    iso.measure(det, three, measures)
+    assert list(measures) == [2] and iso.counts == {"pop": 1}
+    population = Population(np.zeros((1, 1)))
+    assert iso.summary(det, population) is not None
+    assert iso.judge(det, one, population, measures) is None
+    assert iso.judge(det, three, population, measures) is not None
+    failing = _Population(fail_summary=True)
+    assert iso.summary(failing, population) is None and iso.judge(failing, three, population, measures) is None
+    assert iso.summary(det, population) is not None and iso.judge(det, three, population, measures) is not None
+    assert iso.counts == {"pop": 2} and any("summary raised RuntimeError: no summary" in m for m in iso.messages)
+
+
+@pytest.mark.unit
+def test_verdicts_of_the_wrong_shape_and_a_missing_requirement_are_failures():
+    iso = Isolation()
+    assert iso.judge(_WrongShape(), _group(2, 5), None) is None
+    assert "returned verdicts of shape (3,) / (3,), not (2,) or (2, C)" in iso.messages[0]
+
+    class Needs(_WrongShape):
+        name = "needs"
+        requires = ("wrong",)
+
+    results = {"wrong": {1: Verdicts(np.zeros(1), np.zeros(1, bool))}, "needs": {2: Verdicts(np.zeros(1), np.zeros(1, bool))}}
+    assert iso.judgeable(Needs(), {1, 2}, results) == {1}
+    assert 2 not in results["needs"], "its earlier verdict is dropped"
+    assert iso.counts == {"wrong": 1, "needs": 1}
