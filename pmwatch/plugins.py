@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import importlib
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from importlib import metadata
 from typing import Any
@@ -19,6 +19,7 @@ import pluggy
 
 from pmwatch import hookspecs
 from pmwatch.detect.base import Detector, DetectorClass, StreamDetector
+from pmwatch.detect.isolation import describe
 from pmwatch.errors import PmwatchError
 
 ENTRY_POINT_GROUP = "pmwatch"
@@ -100,29 +101,49 @@ def _defaults(returned: object, plugin: str) -> dict[str, dict[str, Any]]:
     return returned
 
 
-def detector_classes(pm: pluggy.PluginManager) -> dict[str, DetectorClass]:
-    """Every registered detector class by name; a name given twice is an error."""
+#: what is done with a plugin whose hook raised: (plugin, message) → None (the plugin is left out)
+OnError = Callable[[str, str], object]
+
+
+def _returned(pm: pluggy.PluginManager, impl: Any, hook: str, on_error: OnError | None) -> object:
+    """What one plugin's implementation of ``hook`` returns. One that raises is a one-line error
+    naming the plugin, or, with ``on_error``, handed to it and taken as returning nothing."""
+    try:
+        return impl.function()
+    except Exception as exc:
+        plugin = pm.get_name(impl.plugin) or "?"
+        message = f"{hook} raised {describe(exc)}"
+        if on_error is None:
+            raise PmwatchError(f"plugin {plugin}: {message}") from None
+        on_error(plugin, f"{message}; its detectors are left out of the run")
+        return None
+
+
+def detector_classes(pm: pluggy.PluginManager, on_error: OnError | None = None) -> dict[str, DetectorClass]:
+    """Every registered detector class by name; a name given twice is an error (a plugin whose
+    hook raised: see :func:`_returned`)."""
     found: dict[str, DetectorClass] = {}
-    for returned in pm.hook.pmwatch_register_detectors():
-        for cls in _classes(returned):
+    for impl in reversed(pm.hook.pmwatch_register_detectors.get_hookimpls()):  # in the order the hook calls them
+        for cls in _classes(_returned(pm, impl, "pmwatch_register_detectors", on_error)):
             if cls.name in found and found[cls.name] is not cls:
                 raise PmwatchError(f"two plugins register a detector named {cls.name!r}")
             found[cls.name] = cls
     return found
 
 
-def config_defaults(pm: pluggy.PluginManager) -> list[tuple[str, dict[str, dict[str, Any]]]]:
+def config_defaults(pm: pluggy.PluginManager, on_error: OnError | None = None) -> list[tuple[str, dict[str, dict[str, Any]]]]:
     """(plugin name, defaults) of every plugin that adds configuration defaults: those its
     ``pmwatch_config_defaults`` returns, then its detectors' parameters as their constructors set
     them (``detectors.<name>``; a parameter without a default, or defaulting to None, has none)."""
     out = []
     for impl in pm.hook.pmwatch_config_defaults.get_hookimpls():
         name = pm.get_name(impl.plugin) or "?"
-        result = _defaults(impl.function(), name)
+        result = _defaults(_returned(pm, impl, "pmwatch_config_defaults", on_error), name)
         if result:
             out.append((name, result))
     for impl in pm.hook.pmwatch_register_detectors.get_hookimpls():
-        detectors = {cls.name: _toml(cls.defaults()) for cls in _classes(impl.function())}
+        returned = _returned(pm, impl, "pmwatch_register_detectors", on_error)
+        detectors = {cls.name: _toml(cls.defaults()) for cls in _classes(returned)}
         if detectors:
             out.append((pm.get_name(impl.plugin) or "?", {"detectors": detectors}))
     return out
@@ -145,7 +166,7 @@ def plugin_infos(pm: pluggy.PluginManager) -> list[PluginInfo]:
         if plugin is None:
             continue
         impls = [i for i in pm.hook.pmwatch_register_detectors.get_hookimpls() if i.plugin is plugin]
-        classes = tuple(c for i in impls for c in _classes(i.function()))
+        classes = tuple(c for i in impls for c in _classes(_returned(pm, i, "pmwatch_register_detectors", None)))
         if name in dists:
             source, version = dists[name]
         else:

@@ -69,6 +69,14 @@ class BrokenStream(StreamDetector):
 def pmwatch_register_detectors():
     return [RaisesOnOne, NeedsIt, BrokenConstructor, BrokenStream]
 """
+HOOK_PLUGIN = """
+from pmwatch import hookimpl
+
+
+@hookimpl
+def pmwatch_register_detectors():
+    raise ImportError("a module it needs is missing")
+"""
 MINE = {"raises_on_one", "needs_it", "broken_constructor", "broken_stream"}
 
 
@@ -80,6 +88,11 @@ def site(tmp_path_factory) -> Path:
     info.mkdir()
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: failing-plugin\nVersion: 0.1\n")
     (info / "entry_points.txt").write_text("[pmwatch]\nfailing = failing_plugin\n")
+    (root / "hook_plugin.py").write_text(HOOK_PLUGIN)
+    info = root / "hook_plugin-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: hook-plugin\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[pmwatch]\nhooked = hook_plugin\n")
     return root
 
 
@@ -111,8 +124,12 @@ def test_a_raising_detector_leaves_every_other_detectors_anomalies_as_they_were(
     assert errors["raises_on_one"] == 1 and errors["needs_it"] == 1 and errors["broken_stream"] == 1, errors
     assert device["problems"]["detector_error"] == sum(errors.values())
     assert any("raises_on_one: raised ZeroDivisionError: made to fail on PM_idx 2" in m for m in device["messages"])
-    assert after["detector_errors"] == {"broken_constructor": 1}
-    assert after["problems"]["detector_error"] == 1
+    assert after["detector_errors"] == {"broken_constructor": 1, "plugin hooked": 1}
+    assert after["problems"]["detector_error"] == 2
+    assert (
+        "plugin hooked: pmwatch_register_detectors raised ImportError: a module it needs is missing; its detectors are left out"
+        in " ".join(after["messages"])
+    )
     assert "broken_constructor" not in {d["name"] for d in after["detectors"]}
 
     metrics = prom.read_text()

@@ -96,7 +96,7 @@ def _run_new(args: argparse.Namespace) -> int:
 
 def _run_check(args: argparse.Namespace) -> int:
     from pmwatch.config import load_config
-    from pmwatch.plugins import _short, plugin_infos, plugin_manager
+    from pmwatch.plugins import plugin_infos, plugin_manager
     from pmwatch.testing import check_detector
 
     config = load_config(args.config)
@@ -106,10 +106,10 @@ def _run_check(args: argparse.Namespace) -> int:
         (i, cls)
         for i in infos
         for cls in i.detectors
-        if args.name is None or args.name in (i.name, _short(i.name), cls.name, i.source)
+        if args.name is None or args.name in (i.name, i.name.rsplit(".", 1)[-1], cls.name, i.source)
     ]
     if not chosen:
-        known = sorted({_short(i.name) for i in infos} | {c.name for c in every})
+        known = sorted({i.name.rsplit(".", 1)[-1] for i in infos} | {c.name for c in every})
         raise PmwatchError(f"plugins check {args.name}: no loaded plugin or detector of that name (loaded: {', '.join(known)})")
     lines, failed = [], 0
     for info, cls in chosen:

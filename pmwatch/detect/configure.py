@@ -80,10 +80,14 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
     if threshold is not None and not 0 < threshold < 1e6:
         raise PmwatchError(f"--threshold must be positive, got {threshold}")
     pm = plugin_manager(config.get("plugins.disable"))
-    for plugin, defaults in config_defaults(pm):
+    isolation, failed = Isolation(), set[str]()
+    broken: dict[str, str] = {}  # plugins whose hook raised: the run goes on without them
+    for plugin, defaults in config_defaults(pm, broken.setdefault):
         for section, values in defaults.items():
             config.add_defaults(section, values, f"plugin {plugin}")
-    classes = detector_classes(pm)
+    classes = detector_classes(pm, broken.setdefault)
+    for plugin, message in broken.items():
+        isolation.note(f"plugin {plugin}", message)
     settings = config.data.get("detectors", {})
     for name in settings:
         if name not in classes:
@@ -118,7 +122,6 @@ def build_detectors(config: Config, selected: list[str] | None = None, threshold
         for req in getattr(made[name], "requires", ()):
             make(req, name)
 
-    isolation, failed = Isolation(), set[str]()
     for name in selected or sorted(classes):
         make(name)
     while dropped := [n for n, d in made.items() if set(getattr(d, "requires", ())) & failed]:

@@ -45,10 +45,11 @@ class Isolation:
     _no_summary: set[str] = field(default_factory=set)
 
     def note(self, detector: str, message: str) -> None:
-        """Count one failure of ``detector``, keeping the message while few are kept."""
+        """Count one failure of ``detector`` (or of ``plugin NAME``, whose hook raised), keeping
+        the message while few are kept."""
         self.counts[detector] += 1
         if len(self.messages) < MESSAGES_KEPT:
-            self.messages.append(f"detector {detector}: {message}")
+            self.messages.append(f"{detector if detector.startswith('plugin ') else 'detector ' + detector}: {message}")
 
     def judgeable(self, det: Detector, targets: Iterable[int], results: dict[str, dict[int, Verdicts]]) -> set[int]:
         """Of ``targets``, the groups every requirement of ``det`` has a verdict for; for the
