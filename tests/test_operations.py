@@ -176,6 +176,7 @@ def test_could_not_run_is_status_3_in_every_output_form(growing, tmp_path):
 def test_nagios_line_and_prometheus_file(growing, tmp_path):
     logs, store = growing["logs"], growing["work"] / "s"
     prom = tmp_path / "textfile" / "pmwatch.prom"
+    prom.parent.mkdir()  # the collector's directory is there: pmwatch does not make one up
     run = _pmwatch(logs, "--once", "--all", "--nagios", "--prom", prom, "--store", store)
     line = run.stdout
     assert line.count("\n") == 1
