@@ -115,7 +115,8 @@ def _returned(pm: pluggy.PluginManager, impl: Any, hook: str, on_error: OnError 
         message = f"{hook} raised {describe(exc)}"
         if on_error is None:
             raise PmwatchError(f"plugin {plugin}: {message}") from None
-        on_error(plugin, f"{message}; its detectors are left out of the run")
+        lost = "its configuration defaults" if hook == "pmwatch_config_defaults" else "its detectors"
+        on_error(plugin, f"{message}; {lost} are left out of the run")
         return None
 
 
