@@ -58,7 +58,8 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
                 "counts": p.indexer.counts(),
                 "files": (files := p.files(ingest.follower)),
                 "problems": problem_counts(p.problems.counts, errors := p.engine.isolation if p.engine else None),
-                "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]] + (errors.messages if errors else []),
+                # a detector's failure first: the text shows the first few
+                "messages": (errors.messages if errors else []) + [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
                 "detector_errors": dict(errors.counts) if errors else {},
                 "read_bytes": p.read_bytes,
                 "recovery": p.notes,
@@ -71,7 +72,7 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         "recovery": ingest.store.notes,
         "devices": devices,
         "problems": problem_counts(ingest.problems.counts, failed := ingest.detectors.isolation if ingest.detectors else None),
-        "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]] + (failed.messages if failed else []),
+        "messages": (failed.messages if failed else []) + [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
         "detector_errors": dict(failed.counts) if failed else {},
         "waiting": list(ingest.waiting),
         "refused_files": refused_files(ingest),
