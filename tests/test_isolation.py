@@ -193,13 +193,14 @@ def test_a_failed_measure_or_summary_gives_no_verdict_and_is_counted():
     iso.measure(det, one, measures)
     iso.measure(det, three, measures)
     assert list(measures) == [2] and iso.counts == {"pop": 1}
-    population = Population(np.zeros((1, 1)))
-    assert iso.summary(det, population) is not None
+    population, summaries = Population(np.zeros((1, 1))), {"pop": np.zeros(1)}
+    assert iso.summary(det, population, summaries) is not None
     assert iso.judge(det, one, population, measures) is None
     assert iso.judge(det, three, population, measures) is not None
     failing = _Population(fail_summary=True)
-    assert iso.summary(failing, population) is None and iso.judge(failing, three, population, measures) is None
-    assert iso.summary(det, population) is not None and iso.judge(det, three, population, measures) is not None
+    assert iso.summary(failing, population, summaries) is None and iso.judge(failing, three, population, measures) is None
+    assert summaries == {}, "forgotten: the next summary that works judges every group again"
+    assert iso.summary(det, population, summaries) is not None and iso.judge(det, three, population, measures) is not None
     assert iso.counts == {"pop": 2} and any("summary raised RuntimeError: no summary" in m for m in iso.messages)
 
 

@@ -466,7 +466,7 @@ class DetectionEngine:
                     self._attach_requirements(det, group)
                     self.isolation.measure(det, group, store)
                 population = Population(self._population(det.name, runs))
-                summary = self.isolation.summary(det, population)
+                summary = self.isolation.summary(det, population, self.summaries)
                 before = self.summaries.get(det.name)
                 if (
                     summary is not None

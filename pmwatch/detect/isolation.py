@@ -73,11 +73,13 @@ class Isolation:
             measures.pop(g, None)
             self.note(det.name, f"measure raised {describe(exc)} on PM_idx {g}; it gives no verdict for that group")
 
-    def summary(self, det: Detector, population: Population) -> np.ndarray | None:
-        """``det.summary(population)``; None when it raised (``det`` judges nothing this round)."""
+    def summary(self, det: Detector, population: Population, summaries: dict[str, np.ndarray]) -> np.ndarray | None:
+        """``det.summary(population)``; None when it raised: ``det`` judges nothing this round, and
+        its summary in ``summaries`` is forgotten (the next that works judges every group again)."""
         try:
             summary = det.summary(population)
         except Exception as exc:
+            summaries.pop(det.name, None)
             self._no_summary.add(det.name)
             self.note(det.name, f"summary raised {describe(exc)}; it gives no verdict in this round")
             return None
