@@ -11,6 +11,7 @@ import pyarrow as pa
 from pmwatch import __version__
 from pmwatch.arrow_json import TableRows
 from pmwatch.channels import channel_label
+from pmwatch.detect.isolation import problem_counts
 from pmwatch.pipeline import Ingest
 from pmwatch.results import Results
 from pmwatch.tables import SCHEMAS
@@ -45,8 +46,10 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
                 "style": p.style,
                 "counts": p.indexer.counts(),
                 "files": (files := p.files(ingest.follower)),
-                "problems": dict(sorted(p.problems.counts.items())),
-                "messages": [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
+                "problems": problem_counts(p.problems.counts, errors := found.failures() if found else None),
+                # a detector's failure first: the text shows the first few
+                "messages": (errors.messages if errors else []) + [str(m) for m in p.problems.messages[:MESSAGES_PER_DEVICE]],
+                "detector_errors": dict(errors.counts) if errors else {},
                 "read_bytes": p.read_bytes,
                 "recovery": p.notes,
                 "coverage": coverage(files),
@@ -57,8 +60,9 @@ def summary(ingest: Ingest, scores: bool = False, all_anomalies: bool = False) -
         "store": str(ingest.store.path),
         "recovery": ingest.store.notes,
         "devices": devices,
-        "problems": dict(sorted(ingest.problems.counts.items())),
-        "messages": [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
+        "problems": problem_counts(ingest.problems.counts, failed := ingest.detectors.isolation if ingest.detectors else None),
+        "messages": (failed.messages if failed else []) + [str(m) for m in ingest.problems.messages[:MESSAGES_PER_DEVICE]],
+        "detector_errors": dict(failed.counts) if failed else {},
         "waiting": list(ingest.waiting),
         "refused_files": refused_files(ingest),
     }

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from pmwatch.detect.base import Detector, StreamDetector
+from pmwatch.detect.isolation import problem_counts
 from pmwatch.detect.roles import headline, of_role, relative_threshold
 from pmwatch.pipeline import DevicePipeline, Ingest
 from pmwatch.results import DeviceResults, Results
@@ -97,8 +98,8 @@ def device_view(p: DevicePipeline, found: DeviceResults | None) -> DeviceView:
         tuple(pm_rows),
         tuple(found.mark_errors(anomalies[:MAX_ANOMALY_ROWS]) if found is not None else anomalies[:MAX_ANOMALY_ROWS]),
         anomalous_pmis,
-        dict(p.problems.counts),
-        tuple(str(m) for m in p.problems.messages[-50:]),
+        problem_counts(p.problems.counts, failed := found.failures() if found else None),
+        tuple(str(m) for m in p.problems.messages[-50:]) + tuple(failed.messages if failed else ()),
         backlog,
         p.indexer.join.sense_wm,
     )

@@ -13,6 +13,7 @@ from pmwatch.detect import roles
 from pmwatch.detect.base import Verdicts
 from pmwatch.detect.engine import DetectionEngine
 from pmwatch.detect.group import PMGroup
+from pmwatch.detect.isolation import Isolation
 from pmwatch.detect.records import group_anomaly_records
 from pmwatch.detect.roles import headline
 from pmwatch.detect.takeover import Change
@@ -157,6 +158,10 @@ class DeviceResults:
         """The paper's Table 2 of this device for ``detector`` (see :mod:`pmwatch.results.rates`):
         its rows, zeros included, and the overall rate."""
         return rates.device_rates(self.device, self._p.store, self.anomalies({detector}))
+
+    def failures(self) -> Isolation:
+        """The detectors' failures on this device (read it; see :mod:`pmwatch.detect.isolation`)."""
+        return self._engine.isolation
 
     def mark_errors(self, rows: list[views.AnomalyRow]) -> list[views.AnomalyRow]:
         """``rows`` with ``error_near`` set where an ERROR event is inside or in the fault window."""
