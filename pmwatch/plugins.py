@@ -32,6 +32,7 @@ DEFAULT_PLUGINS = (
     "pmwatch.detectors.duration_residual",
     "pmwatch.detectors.shape_residual",
     "pmwatch.detectors.spread_residual",
+    "pmwatch.detectors.feature_residual",
     "pmwatch.detectors.verdict",
 )
 
