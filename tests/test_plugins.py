@@ -58,6 +58,7 @@ def test_builtin_detectors_are_registered_through_the_hooks():
         "duration_residual",
         "shape_residual",
         "spread_residual",
+        "feature_residual",
         "verdict",
     }
     blocked = plugin_manager(["static_window"], autoload=False)
