@@ -16,6 +16,7 @@ from pmwatch.detect.base import Population
 from pmwatch.detect.engine import DetectionEngine, Execution
 from pmwatch.detect.group import Context, History, PMGroup
 from pmwatch.detectors.duration_residual import DurationResidual
+from pmwatch.detectors.feature_residual import FeatureResidual
 from pmwatch.detectors.history_residual import HistoryResidual
 from pmwatch.detectors.median_residual import MedianResidual
 from pmwatch.detectors.pm_method import PMMethod
@@ -146,7 +147,7 @@ def test_verdict_any_combines_components_at_their_own_cuts():
     groups = {"duration_residual": DurationResidual(), "shape_residual": ShapeResidual()}
     for name, det in groups.items():
         g.results[name] = det.judge(g, None)
-    v = Verdict(components=list(groups)).judge(g, None)
+    v = Verdict(components=list(groups), mode="any").judge(g, None)
     assert list(v.anomalous) == [False, False, False, True, False, True]
     assert v.score[5] == pytest.approx(g.results["duration_residual"].score[5] / 0.10)
     assert [int(r) for r in v.details["reason"][[3, 5]]] == [1, 0]
@@ -217,6 +218,7 @@ def _engine():
         DurationResidual(),
         ShapeResidual(),
         SpreadResidual(),
+        FeatureResidual(),
         Verdict(),
     ]
     engine = DetectionEngine("1", detectors)

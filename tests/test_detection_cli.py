@@ -41,7 +41,7 @@ def test_the_combined_verdict_is_what_anomalies_report_by_default(labelled):
     assert doc["anomalies"] and {a["detector"] for a in doc["anomalies"]} == {"verdict"}
     flagged = {s["pmi_idx"] for s in full["scores"] if s["detector"] == "verdict" and s["anomalous"]}
     assert {a["pmi_idx"] for a in doc["anomalies"]} == flagged
-    components = {"pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual"}
+    components = {"pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual", "feature_residual"}
     for a in doc["anomalies"]:
         assert a["reasons"] and {r["detector"] for r in a["reasons"]} <= components
         assert all(r["over_cut"] is None or r["over_cut"] > 0 for r in a["reasons"])
@@ -267,6 +267,7 @@ def test_plugins_listing(tmp_path):
         "duration_residual",
         "shape_residual",
         "spread_residual",
+        "feature_residual",
         "verdict",
     ):
         assert name in text
@@ -281,6 +282,7 @@ def test_plugins_listing(tmp_path):
         "duration_residual",
         "shape_residual",
         "spread_residual",
+        "feature_residual",
     ]
 
 

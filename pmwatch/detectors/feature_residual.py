@@ -23,6 +23,9 @@ from pmwatch.detect import (
 FEATURES = ("mean", "start", "end", "peak", "path", "settle")
 #: The mean absolute second difference of white noise of standard deviation σ is about 1.95 σ.
 WHITE_NOISE_ROUGHNESS = 1.95
+#: Fewer samples per profile bin than this (a 1 Hz recording), and the first bin is no start
+#: pose: the channel is not judged (its mean is the paper's and the history's business).
+MIN_PER_BIN = 2
 
 
 def motion_features(group: PMGroup) -> np.ndarray:
@@ -84,8 +87,10 @@ class FeatureResidual(Detector):
     noise measured from the data (σ = the reference's median roughness / 1.95, over √ of the
     samples behind the feature) and by ``resolution`` · the parameter's floor (the ``[floors]``
     table). A start pose a few hundredths of a radian off is then tens of spreads away, where
-    the paper's relative residual sees 2 %. Parameters in ``ignore`` (slow ones such as
-    temperature) are left out.
+    the paper's relative residual sees 2 %. Where the reference has fewer than ``MIN_PER_BIN``
+    samples per profile bin (a 1 Hz recording), the first sample may come late in the motion and
+    the channel is not judged (its mean is ``pm_method``'s and ``history_residual``'s
+    business). Parameters in ``ignore`` (slow ones such as temperature) are left out.
 
     Score: the largest z over features and channels; anomalous above ``threshold``. ``details``
     name the ``channel`` and ``feature`` (indices into the channels and :data:`FEATURES`) and
@@ -147,6 +152,17 @@ class FeatureResidual(Detector):
         )
         return np.nan_to_num(noise)
 
+    def _resolved(self, group: PMGroup) -> np.ndarray:
+        """Per channel: whether the reference's sampling resolves the curve (at least
+        ``MIN_PER_BIN`` samples per profile bin), so that its first bin is the start."""
+        trusted = group.info_only
+        if not trusted.any():
+            return np.zeros(group.mean.shape[1], bool)
+        with quiet_nan():
+            per_bin = nan_median(group.count[trusted].astype(float)) / group.profile.shape[2]
+        out: np.ndarray = per_bin >= MIN_PER_BIN
+        return out
+
     def judge(self, group: PMGroup, population: Population | None) -> Verdicts:
         n, c = group.mean.shape
         width = c * len(FEATURES)
@@ -157,6 +173,7 @@ class FeatureResidual(Detector):
         with quiet_nan():
             z = (np.abs(feats - median[None]) / spread[None]).reshape(n, width)
         z[:, np.repeat(parameter_mask(self.ignore, group.channels), len(FEATURES))] = np.nan
+        z.reshape(n, c, len(FEATURES))[:, ~self._resolved(group), :] = np.nan
         judged = ~np.isnan(z).all(axis=1)
         pick = np.argmax(np.where(np.isnan(z), -1.0, z), axis=1) if width else np.zeros(n, np.intp)
         rows = np.arange(n)
