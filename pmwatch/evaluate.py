@@ -96,6 +96,7 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
         flagged[interval["detector"]].update(int(p) for p in pmi_ids[hit])
 
     detectors = [d.name for d in engine.detectors] + [d.name for d in engine.stream_detectors]
+    normal = len(set(pmis) - faulty)  # the false-alarm rate: flagged normal PMIs of these
     report: dict[str, Any] = {
         "device": engine.device,
         "pmis": len(pmis),
@@ -134,6 +135,7 @@ def device_report(engine: DetectionEngine, truth: dict[str, Any]) -> dict[str, A
             "auroc": area,
             "judged": len(scored),
             "run_accuracy": correct / len(truth_runs) if truth_runs else 0.0,
+            "false_alarm_rate": fp / normal if normal else 0.0,
             "intervals": len(merged),
             "false_positive_intervals": false_intervals,
             "recall_by_fault": {k: {"caught": v[0], "faults": v[1], "recall": v[0] / v[1]} for k, v in sorted(by_kind.items())},

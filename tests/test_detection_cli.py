@@ -171,6 +171,8 @@ def test_evaluate_reports_the_papers_figures(labelled):
     else:  # no false-positive interval at all for the PM method: the ratio is undefined
         assert r["static_window_fp_ratio"] is None and static["false_positive_intervals"] > 0
     assert static["precision"] < pm["precision"]
+    normal = r["pmis"] - r["faulty_pmis"]
+    assert all(d["false_alarm_rate"] == pytest.approx(d["fp"] / normal) for d in r["detectors"].values())
     assert any(row["rate"] > 0 for row in doc["table"]) and all(0 <= row["rate"] <= 1 for row in doc["table"])
     assert "recall by fault type" in _pmwatch("evaluate", str(out), "--store", str(store)).stdout
 

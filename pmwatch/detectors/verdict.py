@@ -35,7 +35,7 @@ class Verdict(Detector):
 
     - ``mode = "pvalue"`` (the default): each component's score (over its cut) becomes a tail
       probability p_k against its reference, the device's executions that saw only INFO
-      records: the median q50 and the 90th percentile q90 of their scores anchor a Pareto tail,
+      records and that no component flags at its own cut: the median q50 and the 90th percentile q90 of their scores anchor a Pareto tail,
       p_k = 0.1 · (s / q90)^−a with a = ln 5 / ln(q90 / q50) (so p_k = 0.5 at q50, 0.1 at q90),
       at most 1. A component whose normal scores have no spread (q50 = 0 or q90 = q50) keeps its
       own cut: p_k = α / K / s. The execution's p-value is Bonferroni's, p = min(1, K · min_k p_k)
@@ -95,9 +95,11 @@ class Verdict(Detector):
             return np.zeros((0, len(self.components)))
         # pvalue: the reference (kind 0), and what may cause a later execution's fault (kind 1)
         width = len(self.components) + 3 + JOINTS
-        reference = np.full((int(group.info_only.sum()), width), np.nan)
-        reference[:, 0], reference[:, 1 : len(self.components) + 1] = 0.0, scores[group.info_only]
-        suspect = np.flatnonzero(np.nan_to_num(scores, nan=0.0).max(axis=1, initial=0.0) > 1.0)
+        over = np.nan_to_num(scores, nan=0.0).max(axis=1, initial=0.0) > 1.0  # over some component's own cut
+        clean = group.info_only & ~over
+        reference = np.full((int(clean.sum()), width), np.nan)
+        reference[:, 0], reference[:, 1 : len(self.components) + 1] = 0.0, scores[clean]
+        suspect = np.flatnonzero(over)
         ends = pose_at(group, last=True)[suspect]
         where = np.column_stack([group.pmi_idx[suspect], np.full(len(suspect), group.context.program_idx)])
         causes = np.hstack([np.ones((len(suspect), 1)), scores[suspect], where, ends])
