@@ -55,11 +55,9 @@ def motion_features(group: PMGroup) -> np.ndarray:
 
 def _path(profile: np.ndarray, seen: np.ndarray) -> np.ndarray:
     """The sum of |change| between consecutive non-empty bins (0 for one bin; NaN for none)."""
-    filled = profile.copy()
-    n, c, bins = profile.shape
-    for b in range(1, bins):  # carry the last value over empty bins: their change counts once
-        hole = ~seen[..., b]
-        filled[..., b] = np.where(hole, filled[..., b - 1], filled[..., b])
+    bins = profile.shape[2]
+    last_seen = np.maximum.accumulate(np.where(seen, np.arange(bins), 0), axis=2)
+    filled = np.take_along_axis(profile, last_seen, axis=2)  # empty bins carry the last value
     steps = np.abs(np.diff(filled, axis=2))
     total = np.where(np.isnan(steps), 0.0, steps).sum(axis=2)
     return np.where(seen.any(axis=2), total, np.nan)

@@ -163,6 +163,8 @@ class Verdict(Detector):
         none): an anomalous execution that starts off its usual start pose, nearer to where an
         anomalous execution at most ``LINK_BACK`` PMIs earlier in the same program run ended."""
         out = np.full(len(group), -1.0)
+        if not len(causes) or not flags.any():
+            return out
         starts = pose_at(group, last=False)
         usual = usual_start(group)
         same_run = causes[causes[:, 1] == group.context.program_idx] if len(causes) else causes
