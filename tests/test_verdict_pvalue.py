@@ -95,3 +95,12 @@ def test_an_offset_start_not_where_the_faulty_one_ended_is_no_consequence():
     back = ramp_group(starts, [0.0] * n, 2)
     _, v_back = judged(Verdict(components=["feature_residual"]), [out, back])
     assert v_back.anomalous[3] and v_back.details["follows_pmi"][3] == -1
+
+
+def test_a_kept_component_flags_at_its_own_cut_so_the_operators_threshold_still_counts():
+    scores = np.column_stack([np.linspace(0.1, 0.9, 30), np.linspace(0.1, 0.9, 30)])
+    scores[12, 0] = 1.2  # over the kept component's cut, in the tail the body allows
+    (plain,) = judged(Verdict(components=["a", "b"], keep=[]), [scored(scores)])
+    (kept,) = judged(Verdict(components=["a", "b"], keep=["a"]), [scored(scores)])
+    assert not plain.anomalous.any()
+    assert np.flatnonzero(kept.anomalous).tolist() == [12] and kept.score[12] > kept.cut

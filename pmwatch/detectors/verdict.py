@@ -40,8 +40,11 @@ class Verdict(Detector):
       at most 1. A component whose normal scores have no spread (q50 = 0 or q90 = q50) keeps its
       own cut: p_k = α / K / s. The execution's p-value is Bonferroni's, p = min(1, K · min_k p_k)
       over the K components that judged it, and it is anomalous when p ≤ α = ``false_alarm``: a
-      normal execution is flagged with probability at most α. The score is −log10 p (cut
-      −log10 α). The quantiles are kept to two significant digits, so that they settle.
+      normal execution is flagged with probability at most α — or when a component named in ``keep``
+      (the paper's ``pm_method``, so that the operator's threshold keeps its meaning) calls it
+      anomalous at its own cut. The score is −log10 p (cut −log10 α), at least the kept
+      component's score over its cut times that cut where it flags. The quantiles are kept to
+      two significant digits, so that they settle.
     - ``mode = "any"``: anomalous when any component says so at its own threshold; the score is
       the largest component score over its cut (above 1: anomalous).
     - ``mode = "calibrated"``: each component's scores are divided by their ``quantile`` over
@@ -61,6 +64,7 @@ class Verdict(Detector):
         components: list[str] | tuple[str, ...] = DEFAULT_COMPONENTS,
         mode: str = "pvalue",
         false_alarm: float = 0.01,
+        keep: list[str] | tuple[str, ...] = ("pm_method",),
         quantile: float = 0.995,
         margin: float = 1.0,
     ) -> None:
@@ -73,6 +77,7 @@ class Verdict(Detector):
             raise ValueError("components must name at least one detector")
         self.components, self.mode, self.quantile, self.margin = list(components), mode, quantile, margin
         self.false_alarm = false_alarm
+        self.keep = list(keep)
 
     @property
     def requires(self) -> tuple[str, ...]:  # type: ignore[override]  # the base's class attribute: here the components chosen
@@ -99,10 +104,11 @@ class Verdict(Detector):
         clean = group.info_only & ~over
         reference = np.full((int(clean.sum()), width), np.nan)
         reference[:, 0], reference[:, 1 : len(self.components) + 1] = 0.0, scores[clean]
-        suspect = np.flatnonzero(over)
+        kept = self._kept(group)
+        suspect = np.flatnonzero(over | kept)
         ends = pose_at(group, last=True)[suspect]
         where = np.column_stack([group.pmi_idx[suspect], np.full(len(suspect), group.context.program_idx)])
-        causes = np.hstack([np.ones((len(suspect), 1)), scores[suspect], where, ends])
+        causes = np.hstack([1.0 + kept[suspect, None], scores[suspect], where, ends])  # kind 2: a kept component's
         return np.vstack([reference, causes]) if len(causes) else reference
 
     def summary(self, population: Population) -> np.ndarray:
@@ -137,6 +143,17 @@ class Verdict(Detector):
         out: np.ndarray = np.where(np.isnan(scores) | np.isnan(q90), np.nan, np.minimum(p, 1.0))
         return out
 
+    def _kept(self, group: PMGroup) -> np.ndarray:
+        """Per execution: whether a component of ``keep`` calls it anomalous at its own cut."""
+        out = np.zeros(len(group), bool)
+        for name in self._kept_names():
+            out |= group.results[name].pmi_anomalous()
+        return out
+
+    def _kept_names(self) -> list[str]:
+        """The components named in ``keep`` (others are not combined, so not kept)."""
+        return [name for name in self.keep if name in self.components]
+
     def _combined(self, scores: np.ndarray, body: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Per execution, Bonferroni's p-value (NaN: no component judged it), and the components'."""
         p = self._pvalues(scores, body)
@@ -152,9 +169,9 @@ class Verdict(Detector):
         values = population.values
         if values.shape[1] < width:
             return np.zeros((0, 2 + JOINTS))
-        rows = values[values[:, 0] == 1]
+        rows = values[values[:, 0] >= 1]
         combined, _ = self._combined(rows[:, 1 : k + 1], body)
-        rows = rows[np.nan_to_num(combined, nan=1.0) <= self.false_alarm, k + 1 : width]
+        rows = rows[(np.nan_to_num(combined, nan=1.0) <= self.false_alarm) | (rows[:, 0] == 2), k + 1 : width]
         out: np.ndarray = rows[np.argsort(rows[:, 0], kind="stable")]
         return out
 
@@ -218,7 +235,11 @@ class Verdict(Detector):
         reason = np.where(judged, np.argmin(np.where(np.isnan(p), np.inf, p), axis=1), -1)
         with quiet_nan():
             score = np.where(judged, -np.log10(np.maximum(combined, 1e-300)), np.nan)
-        flags = np.asarray(np.nan_to_num(combined, nan=1.0) <= self.false_alarm)
+        kept = self._kept(group)
+        flags = np.asarray(np.nan_to_num(combined, nan=1.0) <= self.false_alarm) | kept
+        cut = -float(np.log10(self.false_alarm))
+        kept_score = np.nan_to_num(scores[:, [self.components.index(name) for name in self._kept_names()]], nan=0.0)
+        score = np.where(kept, np.fmax(score, cut * kept_score.max(axis=1, initial=0.0)), score)
         causes = self._causes(population, body) if population is not None else np.zeros((0, 2 + JOINTS))
         details: dict[str, Any] = {
             "reason": reason.astype(float),
@@ -228,7 +249,7 @@ class Verdict(Detector):
         for j, name in enumerate(self.components):
             details[f"{name}_score"] = scores[:, j]
             details[f"{name}_p"] = p[:, j]
-        return Verdicts(score, flags, details, cut=-float(np.log10(self.false_alarm)))
+        return Verdicts(score, flags, details, cut=cut)
 
 
 def pose_at(group: PMGroup, last: bool) -> np.ndarray:
