@@ -26,8 +26,8 @@ SAMPLE = Path(__file__).parents[1] / "sample_logs"
 TRUTH = json.loads((SAMPLE / "truth.json").read_text())["devices"][0]
 
 
-def app_for(tmp_path: Path, logdir: Path = SAMPLE):
-    config = load_config(Path("/dev/null"))
+def app_for(tmp_path: Path, logdir: Path = SAMPLE, config_file: Path = Path("/dev/null")):
+    config = load_config(config_file)
     return make_app(logdir, Store(tmp_path / "store", logdir), config, build_detectors(config), follow=False, interval_s=0.05)
 
 
@@ -102,7 +102,7 @@ async def test_selecting_an_anomaly_shows_its_traceback(tmp_path):
         assert not isinstance(app.screen, TraceScreen)
 
 
-def _once_count(threshold: float, tmp_path: Path) -> int:
+def _once_count(threshold: float, tmp_path: Path, config_file: Path) -> int:
     result = subprocess.run(
         [
             sys.executable,
@@ -116,6 +116,8 @@ def _once_count(threshold: float, tmp_path: Path) -> int:
             str(threshold),
             "--store",
             str(tmp_path / f"once-{threshold}"),
+            "--config",
+            str(config_file),
         ],
         capture_output=True,
         text=True,
@@ -125,15 +127,18 @@ def _once_count(threshold: float, tmp_path: Path) -> int:
 
 
 async def test_threshold_keys_agree_with_the_command_line(tmp_path):
-    app = app_for(tmp_path)
+    # the paper's method kept in the combined verdict: there the threshold moves the verdict too
+    kept = tmp_path / "keep.toml"
+    kept.write_text('[detectors.verdict]\nkeep = ["pm_method"]\n')
+    app = app_for(tmp_path, config_file=kept)
     async with app.run_test(size=(100, 30)) as pilot:
         await settled(pilot)
-        assert app.snapshot.devices[0].anomalous_pmis == _once_count(0.15, tmp_path)
+        assert app.snapshot.devices[0].anomalous_pmis == _once_count(0.15, tmp_path, kept)
         await pilot.press("minus", "minus")  # 0.15 → 0.05: strict, as for chip assembly
         await until(pilot, lambda: app.snapshot.threshold == pytest.approx(0.05))
         assert app.snapshot.threshold == pytest.approx(0.05)
         strict = app.snapshot.devices[0].anomalous_pmis
-        assert strict == _once_count(0.05, tmp_path) and strict > _once_count(0.15, tmp_path)
+        assert strict == _once_count(0.05, tmp_path, kept) and strict > _once_count(0.15, tmp_path, kept)
         await until(pilot, lambda: "threshold 0.05" in str(app.query_one("#status").render()))  # the next coalesced refresh
         assert "threshold 0.05" in str(app.query_one("#status").render())
 

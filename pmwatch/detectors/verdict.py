@@ -41,8 +41,8 @@ class Verdict(Detector):
       own cut: p_k = α / K / s. The execution's p-value is Bonferroni's, p = min(1, K · min_k p_k)
       over the K components that judged it, and it is anomalous when p ≤ α = ``false_alarm``: a
       normal execution is flagged with probability at most α — or when a component named in ``keep``
-      (the paper's ``pm_method``, so that the operator's threshold keeps its meaning) calls it
-      anomalous at its own cut. The score is −log10 p (cut −log10 α), at least the kept
+      (none by default; ``["pm_method"]`` puts the paper's method at the operator's threshold into
+      the verdict, with its false alarms) calls it anomalous at its own cut. The score is −log10 p (cut −log10 α), at least the kept
       component's score over its cut times that cut where it flags. The quantiles are kept to
       two significant digits, so that they settle.
     - ``mode = "any"``: anomalous when any component says so at its own threshold; the score is
@@ -64,7 +64,7 @@ class Verdict(Detector):
         components: list[str] | tuple[str, ...] = DEFAULT_COMPONENTS,
         mode: str = "pvalue",
         false_alarm: float = 0.01,
-        keep: list[str] | tuple[str, ...] = ("pm_method",),
+        keep: list[str] | tuple[str, ...] = (),
         quantile: float = 0.995,
         margin: float = 1.0,
     ) -> None:
