@@ -88,6 +88,7 @@ def device_report(found: DeviceResults, truth: dict[str, Any]) -> dict[str, Any]
         hit = (pmi_spans[:, 0] < end) & (pmi_spans[:, 1] > start) if len(pmi_spans) else np.zeros(0, bool)
         flagged[interval["detector"]].update(int(p) for p in pmi_ids[hit])
 
+    normal = len(set(pmis) - faulty)  # the false-alarm rate: flagged normal PMIs of these
     report: dict[str, Any] = {
         "device": found.device,
         "pmis": len(pmis),
@@ -124,6 +125,7 @@ def device_report(found: DeviceResults, truth: dict[str, Any]) -> dict[str, Any]
             "auroc": area,
             "judged": len(scored),
             "run_accuracy": correct / len(truth_runs) if truth_runs else 0.0,
+            "false_alarm_rate": fp / normal if normal else 0.0,
             "intervals": len(merged),
             "false_positive_intervals": false_intervals,
             "recall_by_fault": {k: {"caught": v[0], "faults": v[1], "recall": v[0] / v[1]} for k, v in sorted(by_kind.items())},

@@ -41,7 +41,7 @@ def test_the_combined_verdict_is_what_anomalies_report_by_default(labelled):
     assert doc["anomalies"] and {a["detector"] for a in doc["anomalies"]} == {"verdict"}
     flagged = {s["pmi_idx"] for s in full["scores"] if s["detector"] == "verdict" and s["anomalous"]}
     assert {a["pmi_idx"] for a in doc["anomalies"]} == flagged
-    components = {"pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual"}
+    components = {"pm_method", "history_residual", "duration_residual", "shape_residual", "spread_residual", "feature_residual"}
     for a in doc["anomalies"]:
         assert a["reasons"] and {r["detector"] for r in a["reasons"]} <= components
         assert all(r["over_cut"] is None or r["over_cut"] > 0 for r in a["reasons"])
@@ -181,6 +181,8 @@ def test_evaluate_reports_the_papers_figures(labelled):
     else:  # no false-positive interval at all for the PM method: the ratio is undefined
         assert r["static_window_fp_ratio"] is None and static["false_positive_intervals"] > 0
     assert static["precision"] < pm["precision"]
+    normal = r["pmis"] - r["faulty_pmis"]
+    assert all(d["false_alarm_rate"] == pytest.approx(d["fp"] / normal) for d in r["detectors"].values())
     assert "recall by fault type" in _pmwatch("evaluate", str(out), "--store", str(store)).stdout
 
 
@@ -279,6 +281,7 @@ def test_plugins_listing(tmp_path):
         "duration_residual",
         "shape_residual",
         "spread_residual",
+        "feature_residual",
         "verdict",
     ):
         assert name in text
@@ -293,6 +296,7 @@ def test_plugins_listing(tmp_path):
         "duration_residual",
         "shape_residual",
         "spread_residual",
+        "feature_residual",
     ]
 
 
