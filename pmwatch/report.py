@@ -203,6 +203,9 @@ def finding(a: dict[str, Any]) -> str:
     """What an anomaly record says, in one line: the detector(s) and the figures behind it."""
     parts = []
     for r in a.get("reasons") or [a]:
+        if r.get("follows_pmi") is not None:
+            parts.append(f"follows PMI {r['follows_pmi']} (starts where its fault left the arm)")
+            continue
         text = r["detector"]
         if r.get("joint") is not None:
             text += f" {channel_label(r['joint'], r['parameter'])}"
@@ -217,6 +220,8 @@ def finding(a: dict[str, Any]) -> str:
         elif r.get("spread_ratio") is not None:
             text += f": spread x{r['spread_ratio']:.2f} of the usual ({r['score']:.1f} σ over the channels)"
         parts.append(text)
+    if a.get("follows_pmi") is not None:
+        parts.append(f"follows PMI {a['follows_pmi']} (starts where its fault left the arm)")
     return "; ".join(parts)
 
 

@@ -104,3 +104,42 @@ def test_a_kept_component_flags_at_its_own_cut_so_the_operators_threshold_still_
     (kept,) = judged(Verdict(components=["a", "b"], keep=["a"]), [scored(scores)])
     assert not plain.anomalous.any()
     assert np.flatnonzero(kept.anomalous).tolist() == [12] and kept.score[12] > kept.cut
+
+
+@pytest.fixture(scope="module")
+def consequences(tmp_path_factory):
+    """The 3-day set of docs/evaluation.md: interruptions whose next motion starts off its pose."""
+    from pmwatch.sim import SimOptions, simulate
+
+    logs = tmp_path_factory.mktemp("consequences")
+    truth = simulate(logs, SimOptions(seed=4, days=3, power_loss_rate=0.1))
+    return logs, truth["devices"][0]
+
+
+def test_a_consequence_names_its_cause_in_the_report_and_the_trace(consequences, tmp_path):
+    import contextlib
+    import io
+    import json
+
+    from pmwatch import cli
+
+    logs, truth = consequences
+
+    def run(*argv: str) -> str:
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            cli.main([*argv, "--store", str(tmp_path / "s")])
+        return out.getvalue()
+
+    doc = json.loads(run(str(logs), "--once", "--json", "--all"))
+    anomalous = {a["pmi_idx"]: a for a in doc["anomalies"]}
+    linked = {a["pmi_idx"]: a["follows_pmi"] for a in doc["anomalies"] if "follows_pmi" in a}
+    consequences_of_truth = {f["pmi_idx"] for f in truth["faults"] if f.get("cause")}
+    assert consequences_of_truth and consequences_of_truth <= set(linked)  # every one the simulator made
+    for pmi, cause in linked.items():
+        assert cause in anomalous and 1 <= pmi - cause <= 3
+        assert anomalous[cause]["program_idx"] == anomalous[pmi]["program_idx"]
+        assert all("follows_pmi" not in r for r in anomalous[pmi]["reasons"])
+    pmi, cause = next(iter(linked.items()))
+    assert f"follows PMI {cause}" in run(str(logs), "--once", "--all")
+    assert f"follows PMI {cause}" in run("trace", str(logs), str(pmi))

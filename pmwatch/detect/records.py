@@ -159,11 +159,17 @@ def _event_record(e: dict[str, Any], time: str) -> dict[str, Any]:
 
 def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str, Any]]:
     """The components behind a combined verdict for one execution: each anomalous detector with
-    its score over its cut and, for a per-channel one, its strongest channel and its figures."""
+    its score over its cut and, for a per-channel one, its strongest channel and its figures; and,
+    when the verdict found the execution to be the consequence of an earlier one's fault, an entry
+    of the verdict itself with ``follows_pmi`` (see :func:`follows`)."""
     i = int(np.flatnonzero(engine.outline(pm_idx)[0] == pmi_idx)[0])
     combined = [d for d in engine.detectors if d.role == "verdict" and pm_idx in engine.results[d.name]]
     names = list(combined[0].requires) if combined else [d.name for d in engine.detectors if d.role != "verdict"]
     out = []
+    if combined:
+        cause = engine.results[combined[0].name][pm_idx].details.get("follows_pmi")
+        if cause is not None and cause.ndim == 1 and cause[i] >= 0:
+            out.append({"detector": combined[0].name, "follows_pmi": int(cause[i])})
     for name in names:
         v = engine.results[name].get(pm_idx)
         if v is None or not v.pmi_anomalous()[i]:
@@ -190,6 +196,11 @@ def reasons(engine: DetectionEngine, pm_idx: int, pmi_idx: int) -> list[dict[str
                 entry["joint"], entry["parameter"] = engine.channels[c]
         out.append(entry)
     return out
+
+
+def follows(reasons_of: list[dict[str, Any]]) -> int | None:
+    """The PMI_idx whose fault an execution's deviation follows from, if its verdict found one."""
+    return next((int(r["follows_pmi"]) for r in reasons_of if r.get("follows_pmi") is not None), None)
 
 
 def why(engine: DetectionEngine, row: dict[str, Any]) -> list[dict[str, Any]] | None:
@@ -221,7 +232,9 @@ def anomaly_records(
     starts, ends = iso_utc_many([row["start_ms"] for row, _ in found]), iso_utc_many([row["end_ms"] for row, _ in found])
     for (row, reasons_of), near, start, end in zip(found, events, starts, ends):
         if reasons_of is not None:
-            row = dict(row, reasons=reasons_of)
+            cause = follows(reasons_of)
+            reasons_of = [r for r in reasons_of if "follows_pmi" not in r]
+            row = dict(row, reasons=reasons_of, **({"follows_pmi": cause} if cause is not None else {}))
             per_channel = [r for r in reasons_of if "joint" in r]
             if per_channel:
                 top = max(per_channel, key=lambda r: r["over_cut"] or 0)

@@ -136,7 +136,7 @@ def shown_anomalies(
             continue
         for i in np.flatnonzero(verdict.anomalous):
             pmi = int(group.pmi_idx[i])
-            why = reasons(engine, g, pmi)
+            why = _components(reasons(engine, g, pmi)) or []
             top = _top(why)
             anomalies.append(
                 AnomalyRow(
@@ -158,6 +158,11 @@ def shown_anomalies(
                 )
             )
     return anomalies, anomalous_pmis
+
+
+def _components(why: list[dict[str, Any]] | None) -> list[dict[str, Any]] | None:
+    """The components among a combined verdict's reasons (not the link to a cause)."""
+    return None if why is None else [r for r in why if "follows_pmi" not in r]
 
 
 def _top(why: list[dict[str, Any]] | None) -> dict[str, Any]:
@@ -219,7 +224,8 @@ def _settled_anomalies(
         return [], 0
     table = view.newest(main)
     rows = []
-    for a, why in settled_anomalies_of(table.slice(0, limit)) if table is not None else []:
+    for a, stored in settled_anomalies_of(table.slice(0, limit)) if table is not None else []:
+        why = _components(stored)
         top = _top(why)
         program, _ = engine.programs.get(a["program_id"], ("", ""))
         motion, command = engine.motions.get(a["motion_id"], ("", ""))
