@@ -537,8 +537,12 @@ def test_following_keeps_verdict_changes_only_for_live_output_which_takes_them(s
             engine = ingest.pipelines["1"].engine
             assert engine is not None and engine.verdicts  # judged either way
             if live_output:
+                waiting = [c for p in ingest.pipelines.values() for c in p.changes]
                 lines = live_lines(ingest, {})
-                assert max(kept) > 0 and sum(line["type"] == "verdict" for line in lines) >= max(kept)
+                # every change printed, but the variance filter's: its candidates are no anomalies
+                printed = [c for c in waiting if c.detector != "variance_filter"]
+                assert max(kept) > 0 and len(waiting) >= max(kept) and printed
+                assert sum(line["type"] == "verdict" for line in lines) == len(printed)
                 assert all(not p.changes for p in ingest.pipelines.values())  # printed, so taken
             else:
                 assert kept and kept == [0] * len(kept), attempt

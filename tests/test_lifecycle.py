@@ -126,15 +126,16 @@ def test_final_only_reports_a_verdict_once_it_cannot_change(logs, tmp_path, conf
 
 
 def test_text_nagios_and_prometheus_show_what_was_cleared(logs, tmp_path, config):
-    """An operator loosens the paper's threshold: what it alone flagged in runs not settled yet
-    is cleared (a settled run keeps its verdicts, docs/operations.md)."""
-    strict = tmp_path / "strict.toml"
-    strict.write_text(config.read_text() + "[detectors.pm_method]\nthreshold = 0.02\n")
-    _, before = once(logs, tmp_path / "store", strict)
+    """An operator goes back from a loose false-alarm target of the combined verdict to the
+    default: what only the loose target flagged in runs not settled yet is cleared (a settled run
+    keeps its verdicts, docs/operations.md)."""
+    loose = tmp_path / "loose.toml"
+    loose.write_text(config.read_text() + "[detectors.verdict]\nfalse_alarm = 0.3\n")
+    _, before = once(logs, tmp_path / "store", loose)
     shutil.copytree(tmp_path / "store", tmp_path / "copy")
     _, after = once(logs, tmp_path / "copy", config, "--all")
     gone = keys(before["anomalies"]) - keys(after["anomalies"])
-    assert gone, "the strict threshold flags more"
+    assert gone, "the loose target flags more"
     store = ["--store", str(tmp_path / "store"), "--config", str(config)]
     prom = tmp_path / "pmwatch.prom"
     out = io.StringIO()
@@ -146,7 +147,7 @@ def test_text_nagios_and_prometheus_show_what_was_cleared(logs, tmp_path, config
     metrics = prom.read_text()
     assert f'pmwatch_cleared_anomalies{{device="1"}} {len(gone)}' in metrics
     assert 'state="final"' in metrics
-    once(logs, tmp_path / "store", strict)  # strict again: those anomalies are new again
+    once(logs, tmp_path / "store", loose)  # loose again: those anomalies are new again
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         cli.main([str(logs), "--once", *store])

@@ -5,6 +5,7 @@ conformance check on installed plugins, one verdict a detector, exit 0 or 1."""
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -105,7 +106,8 @@ def test_check_names_a_detector_that_breaks_the_contract_and_exits_1(tmp_path):
     every = _pmwatch(["plugins", "check"], PYTHONPATH=str(tmp_path))
     assert every.returncode == 1, every.stdout + every.stderr
     lines = every.stdout.splitlines()
-    assert "ok   verdict (builtin" in every.stdout and lines[-1] == "9 of 10 detectors keep the detector contract"
+    kept, total = (int(n) for n in re.fullmatch(r"(\d+) of (\d+) detectors keep the detector contract", lines[-1]).groups())
+    assert "ok   verdict (builtin" in every.stdout and total - kept == 1  # the broken plugin's alone
     failed = [line for line in lines if line.startswith("FAIL")]
     assert len(failed) == 1 and failed[0].startswith("FAIL wrong_shape (broken-plugin 0.2): WrongShape(), 1 executions"), failed
     assert "score shape" in failed[0]
