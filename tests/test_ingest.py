@@ -78,16 +78,15 @@ def one_pass(small_log, tmp_path_factory):
     return content(store)
 
 
-@settings(max_examples=12, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(
-    st.lists(
-        st.tuples(st.integers(4096, 300_000), st.integers(1, 2_000_000), st.sampled_from(["go", "commit", "restart", "crash"])),
-        min_size=1,
-        max_size=12,
-    )
+#: reads of random sizes and budgets, each followed by going on, a commit, a restart or a crash
+CHUNKINGS = st.lists(
+    st.tuples(st.integers(4096, 300_000), st.integers(1, 2_000_000), st.sampled_from(["go", "commit", "restart", "crash"])),
+    min_size=1,
+    max_size=12,
 )
-def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tmp_path_factory, steps):
-    store = tmp_path_factory.mktemp("chunked") / "store"
+
+
+def _read_in_steps(small_log: Path, store: Path, steps: list[tuple[int, int, str]]) -> None:
     ingest = make_ingest(small_log, store)
     ingest.scan()
     for chunk, budget, then in steps:
@@ -102,6 +101,23 @@ def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tm
     ingest.pump()
     ingest.commit()
     ingest.close()
+
+
+@settings(max_examples=6, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(CHUNKINGS)
+def test_chunking_stops_and_restarts_give_the_same_store(small_log, one_pass, tmp_path_factory, steps):
+    store = tmp_path_factory.mktemp("chunked") / "store"
+    _read_in_steps(small_log, store, steps)
+    assert content(store) == one_pass
+
+
+@pytest.mark.slow
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(CHUNKINGS)
+def test_many_chunkings_stops_and_restarts_give_the_same_store(small_log, one_pass, tmp_path_factory, steps):
+    """The search above, ten times as long and not derandomized (``-m slow``)."""
+    store = tmp_path_factory.mktemp("chunked") / "store"
+    _read_in_steps(small_log, store, steps)
     assert content(store) == one_pass
 
 
