@@ -34,6 +34,15 @@ def simulated(tmp_path_factory):
     return make
 
 
+@pytest.fixture(scope="session")
+def three_days(tmp_path_factory):
+    """The 3-day set of docs/evaluation.md (37 program runs, so that runs settle): (directory,
+    the device's truth)."""
+    logs = tmp_path_factory.mktemp("three_days")
+    truth = simulate(logs, SimOptions(seed=4, days=3, power_loss_rate=0.1))
+    return logs, truth["devices"][0]
+
+
 def pytest_collection_modifyitems(config, items):
     """Long runs (``@pytest.mark.slow``) run only when asked for, with ``-m slow`` or
     ``PMWATCH_SLOW=1``: the plain ``python -m pytest`` of CI runs their fast samples only."""

@@ -106,24 +106,14 @@ def test_a_kept_component_flags_at_its_own_cut_so_the_operators_threshold_still_
     assert np.flatnonzero(kept.anomalous).tolist() == [12] and kept.score[12] > kept.cut
 
 
-@pytest.fixture(scope="module")
-def consequences(tmp_path_factory):
-    """The 3-day set of docs/evaluation.md: interruptions whose next motion starts off its pose."""
-    from pmwatch.sim import SimOptions, simulate
-
-    logs = tmp_path_factory.mktemp("consequences")
-    truth = simulate(logs, SimOptions(seed=4, days=3, power_loss_rate=0.1))
-    return logs, truth["devices"][0]
-
-
-def test_a_consequence_names_its_cause_in_the_report_and_the_trace(consequences, tmp_path):
+def test_a_consequence_names_its_cause_in_the_report_and_the_trace(three_days, tmp_path):
     import contextlib
     import io
     import json
 
     from pmwatch import cli
 
-    logs, truth = consequences
+    logs, truth = three_days  # its interruptions leave the next motion off its start pose
 
     def run(*argv: str) -> str:
         out = io.StringIO()
