@@ -59,6 +59,20 @@ async def test_severity_is_a_column_and_agrees_with_once(tmp_path):
         assert f"{len(critical)} critical" in table.border_subtitle
         durations = [i for i, a in enumerate(table.rows_shown) if a.joint is None and set(a.reasons) == {"duration_residual"}]
         assert durations and all(str(table.get_row_at(i)[2]) == "duration" for i in durations)
+        states = {a.pmi_idx: str(table.get_row_at(i)[4]) for i, a in enumerate(table.rows_shown)}
+        assert states == {a["pmi_idx"]: a["state"] for a in doc["anomalies"]}  # the state --once reports
+
+
+async def test_settled_anomalies_are_final_in_the_table(tmp_path):
+    config = load_config(Path("/dev/null"), {"detection.settle_after_runs": 1})
+    app = make_app(SAMPLE, Store(tmp_path / "store", SAMPLE), config, build_detectors(config))
+    async with app.run_test(size=(160, 40)) as pilot:
+        await settled(pilot)
+        table = app.query_one(AnomalyTable)
+        states = [str(table.get_row_at(i)[4]) for i in range(len(table.rows_shown))]
+        assert "final" in states and "provisional" in states  # the last run has not settled
+        for i, a in enumerate(table.rows_shown):
+            assert (states[i] == "final") == a.final
 
 
 async def test_a_new_critical_anomaly_is_a_notice_and_rings_the_bell_when_asked(tmp_path, monkeypatch):
@@ -201,7 +215,7 @@ async def test_help_explains_every_why_word_and_severity(tmp_path):
         assert {app.snapshot.labels[r] for a in app.snapshot.devices[0].anomalies for r in a.reasons} <= words
         assert "paper" in words
         text = _text(app.screen.tables())
-        for word in ("paper (why)", "critical", "warning", "duration", "interrupted"):
+        for word in ("paper (why)", "critical", "warning", "provisional", "final", "duration", "interrupted"):
             assert word in text
 
 

@@ -55,6 +55,7 @@ class AnomalyRow:
     relatives: tuple[float, ...] = ()  # their relative residuals (those that have one)
     end_ms: int | None = None
     error_near: bool = False  # an ERROR event inside the execution or in its fault window
+    final: bool = False  # its verdict cannot change any more (its run settled; an interval): see pmwatch.lifecycle
 
 
 def pm_rows(engine: DetectionEngine) -> list[PMRow]:
@@ -95,7 +96,9 @@ def pm_rows(engine: DetectionEngine) -> list[PMRow]:
 def newest_intervals(engine: DetectionEngine, limit: int) -> list[AnomalyRow]:
     """The stream detectors' newest ``limit`` intervals, in the order they were found, as rows."""
     return [
-        AnomalyRow(i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None)
+        AnomalyRow(
+            i["detector"], i["start_ms"], None, i["joint"], i["parameter"], None, i["score"], "", "", "", None, None, final=True
+        )
         for i in engine.intervals.rows(max(0, len(engine.intervals) - limit))
     ]
 
@@ -246,6 +249,7 @@ def _settled_anomalies(
                 tuple(r["detector"] for r in why or ()),
                 _relatives(why),
                 a["end_ms"],
+                final=True,
             )
         )
     return rows, view.flagged.get(main, 0)

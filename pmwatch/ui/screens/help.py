@@ -36,6 +36,8 @@ WORDS = [
         "alerts.critical_relative_residual: what makes `pmwatch --once` exit 2",
     ),
     ("warning", "any other anomaly (`--once` exits 1)"),
+    ("provisional", "(state) the verdict can still change: its program run is open or has not settled yet"),
+    ("final", "(state) the verdict cannot change any more: its run settled (see docs/operations.md)"),
     ("duration", "(channel) the execution as a whole took too long or too short; no one channel is to blame"),
     ("whole execution", "(channel) another verdict on the execution as a whole"),
     ("interrupted", "an execution cut by a power loss or without END: shown with its boot and last sample, not judged"),

@@ -1,4 +1,4 @@
-"""The anomalies table, newest first: time, PMI, channel, severity, score, why (the detectors
+"""The anomalies table, newest first: time, PMI, channel, severity, state, score, why (the detectors
 behind it), program, motion. Critical anomalies (``pmwatch.severity``, as ``--once`` marks them)
 are red, the others yellow."""
 
@@ -10,6 +10,7 @@ from rich.text import Text
 
 from pmwatch.channels import channel_label
 from pmwatch.config import Config
+from pmwatch.lifecycle import FINAL, PROVISIONAL
 from pmwatch.severity import is_critical
 from pmwatch.snapshot import AnomalyRow, DeviceView, Snapshot
 from pmwatch.timebase import iso_utc
@@ -63,7 +64,7 @@ class AnomalyTable(RowTable):
 
     def on_mount(self) -> None:
         super().on_mount()
-        self.add_columns("time (UTC)", "PMI", "channel", "severity", "score", "why", "program", "motion command")
+        self.add_columns("time (UTC)", "PMI", "channel", "severity", "state", "score", "why", "program", "motion command")
         self.border_title = "anomalies"
 
     def show(self, view: DeviceView | None, words: list[str], snap: Snapshot, baseline: bool) -> None:
@@ -91,6 +92,7 @@ class AnomalyTable(RowTable):
                 a.pmi_idx if a.pmi_idx is not None else "",
                 channel_text(a, snap.labels),
                 Text(sev, style=STYLES[sev]),
+                Text(FINAL, style="bold") if a.final else Text(PROVISIONAL, style="dim"),
                 Text(rel, style=STYLES[sev]),
                 why,
                 clip(a.program, 18),
