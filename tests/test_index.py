@@ -322,7 +322,8 @@ def test_the_checkpoint_state_of_a_motion_is_every_field_of_it():
     ``asdict``'s recursive copy: that stays right only while every field is a scalar."""
     from dataclasses import asdict, fields
 
-    from pmwatch.index.indexer import OpenMotion, _flat
+    from pmwatch.index.checkpoint import _flat
+    from pmwatch.index.sections import OpenMotion
 
     motion = OpenMotion(7, 2, 1, "pick", "MoveL", 1_000, "op.xml", 123, 1_500, "p1", "p2", 1, 2, 3, 4, 5, 6, 9)
     assert _flat(motion) == asdict(motion)

@@ -2,8 +2,9 @@
 
 It assigns the PM index (docs/index.md): ``boot_idx``, ``program_id``, ``program_idx``,
 ``motion_id``, ``motion_idx``, ``PM_id``, ``PM_idx`` and ``PMI_idx``, in log order, and joins
-sensing samples to each motion execution. Its whole state can be saved and restored, so that a
-restarted pmwatch continues every counter and identity unchanged.
+sensing samples to each motion execution. Its whole state can be saved and restored (see
+:mod:`pmwatch.index.checkpoint`), so that a restarted pmwatch continues every counter and
+identity unchanged; the sections it keeps open are in :mod:`pmwatch.index.sections`.
 
 Irregular input is handled and counted, never guessed silently: a new ``Boot:ON`` while sections
 are open (power loss) closes them as *truncated* at the last time seen; an END for a motion that
@@ -13,91 +14,17 @@ that goes back in time is moved to the previous boundary, so executions never ov
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
-from typing import Any
+from dataclasses import replace
 
 from pmwatch.index.guard import TimeGuard
-from pmwatch.index.join import NEVER, Features, SampleJoin, coalesce, features
+from pmwatch.index.join import NEVER, Features, SampleJoin, features
+from pmwatch.index.sections import ClosedMotion, OpenBoot, OpenMotion, OpenRun, Outbox
 from pmwatch.parse.operation import OpEvent
 from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
 from pmwatch.parse.sensing_reader import Piece
 from pmwatch.problems import Problem, ProblemLog
 from pmwatch.timebase import SEGMENT_MS, clock_ms, iso_utc
-
-
-@dataclass
-class OpenBoot:
-    boot_idx: int
-    start_ms: int
-    implicit: bool
-    file: str
-    offset: int
-
-
-@dataclass
-class OpenRun:
-    program_idx: int
-    boot_idx: int
-    name: str
-    version: str | None
-    run_tag: str | None
-    start_ms: int
-    file: str
-    offset: int
-    on_name: str = ""  # the name in the ON message (an INFO may give the program's own name)
-    program_id: int | None = None
-    pm_of_motion: dict[int, int] = field(default_factory=dict)  # motion_id → pm_idx
-    executions: dict[int, int] = field(default_factory=dict)  # pm_idx → executions so far
-
-
-@dataclass
-class OpenMotion:
-    pmi_idx: int
-    program_idx: int
-    boot_idx: int
-    name: str
-    command: str | None
-    start_ms: int
-    file: str
-    offset: int
-    last_op_ms: int
-    start_pos: str | None = None
-    target_pos: str | None = None
-    n_warn: int = 0
-    n_error: int = 0
-    motion_id: int | None = None
-    pm_idx: int | None = None
-    pm_id: int | None = None
-    program_id: int | None = None
-    iteration: int = 0
-
-
-@dataclass
-class ClosedMotion:
-    """A PMI whose section has ended, waiting for its samples (or final)."""
-
-    motion: OpenMotion
-    end_ms: int  # samples with t < end_ms belong to it
-    truncated: bool
-
-
-@dataclass
-class Outbox:
-    """Rows for the store's tables, produced since the last commit."""
-
-    boots: list[dict] = field(default_factory=list)
-    programs: list[dict] = field(default_factory=list)
-    program_runs: list[dict] = field(default_factory=list)
-    motions: list[dict] = field(default_factory=list)
-    pm_idx: list[dict] = field(default_factory=list)
-    pmis: list[dict] = field(default_factory=list)
-    features: list[tuple[int, Features]] = field(default_factory=list)
-    events: list[dict] = field(default_factory=list)
-    raw: list[Samples] = field(default_factory=list)
-
-    def empty(self) -> bool:
-        return not any(getattr(self, f) for f in self.__dataclass_fields__)
 
 
 class DeviceIndexer:
@@ -646,103 +573,7 @@ class DeviceIndexer:
         self.out.features.append((m.pmi_idx, feats))
         self.completed.append(m.pmi_idx)
 
-    # --- state --------------------------------------------------------------------------------
-    def state(self) -> tuple[dict[str, Any], Samples]:
-        """Everything needed to continue after a restart: JSON-able state and held samples."""
-        guard, guarded = self.guard.state()
-        held = Samples.concat([*self.join.released, *self.join.pending, guarded])
-        state = {
-            "counters": self.counters,
-            "program_ids": [[k[0], k[1], v] for k, v in self.program_ids.items()],
-            "motion_ids": [[k[0], k[1], k[2], v] for k, v in self.motion_ids.items()],
-            "boot": asdict(self.boot) if self.boot else None,
-            "run": _run_state(self.run),
-            "motion": _flat(self.motion) if self.motion else None,
-            "ignored_motion": self.ignored_motion,
-            "pending_info": asdict(self.pending_info) if self.pending_info else None,
-            "boundary_ms": self.boundary_ms,
-            "last_ms": self.last_ms,
-            "awaiting": [{"motion": _flat(c.motion), "end_ms": c.end_ms, "truncated": c.truncated} for c in self.awaiting],
-            "has_sensing": self.has_sensing,
-            "held": [_event_state(self.held[0]), asdict(self.held[1]) if self.held[1] else None] if self.held else None,
-            "applied_ms": self.applied_ms,
-            "segment": self.segment,
-            "before_ms": self.before_ms,
-            "join": {
-                "sense_wm": self.join.sense_wm,
-                "released_upto": self.join.released_upto,
-                "released": sum(len(p) for p in self.join.released),
-                "pending": sum(len(p) for p in self.join.pending),
-                "late": self.join.late,
-                "guard": guard,
-            },
-        }
-        return state, held
-
-    def restore(self, state: dict[str, Any], held: Samples) -> None:
-        self.counters = dict(state["counters"])
-        self.program_ids = {(a, b): v for a, b, v in state["program_ids"]}
-        self.motion_ids = {(a, b, c): v for a, b, c, v in state["motion_ids"]}
-        self.boot = OpenBoot(**state["boot"]) if state["boot"] else None
-        self.run = _run_from_state(state["run"])
-        self.motion = OpenMotion(**state["motion"]) if state["motion"] else None
-        self.ignored_motion = state["ignored_motion"]
-        self.pending_info = Action(**state["pending_info"]) if state["pending_info"] else None
-        self.boundary_ms, self.last_ms = state["boundary_ms"], state["last_ms"]
-        self.awaiting = [ClosedMotion(OpenMotion(**c["motion"]), c["end_ms"], c["truncated"]) for c in state["awaiting"]]
-        self.has_sensing = state["has_sensing"]
-        record = state.get("held")
-        self.held = (OpEvent(**record[0]), Action(**record[1]) if record[1] else None) if record else None
-        self.applied_ms = state.get("applied_ms", self.last_ms)
-        self.before_ms = state.get("before_ms", self.applied_ms)
-        self.segment = state.get("segment", 0)
-        j = state["join"]
-        n = j["released"]
-        self.join.sense_wm, self.join.released_upto, self.join.late = j["sense_wm"], j["released_upto"], j["late"]
-        m = n + j.get("pending", len(held) - n)
-        self.join.released = coalesce([held.take(slice(0, n))])
-        self.join.pending = coalesce([held.take(slice(n, m))])
-        self.guard.restore(j.get("guard"), held.take(slice(m, None)))
-        if self.guard.op_ms == NEVER:  # a checkpoint from before time segments
-            self.guard.op_ms, self.guard.op_segment = self.applied_ms, self.segment
-
 
 def _shifted(e: OpEvent, by: int) -> OpEvent:
     """``e`` with its time ``by`` ms later."""
     return replace(e, t_ms=e.t_ms + by) if by else e
-
-
-def _event_state(e: OpEvent) -> dict[str, Any]:
-    """A held record as the checkpoint keeps it (its problem, if any, was counted when it was read)."""
-    return {
-        "t_ms": e.t_ms,
-        "level": e.level,
-        "identifier": e.identifier,
-        "message": e.message,
-        "file": e.file,
-        "offset": e.offset,
-    }
-
-
-def _flat(motion: OpenMotion) -> dict[str, Any]:
-    """The fields of ``motion`` (all scalars) as a dict: what ``asdict`` gives, without its
-    recursive copy (hundreds of motions await their samples at a commit of a backlog)."""
-    return dict(vars(motion))
-
-
-def _run_state(run: OpenRun | None) -> dict[str, Any] | None:
-    if run is None:
-        return None
-    d = asdict(run)
-    d["pm_of_motion"] = [[k, v] for k, v in run.pm_of_motion.items()]
-    d["executions"] = [[k, v] for k, v in run.executions.items()]
-    return d
-
-
-def _run_from_state(d: dict[str, Any] | None) -> OpenRun | None:
-    if d is None:
-        return None
-    d = dict(d)
-    d["pm_of_motion"] = {k: v for k, v in d["pm_of_motion"]}
-    d["executions"] = {k: v for k, v in d["executions"]}
-    return OpenRun(**d)

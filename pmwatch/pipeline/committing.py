@@ -13,7 +13,8 @@ import pyarrow as pa
 from pmwatch.channels import Channels
 from pmwatch.detect.engine import interval_rows
 from pmwatch.glibc_heap import release_freed_memory
-from pmwatch.index.indexer import Outbox
+from pmwatch.index.checkpoint import indexer_state
+from pmwatch.index.sections import Outbox
 from pmwatch.parse.sensing import Samples
 from pmwatch.pipeline import restoring
 from pmwatch.pipeline.judged import judged_table
@@ -109,7 +110,7 @@ def commit(p: DevicePipeline, follower: Follower, raw_days: int, snapshots: bool
 def _checkpoint(p: DevicePipeline, streams: list[dict[str, Any]] | None = None) -> tuple[dict[str, Any], dict[str, Samples]]:
     """The checkpoint of the state now (without its segments; ``streams``: the streams'
     persisted state, if not now) and the samples it holds."""
-    state, held = p.indexer.state()
+    state, held = indexer_state(p.indexer)
     fault_state, fault_held = p.faults.state()
     checkpoint = {
         "indexer": state,

@@ -18,6 +18,7 @@ from pmwatch import __version__
 from pmwatch.channels import Channels
 from pmwatch.detect.execution import Execution
 from pmwatch.errors import StoreDamaged
+from pmwatch.index.checkpoint import restore_indexer
 from pmwatch.index.join import PROFILE_BINS, Features
 from pmwatch.parse.sensing import Samples
 from pmwatch.pipeline.judged import Unreadable, read_judged
@@ -52,7 +53,7 @@ def load(p: DevicePipeline, check_logs: Callable[[list[dict[str, Any]], str], st
         return []
     p.notes.extend(migrate(p.store, checkpoint.get("store_schema", 1)))
     p.channels = Channels([tuple(k) for k in checkpoint["channels"]])
-    p.indexer.restore(checkpoint["indexer"], held.get("join", Samples.empty()))
+    restore_indexer(p.indexer, checkpoint["indexer"], held.get("join", Samples.empty()))
     p.faults.restore(checkpoint.get("faults", {}), held)
     if p.style is None:
         p.style = checkpoint.get("style")
