@@ -18,7 +18,19 @@ from dataclasses import replace
 
 from pmwatch.index.guard import TimeGuard
 from pmwatch.index.join import NEVER, Features, SampleJoin, features
-from pmwatch.index.sections import ClosedMotion, OpenBoot, OpenMotion, OpenRun, Outbox
+from pmwatch.index.sections import (
+    ClosedMotion,
+    OpenBoot,
+    OpenMotion,
+    OpenRun,
+    Outbox,
+    boot_row,
+    motion_row,
+    pm_idx_row,
+    pmi_row,
+    program_row,
+    program_run_row,
+)
 from pmwatch.parse.operation import OpEvent
 from pmwatch.parse.rules import Action
 from pmwatch.parse.sensing import Samples
@@ -239,17 +251,7 @@ class DeviceIndexer:
                 "truncated_boot", event, f"boot {self.boot.boot_idx} had no Boot:OFF; closed at the last record before this one"
             )
         b = self.boot
-        self.out.boots.append(
-            {
-                "boot_idx": b.boot_idx,
-                "start_ms": b.start_ms,
-                "end_ms": max(end, b.start_ms),
-                "truncated": truncated,
-                "implicit": b.implicit,
-                "file": b.file,
-                "offset": b.offset,
-            }
-        )
+        self.out.boots.append(boot_row(b, max(end, b.start_ms), truncated))
         self.boot = None
 
     def last_seen(self) -> int:
@@ -304,15 +306,7 @@ class DeviceIndexer:
             pid = self.program_ids.get(key)
             if pid is None:
                 pid = self.program_ids[key] = len(self.program_ids) + 1
-                self.out.programs.append(
-                    {
-                        "program_id": pid,
-                        "name": run.name,
-                        "version": run.version or "",
-                        "first_program_idx": run.program_idx,
-                        "first_seen_ms": run.start_ms,
-                    }
-                )
+                self.out.programs.append(program_row(run, pid))
             run.program_id = pid
         return run.program_id
 
@@ -329,20 +323,7 @@ class DeviceIndexer:
         # a run cut short ends at the last record before the one that cut it: a time of the operation
         # log alone, not of how far the sensing log happened to be read (the motion in it ends at its
         # own last sample, once its samples are in)
-        self.out.program_runs.append(
-            {
-                "program_idx": run.program_idx,
-                "program_id": pid,
-                "boot_idx": run.boot_idx,
-                "start_ms": run.start_ms,
-                "end_ms": max(self.before_ms if truncated else at, run.start_ms),
-                "truncated": truncated,
-                "run_tag": run.run_tag or "",
-                "pm_idx_count": len(run.pm_of_motion),
-                "file": run.file,
-                "offset": run.offset,
-            }
-        )
+        self.out.program_runs.append(program_run_row(run, pid, max(self.before_ms if truncated else at, run.start_ms), truncated))
         self.run = None
 
     # --- motions -------------------------------------------------------------------------------
@@ -426,31 +407,12 @@ class DeviceIndexer:
         mid = self.motion_ids.get(key)
         if mid is None:
             mid = self.motion_ids[key] = len(self.motion_ids) + 1
-            self.out.motions.append(
-                {
-                    "motion_id": mid,
-                    "pm_id": mid,
-                    "program_id": pid,
-                    "name": m.name,
-                    "command": m.command or "",
-                    "first_seen_ms": m.start_ms,
-                }
-            )
+            self.out.motions.append(motion_row(m, mid, pid))
         pm_idx = run.pm_of_motion.get(mid)
         if pm_idx is None:
             self.counters["pm_idx"] += 1
             pm_idx = run.pm_of_motion[mid] = self.counters["pm_idx"]
-            self.out.pm_idx.append(
-                {
-                    "pm_idx": pm_idx,
-                    "program_idx": run.program_idx,
-                    "motion_id": mid,
-                    "pm_id": mid,
-                    "program_id": pid,
-                    "boot_idx": run.boot_idx,
-                    "first_pmi_idx": m.pmi_idx,
-                }
-            )
+            self.out.pm_idx.append(pm_idx_row(run, m, pm_idx, mid, pid))
         run.executions[pm_idx] = run.executions.get(pm_idx, 0) + 1
         m.motion_id, m.pm_id, m.pm_idx, m.program_id, m.iteration = mid, mid, pm_idx, pid, run.executions[pm_idx]
 
@@ -546,30 +508,7 @@ class DeviceIndexer:
                     f"last sample at {iso_utc(end)}; not judged",
                 )
             )
-        self.out.pmis.append(
-            {
-                "pmi_idx": m.pmi_idx,
-                "motion_idx": m.pmi_idx,
-                "pm_idx": m.pm_idx,
-                "pm_id": m.pm_id,
-                "motion_id": m.motion_id,
-                "program_id": m.program_id,
-                "program_idx": m.program_idx,
-                "boot_idx": m.boot_idx,
-                "iteration": m.iteration,
-                "start_ms": m.start_ms,
-                "end_ms": end,
-                "duration_ms": end - m.start_ms,
-                "truncated": closed.truncated,
-                "n_warn": m.n_warn,
-                "n_error": m.n_error,
-                "n_samples": int(len(samples)),
-                "file": m.file,
-                "offset": m.offset,
-                "start_pos": m.start_pos or "",
-                "target_pos": m.target_pos or "",
-            }
-        )
+        self.out.pmis.append(pmi_row(closed, end, int(len(samples))))
         self.out.features.append((m.pmi_idx, feats))
         self.completed.append(m.pmi_idx)
 
