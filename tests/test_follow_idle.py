@@ -16,7 +16,8 @@ import pytest
 from helpers import make_ingest
 
 from pmwatch.pipeline import Ingest
-from pmwatch.tail import follower as follower_module
+from pmwatch.tail import identity as identity_module
+from pmwatch.tail import opening as opening_module
 from pmwatch.tail import watch as watch_module
 from pmwatch.tail.follower import Follower
 from pmwatch.tail.watch import QUICK_RESCAN_S, Rescans
@@ -183,13 +184,14 @@ def test_a_scan_does_not_open_unchanged_junk_again(logs, monkeypatch):
     follower = Follower(logs)
     first = follower.scan()
     opened: list[str] = []
-    real_open = follower_module.open_regular
+    real_open = opening_module.open_regular
 
     def spy(path):
         opened.append(path.name)
         return real_open(path)
 
-    monkeypatch.setattr(follower_module, "open_regular", spy)
+    for module in (opening_module, identity_module):  # every open of a scan: the listing's, and the comparisons'
+        monkeypatch.setattr(module, "open_regular", spy)
     again = follower.scan()
     assert sorted(opened) == sorted(p.name for p in logs.glob("*Data.xml*")) and again.waiting == first.waiting
     (logs / EMPTY).write_bytes(b"<?xml")

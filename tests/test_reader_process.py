@@ -31,8 +31,8 @@ from pmwatch.parse.sensing_reader import SensingFile
 from pmwatch.pipeline import Ingest
 from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
-from pmwatch.tail.follower import Lent
 from pmwatch.tail.head import read_head
+from pmwatch.tail.stream import Lent
 
 HEAD = b'<?xml version="1.0" encoding="UTF-8"?>\n'
 

@@ -25,8 +25,9 @@ from pmwatch.report import summary
 from pmwatch.sim import SimOptions, simulate
 from pmwatch.sim.rotation import compress
 from pmwatch.tail import archive as archive_module
-from pmwatch.tail import follower as follower_module
-from pmwatch.tail.follower import Follower, Lent
+from pmwatch.tail import opening as opening_module
+from pmwatch.tail.follower import Follower
+from pmwatch.tail.stream import Lent
 
 OP, SENSE = "OperationData.xml", "SensingData.xml"
 
@@ -280,7 +281,7 @@ def test_a_rotation_while_a_scan_opens_the_files_hides_none_of_them(day, tmp_pat
     (logs / OP).write_bytes(op)
     for i, part in enumerate(parts[:3]):
         (logs / (SENSE + (f".{2 - i}" if i < 2 else ""))).write_bytes(part)
-    real_open, rotated = follower_module.open_regular, []
+    real_open, rotated = opening_module.open_regular, []
 
     def open_during_a_rotation(path):
         if path.name == f"{SENSE}.1" and not rotated:
@@ -291,7 +292,7 @@ def test_a_rotation_while_a_scan_opens_the_files_hides_none_of_them(day, tmp_pat
             (logs / SENSE).write_bytes(parts[3])
         return real_open(path)
 
-    monkeypatch.setattr(follower_module, "open_regular", open_during_a_rotation)
+    monkeypatch.setattr(opening_module, "open_regular", open_during_a_rotation)
     doc = device_doc(run_once(logs, tmp_path / "store"))
     assert rotated and "late_sample" not in doc["problems"], doc["messages"]
     monkeypatch.undo()

@@ -15,7 +15,7 @@ What is large does not go through them (on the frame benchmark the main process 
 0.3 s of its 3.9 s writing chunks and 0.3 s reading results):
 
 - a chunk of a plain file is not sent: its file descriptor is (``SCM_RIGHTS``), with what to read
-  (:class:`~pmwatch.tail.follower.Lent`), and the worker reads it itself;
+  (:class:`~pmwatch.tail.stream.Lent`), and the worker reads it itself;
 - a result's large arrays are copied into shared memory (``memfd``, on Linux), whose descriptors
   are passed, and mapped here.
 
@@ -41,7 +41,7 @@ from pmwatch.channels import Channels
 from pmwatch.glibc_heap import release_freed_memory, tune_allocator
 from pmwatch.parse.second_process import Channel, Started, start
 from pmwatch.parse.sensing_reader import Parsed, SensingFile, SensingReader
-from pmwatch.tail.follower import Lent
+from pmwatch.tail.stream import Lent
 
 
 class ReaderLost(Exception):

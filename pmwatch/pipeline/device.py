@@ -39,7 +39,8 @@ from pmwatch.store.device import DeviceStore
 from pmwatch.store.tables import RAW_FLUSH_SAMPLES
 from pmwatch.tables import settled_variance_table
 from pmwatch.tail.discover import OPERATION, SENSING
-from pmwatch.tail.follower import Follower, Stream
+from pmwatch.tail.follower import Follower
+from pmwatch.tail.stream import Stream
 from pmwatch.timebase import parse_datetime_ms, tick_unit_ms, zone
 
 #: fault samples are sealed (on the writer thread) once this many wait, not only at the commit:
