@@ -80,6 +80,11 @@ class Outcome:
             self.reported.clear(self.doc.get("cleared", []), self.finished_ms)
             self.reported.save()
 
+    def close(self) -> None:
+        """Let other runs at the memory of what was reported (whether or not it was saved)."""
+        if self.reported is not None:
+            self.reported.close()
+
 
 def now_ms() -> int:
     return int(time.time() * 1000)

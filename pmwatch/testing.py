@@ -26,6 +26,7 @@ import numpy as np
 
 from pmwatch.detect import Context, Detector, DetectorClass, PMGroup, Population, StreamDetector, Verdicts
 from pmwatch.detect.engine import dependency_order
+from pmwatch.detect.population import stack
 from pmwatch.detect.roles import ROLES
 from pmwatch.plugins import detector_classes, plugin_manager
 
@@ -157,22 +158,9 @@ def _judged(chain: list[Detector], groups: list[PMGroup]) -> dict[str, list[Verd
     for det in chain:
         for i, g in enumerate(groups):
             g.results = {r: verdicts[r][i] for r in det.requires}
-        population = Population(_rows([det.measure(g) for g in groups])) if det.population else None
+        population = Population(stack([det.measure(g) for g in groups], 0)) if det.population else None
         verdicts[det.name] = [det.judge(g, population) for g in groups]
     return verdicts
-
-
-def _rows(measures: list[np.ndarray]) -> np.ndarray:
-    """Groups' measures as the engine stacks them: a (C,) measure is one row, an (m, k) one m
-    rows, shorter rows padded with NaN."""
-    rows = [np.atleast_2d(m) for m in measures if np.size(m) or np.ndim(m) == 1]
-    width = max((r.shape[1] for r in rows), default=0)
-    out = np.full((sum(len(r) for r in rows), width), np.nan)
-    at = 0
-    for r in rows:
-        out[at : at + len(r), : r.shape[1]] = r
-        at += len(r)
-    return out
 
 
 def _check_pm(name: str, made: Callable[[], Detector], classes: Mapping[str, Callable[[], Detector]]) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import threading
 import time
 from pathlib import Path
@@ -18,6 +20,16 @@ from pmwatch.store import Store
 from pmwatch.timebase import format_datetime_ms
 
 T0 = 1_589_869_200_000  # 2020-05-19 06:20:00 UTC
+
+
+def in_process(*argv: str) -> tuple[int, str, str]:
+    """``pmwatch ARGV`` through the real command line, in this process: (exit status, stdout, stderr)."""
+    from pmwatch import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = cli.main(list(argv))
+    return status, out.getvalue(), err.getvalue()
 
 
 def op_record(t_ms: int, identifier: str, message: str, level: str = "INFO", tag_case: str | None = None) -> str:

@@ -4,8 +4,6 @@ run over the final log ends (docs/operations.md, "The life of an alert")."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import shutil
 from pathlib import Path
@@ -13,25 +11,19 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.feather as feather
 import pytest
+from helpers import in_process
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pmwatch import cli
 from pmwatch.store.reported import ReportedLog, anomaly_key
 
 #: a log of a few days with faults: several program runs per boot, so that a cut lands mid-run
 SIM = dict(seed=11, days=2, boots_per_day=(1, 2), runs_per_boot=(2, 3), iterations=(4, 6), fault_rate=0.06)
 
 
-def pmwatch(*argv: str) -> tuple[int, dict]:
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
-        status = cli.main(list(argv))
-    return status, json.loads(out.getvalue())
-
-
 def once(logs: Path, store: Path, config: Path, *more: str) -> tuple[int, dict]:
-    return pmwatch(str(logs), "--once", "--json", "--store", str(store), "--config", str(config), *more)
+    status, out, _ = in_process(str(logs), "--once", "--json", "--store", str(store), "--config", str(config), *more)
+    return status, json.loads(out)
 
 
 def keys(anomalies: list[dict]) -> set:
@@ -138,20 +130,14 @@ def test_text_nagios_and_prometheus_show_what_was_cleared(logs, tmp_path, config
     assert gone, "the loose target flags more"
     store = ["--store", str(tmp_path / "store"), "--config", str(config)]
     prom = tmp_path / "pmwatch.prom"
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        status = cli.main([str(logs), "--once", "--nagios", "--prom", str(prom), *store])
-    line = out.getvalue()
+    status, line, _ = in_process(str(logs), "--once", "--nagios", "--prom", str(prom), *store)
     assert status == 0 and line.startswith("PMWATCH OK - no new anomalies")  # a cleared alarm pages nobody
     assert f"; {len(gone)} cleared" in line and f"cleared={len(gone)};" in line
     metrics = prom.read_text()
     assert f'pmwatch_cleared_anomalies{{device="1"}} {len(gone)}' in metrics
     assert 'state="final"' in metrics
     once(logs, tmp_path / "store", loose)  # loose again: those anomalies are new again
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        cli.main([str(logs), "--once", *store])
-    text = out.getvalue()
+    _, text, _ = in_process(str(logs), "--once", *store)
     assert f"cleared: {len(gone)} reported earlier, no longer anomalous" in text
     assert text.count("[cleared]") == min(15, sum(k[2] is not None for k in gone))
 
@@ -164,6 +150,7 @@ def test_the_memory_of_what_was_reported(tmp_path):
     assert log.new([anomaly(1), anomaly(2)]) == [anomaly(1), anomaly(2)]
     log.add([anomaly(1), anomaly(2)], 5000)
     log.save()
+    log.close()
     log = ReportedLog(tmp_path)
     assert log.new([anomaly(1), anomaly(2), anomaly(3)]) == [anomaly(3)]
     cleared = log.cleared([anomaly(2)])
@@ -172,6 +159,7 @@ def test_the_memory_of_what_was_reported(tmp_path):
     log.clear(cleared, 6000)
     log.update([anomaly(2, "final")])
     log.save()
+    log.close()
     log = ReportedLog(tmp_path)
     assert log.cleared([anomaly(2)]) == []  # cleared once
     assert log.new([anomaly(1)]) == [anomaly(1)]  # anomalous again: reported again

@@ -4,18 +4,13 @@ paper does) and ``trace`` (docs/evaluation.md, "Settling against the paper's who
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 
-from pmwatch import cli
+from helpers import in_process
 
 
 def pmwatch(*argv: str) -> str:
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        cli.main(list(argv))
-    return out.getvalue()
+    return in_process(*argv)[1]
 
 
 def test_once_evaluate_and_trace_give_every_execution_the_same_verdict(three_days, tmp_path):

@@ -2,24 +2,20 @@
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import json
 from collections import defaultdict
 
 import pytest
-
-from pmwatch import cli
+from helpers import in_process
 
 SIM = dict(seed=8, days=1, fault_rate=0.08, power_loss_rate=0.0)
 
 
 def pmwatch(*argv: str) -> tuple[int, str]:
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
-        status = cli.main(list(argv))
-    return status, out.getvalue()
+    status, out, _ = in_process(*argv)
+    return status, out
 
 
 @pytest.fixture(scope="module")

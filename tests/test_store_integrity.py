@@ -12,15 +12,13 @@ the ``slow`` run a dozen bytes spread over each file.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import shutil
 from pathlib import Path
 
 import pytest
+from helpers import in_process
 
-from pmwatch import cli
 from pmwatch.store.integrity import QUARANTINE
 
 SIM = dict(seed=31, fault_rate=0.1)
@@ -46,16 +44,8 @@ def _crash_reports_here(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
 
 
-def pmwatch(*argv: str) -> tuple[int, str, str]:
-    """``pmwatch ARGV`` in this process: (exit status, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = cli.main(list(argv))
-    return status, out.getvalue(), err.getvalue()
-
-
 def once(logs: Path, store: Path, config: Path, *more: str) -> tuple[int, str, str]:
-    return pmwatch(str(logs), "--once", "--json", "--store", str(store), "--config", str(config), *more)
+    return in_process(str(logs), "--once", "--json", "--store", str(store), "--config", str(config), *more)
 
 
 def answer(stdout: str) -> dict:
@@ -170,12 +160,12 @@ def test_with_its_logs_gone_a_damaged_store_names_the_file_and_the_command_that_
         assert status == 3 and len(err.splitlines()) == 1, err
         for words in ("pmis/", "damaged", "SensingData.xml.3", f"`pmwatch store repair {logs} --store {store}`"):
             assert words in err, (words, err)
-    assert pmwatch("store", "check", str(logs), "--store", str(store))[0] == 1
-    status, out, err = pmwatch("store", "repair", str(logs), "--store", str(store), "--config", str(config))
+    assert in_process("store", "check", str(logs), "--store", str(store))[0] == 1
+    status, out, err = in_process("store", "repair", str(logs), "--store", str(store), "--config", str(config))
     assert status == 0 and not err, err
     assert f"device 1: SensingData.xml.3 no longer in {logs}: what only the store held of them is lost" in out.splitlines(), out
     assert f"{store}: " in out and "files checked, all intact" in out, out
-    assert pmwatch("store", "check", str(logs), "--store", str(store))[0] == 0
+    assert in_process("store", "check", str(logs), "--store", str(store))[0] == 0
     # the store is now what a first run over the logs that remain makes
     fresh = tmp_path / "fresh"
     want = once(logs, fresh, config, "--all")
@@ -190,14 +180,14 @@ def test_store_check_names_the_damage_a_run_does_not_read_and_repair_sets_it_asi
     _flip(raw)
     _flip(older)
     damaged_bytes = {rel: rel.read_bytes() for rel in (raw, older)}
-    status, out, err = pmwatch("store", "check", str(logs), "--store", str(store))
+    status, out, err = in_process("store", "check", str(logs), "--store", str(store))
     assert status == 1 and not err
     damaged = [line for line in out.splitlines() if line.startswith("damaged: ")]
     assert damaged == [
         f"damaged: {older.relative_to(store)}: its checksum does not match its content",
         f"damaged: {raw.relative_to(store)}: does not match its CRC-32",
     ], out
-    status, out, err = pmwatch("store", "repair", str(logs), "--store", str(store), "--config", str(config))
+    status, out, err = in_process("store", "repair", str(logs), "--store", str(store), "--config", str(config))
     assert status == 0 and out.splitlines()[-2].endswith("all intact"), out
     for rel, data in damaged_bytes.items():  # kept as they were found
         assert (store / QUARANTINE / rel.relative_to(store)).read_bytes() == data
@@ -215,7 +205,7 @@ def test_a_marker_that_is_not_json_is_written_again(logs, config, built, clean, 
         f"pmwatch-store.json is damaged (not JSON (Expecting value: line 1 column 1 (char 0))): "
         f"moved to {QUARANTINE}/pmwatch-store.json and written again for {logs.resolve()}"
     ]
-    assert pmwatch("store", "check", str(logs), "--store", str(store))[0] == 0
+    assert in_process("store", "check", str(logs), "--store", str(store))[0] == 0
 
 
 def test_a_store_written_without_checksums_is_read_and_its_marker_gets_one(logs, config, built, clean, tmp_path):

@@ -4,9 +4,7 @@ the writer owns; the live one started beside a cron run waits for it (docs/opera
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
-import io
 import json
 import os
 import subprocess
@@ -16,18 +14,11 @@ import time
 from pathlib import Path
 
 import pytest
+from helpers import in_process
 
-from pmwatch import cli
 from pmwatch.store.lock import StoreLock
 
 RUN_FIELDS = {"started", "finished", "argv", "lag_s", "read_bytes", "recovery", "store"}
-
-
-def pmwatch(*argv: str) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        status = cli.main(list(argv))
-    return status, out.getvalue(), err.getvalue()
 
 
 def answer(text: str) -> dict:
@@ -65,16 +56,16 @@ def config(tmp_path) -> Path:
 def test_a_cron_run_beside_a_live_writer_reports_what_it_committed(logs, tmp_path, config):
     store = tmp_path / "store"
     args = ["--store", str(store), "--config", str(config)]
-    status, alone, _ = pmwatch(str(logs), "--once", "--json", "--all", *args)
+    status, alone, _ = in_process(str(logs), "--once", "--json", "--all", *args)
     assert status in (1, 2)
     before = files_of(store)
     live = StoreLock(store)
     live.acquire(0, "live")  # as the UI does while it is open
     try:
-        beside_status, beside, _ = pmwatch(str(logs), "--once", "--json", "--all", *args)
-        first_status, first, _ = pmwatch(str(logs), "--once", "--json", *args)
-        again_status, again, _ = pmwatch(str(logs), "--once", "--json", *args)
-        nagios_status, nagios, _ = pmwatch(str(logs), "--once", "--nagios", *args)
+        beside_status, beside, _ = in_process(str(logs), "--once", "--json", "--all", *args)
+        first_status, first, _ = in_process(str(logs), "--once", "--json", *args)
+        again_status, again, _ = in_process(str(logs), "--once", "--json", *args)
+        nagios_status, nagios, _ = in_process(str(logs), "--once", "--nagios", *args)
         assert files_of(store) == before  # a reader changes nothing the writer owns
     finally:
         live.release()
@@ -87,24 +78,24 @@ def test_a_cron_run_beside_a_live_writer_reports_what_it_committed(logs, tmp_pat
     # the new-since-last-run bookkeeping: the first default run reports the backlog, the next nothing
     assert first_status == status and len(json.loads(first)["anomalies"]) == len(doc["anomalies"])
     assert again_status == 0 and json.loads(again)["anomalies"] == []
-    assert pmwatch(str(logs), "--once", "--json", *args)[0] == 0  # and so does the writer's own, after
+    assert in_process(str(logs), "--once", "--json", *args)[0] == 0  # and so does the writer's own, after
 
 
 def test_a_reader_beside_a_cron_writer_waits_for_it_then_writes(logs, tmp_path, config):
     store = tmp_path / "store"
     args = ["--store", str(store), "--config", str(config)]
-    pmwatch(str(logs), "--once", "--json", *args)
+    in_process(str(logs), "--once", "--json", *args)
     cron = StoreLock(store)
     cron.acquire(0, "once")
     threading.Timer(0.2, cron.release).start()  # shorter than lock_wait_s: the reader gets the lock
-    status, out, _ = pmwatch(str(logs), "--once", "--json", *args)
+    status, out, _ = in_process(str(logs), "--once", "--json", *args)
     assert status == 0 and json.loads(out)["recovery"] == []
 
 
 def test_the_live_follower_started_beside_a_cron_run_waits_for_it(logs, tmp_path, config):
     """The reverse: ``--jsonl`` (as the UI) on a store a cron run writes starts when it is done."""
     store = tmp_path / "store"
-    pmwatch(str(logs), "--once", "--json", "--store", str(store), "--config", str(config))
+    in_process(str(logs), "--once", "--json", "--store", str(store), "--config", str(config))
     cron = StoreLock(store)
     cron.acquire(0, "once")
     follower = subprocess.Popen(
@@ -139,7 +130,7 @@ def test_cron_beside_a_real_live_follower(logs, tmp_path, config):
     """Both running at once: ``--jsonl`` follows (and commits) while cron runs ask."""
     store = tmp_path / "store"
     args = ["--store", str(store), "--config", str(config)]
-    status, alone, _ = pmwatch(str(logs), "--once", "--json", "--all", *args)
+    status, alone, _ = in_process(str(logs), "--once", "--json", "--all", *args)
     follower = subprocess.Popen(
         [sys.executable, "-m", "pmwatch", str(logs), "--jsonl", *args],
         stdout=subprocess.DEVNULL,
@@ -151,9 +142,9 @@ def test_cron_beside_a_real_live_follower(logs, tmp_path, config):
         while StoreLock(store).holder() != (str(follower.pid), "live") and time.monotonic() < deadline:
             time.sleep(0.2)
         for _ in range(3):
-            beside_status, beside, err = pmwatch(str(logs), "--once", "--json", "--all", *args)
+            beside_status, beside, err = in_process(str(logs), "--once", "--json", "--all", *args)
             assert (beside_status, err) == (status, "") and answer(beside) == answer(alone)
-        nagios_status, nagios, _ = pmwatch(str(logs), "--once", "--nagios", *args)
+        nagios_status, nagios, _ = in_process(str(logs), "--once", "--nagios", *args)
         assert nagios_status == status and nagios.startswith(("PMWATCH WARNING", "PMWATCH CRITICAL"))
         assert follower.poll() is None
     finally:

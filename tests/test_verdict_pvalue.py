@@ -107,19 +107,14 @@ def test_a_kept_component_flags_at_its_own_cut_so_the_operators_threshold_still_
 
 
 def test_a_consequence_names_its_cause_in_the_report_and_the_trace(three_days, tmp_path):
-    import contextlib
-    import io
     import json
 
-    from pmwatch import cli
+    from helpers import in_process
 
     logs, truth = three_days  # its interruptions leave the next motion off its start pose
 
     def run(*argv: str) -> str:
-        out = io.StringIO()
-        with contextlib.redirect_stdout(out):
-            cli.main([*argv, "--store", str(tmp_path / "s")])
-        return out.getvalue()
+        return in_process(*argv, "--store", str(tmp_path / "s"))[1]
 
     doc = json.loads(run(str(logs), "--once", "--json", "--all"))
     anomalous = {a["pmi_idx"]: a for a in doc["anomalies"]}

@@ -164,19 +164,22 @@ def _run_once(args: argparse.Namespace) -> int:
         result = once.outcome(doc, ingest, config, selection, args.argv, started)
     finally:
         ingest.close()
-    if args.prom is not None:
-        from pmwatch import prometheus
+    try:
+        if args.prom is not None:
+            from pmwatch import prometheus
 
-        prometheus.write(args.prom, prometheus.metrics(result.doc, result.current))
-    if args.nagios:
-        from pmwatch.nagios import status_line
+            prometheus.write(args.prom, prometheus.metrics(result.doc, result.current))
+        if args.nagios:
+            from pmwatch.nagios import status_line
 
-        output.write(status_line(result.doc))
-    elif args.json:
-        output.write_parts(report.json_parts(result.doc))
-    else:
-        output.write(report.text(result.doc))
-    result.remember()  # only once the report is out: one that could not be written is reported again next run
+            output.write(status_line(result.doc))
+        elif args.json:
+            output.write_parts(report.json_parts(result.doc))
+        else:
+            output.write(report.text(result.doc))
+        result.remember()  # only once the report is out: one that could not be written is reported again next run
+    finally:
+        result.close()
     return result.status
 
 

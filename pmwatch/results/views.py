@@ -68,29 +68,28 @@ def pm_rows(engine: DetectionEngine) -> list[PMRow]:
         row = engine.pm_rows.get(g)
         if row is None:
             continue
-        program, version = engine.programs.get(row["program_id"], ("", ""))
-        motion, command = engine.motions.get(row["motion_id"], ("", ""))
         v = variance.get(g)
         if v is not None and len(v.score):
             sigma = tuple(float(x) for x in v.details["sigma"][0])
             candidate = tuple(bool(x) for x in v.anomalous[0])
         else:
             sigma, candidate = (), ()
-        out.append(
-            PMRow(
-                g,
-                row["pm_id"],
-                program,
-                version,
-                row["program_idx"],
-                motion,
-                command,
-                len(engine.groups[g]),
-                sigma,
-                candidate,
-            )
-        )
+        out.append(_pm_row(engine, g, row, len(engine.groups[g]), sigma, candidate))
     return out
+
+
+def _pm_row(
+    engine: DetectionEngine,
+    pm_idx: int,
+    row: dict[str, Any],
+    n_pmis: int,
+    sigma: tuple[float, ...],
+    candidate: tuple[bool, ...],
+) -> PMRow:
+    """The view's row of PM_idx ``pm_idx`` (``row``: its ``pm_idx`` table row), named."""
+    program, version = engine.programs.get(row["program_id"], ("", ""))
+    motion, command = engine.motions.get(row["motion_id"], ("", ""))
+    return PMRow(pm_idx, row["pm_id"], program, version, row["program_idx"], motion, command, n_pmis, sigma, candidate)
 
 
 def newest_intervals(engine: DetectionEngine, limit: int) -> list[AnomalyRow]:
@@ -283,25 +282,9 @@ def _build_settled_pm_rows(engine: DetectionEngine) -> list[PMRow]:
         by_group.setdefault(r["pm_idx"], []).append(r)
     out = []
     for g, rows in sorted(by_group.items()):
-        row = engine.pm_rows[g]
-        program, version = engine.programs.get(row["program_id"], ("", ""))
-        motion, command = engine.motions.get(row["motion_id"], ("", ""))
         sigma, candidate = [float("nan")] * len(column), [False] * len(column)
         for r in rows:
             c = column[(r["joint"], r["parameter"])]
             sigma[c], candidate[c] = r["sigma"], r["candidate"]
-        out.append(
-            PMRow(
-                g,
-                row["pm_id"],
-                program,
-                version,
-                row["program_idx"],
-                motion,
-                command,
-                rows[0]["n_pmis"],
-                tuple(sigma),
-                tuple(candidate),
-            )
-        )
+        out.append(_pm_row(engine, g, engine.pm_rows[g], rows[0]["n_pmis"], tuple(sigma), tuple(candidate)))
     return out

@@ -82,10 +82,13 @@ class ReportedLog:
         self.exists = self.path.is_file()
         self._rows: dict[Key, dict[str, Any]] = {}
         self._changed = False
-        if self.exists:
-            for row in self._read(store_path):
+        try:
+            for row in self._read(store_path) if self.exists else ():
                 row.setdefault("state", FINAL)
                 self._rows[self._key(row)] = row
+        except BaseException:
+            self.close()
+            raise
 
     def _read(self, store_path: Path) -> list[dict[str, Any]]:
         try:
@@ -175,9 +178,9 @@ class ReportedLog:
                 self._changed = True
 
     def save(self) -> None:
-        """Write the log when it changed, or when it does not exist yet (a first run is remembered)."""
+        """Write the log when it changed, or when it does not exist yet (a first run is remembered).
+        The lock stays until :meth:`close`."""
         if not self._changed and self.exists:
-            self._lock.release()
             return
         table = pa.Table.from_pylist(list(self._rows.values()), schema=SCHEMA)
         try:
@@ -185,4 +188,7 @@ class ReportedLog:
         except OSError as exc:
             raise PmwatchError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         self.exists, self._changed = True, False
+
+    def close(self) -> None:
+        """Release the lock on the file (taken when it was read); it ends with the process too."""
         self._lock.release()
